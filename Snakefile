@@ -1,0 +1,27 @@
+# flockpipe: the multi-level modelling study of Baumann & Martinoli (2023) as one DAG.
+# `snakemake -j2 all` reproduces the paper; see README.md and config/README.md.
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/submicro.smk"
+include: "workflow/rules/absolute.smk"
+include: "workflow/rules/canonical.smk"
+include: "workflow/rules/relative.smk"
+include: "workflow/rules/analyse.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        ALL_TARGETS,

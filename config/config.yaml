@@ -1,0 +1,93 @@
+# flockpipe: the paper's experiment (Baumann & Martinoli, 2023), with the decisions of SCENARIO.md.
+# Every key is typed, ranged and described in workflow/schemas/config.schema.yaml and explained in
+# config/README.md. The Snakefile validates this file before any job runs.
+
+seed: 2023
+
+robot:
+  body_radius: 0.0704
+  body_height: 0.053
+  body_mass: 0.566
+  wheel_radius: 0.021
+  wheel_width: 0.003
+  wheel_mass: 0.01
+  axle_length: 0.1054
+  caster_radius: 0.005
+  caster_offset: 0.05
+  caster_lift: 0.001
+  diameter: 0.14
+  max_wheel_speed: 0.81
+  max_wheel_acceleration: 130.45
+
+sensing:
+  range: 1.5
+  control_period: 0.05
+  board:
+    range_noise: 0.08
+    bearing_noise: 0.1
+    loss_probability: 0.1
+    max_missed: 3
+  aggregated:
+    range_noise: 0.08
+    bearing_noise: 0.1
+
+controller:
+  D: 0.6
+  z_min: 0.14
+  k_u: 0.5
+  k_w: 2.0
+  k_mig: 2.0
+
+trajectory:
+  kinds: [static, eight]
+  amplitude: 2.0
+  period: 120.0
+
+experiment:
+  n_robots: [4, 10, 20, 40, 100]
+  n_steps: 2400
+  k_start: 400
+  repetitions:
+    submicro: 20
+    mma: 20
+    mmc: 40
+    mmr: 80
+    perturbation: 20
+
+metrics:
+  eps: 0.15
+  k: [3]
+  sensitivity:
+    n_robots: 20
+    k: [3, 5, 10, 19]
+
+submicro:
+  modes: [full, kin]
+  physics_timestep: 0.002
+  floor_friction: 1.0
+  threads: 2
+
+mma:
+  motor_gain: 1.0
+  calibrate: false
+
+mmc:
+  n_robots: [4, 8, 10, 20, 40, 100]
+  R_p: 0.14
+  init: paper
+  sysid:
+    n_robots: [4, 10, 20, 40]
+    n_eval: [100]
+    max_calls: 2000
+    tolerance: 0.0001
+    gamma0: [0.5, 0.5, 0.5, 0.5]
+
+mmr:
+  gmm:
+    n_init: 4
+    max_iter: 100
+    subsample: 20000
+    silhouette_sample: 5000
+  lattice:
+    d0: 0.5
+    noise: 0.2

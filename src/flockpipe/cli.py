@@ -1,0 +1,179 @@
+"""The ``flockpipe`` command: simulate one model, inspect an artifact, benchmark a model.
+
+    flockpipe simulate MODEL --n N --runs R --seed S --traj {static,eight} --out FILE
+    flockpipe inspect FILE
+    flockpipe bench MODEL --n N
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from flockpipe.registry import MODELS, model_function
+from flockpipe.scenario import TRAJECTORIES, Scenario
+
+REAL_TIME_S = 120.0
+
+
+def _load_scenario(args: argparse.Namespace) -> Scenario:
+    if args.config:
+        import yaml
+
+        with open(args.config) as fh:
+            config = yaml.safe_load(fh)
+        from flockpipe.configcheck import check_config
+
+        check_config(config)
+        scen = Scenario.from_config(config, traj=args.traj)
+    else:
+        scen = Scenario().with_(kind=args.traj)
+    overrides = dict(_parse_assignment(a) for a in args.set or [])
+    if args.k:
+        overrides["ks"] = tuple(args.k)
+    if args.steps:
+        overrides["n_steps"] = args.steps
+    return scen.with_(**overrides) if overrides else scen
+
+
+def _parse_assignment(text: str) -> tuple[str, Any]:
+    if "=" not in text:
+        raise argparse.ArgumentTypeError(f"expected KEY=VALUE, got {text!r}")
+    key, value = text.split("=", 1)
+    try:
+        return key, json.loads(value)
+    except json.JSONDecodeError:
+        return key, value
+
+
+def _model_options(args: argparse.Namespace) -> dict[str, Any]:
+    return dict(_parse_assignment(a) for a in args.option or [])
+
+
+def _add_model_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("model", choices=sorted(MODELS), help="model to run")
+    p.add_argument("--n", type=int, required=True, help="number of robots N")
+    p.add_argument("--traj", choices=TRAJECTORIES, default="eight", help="reference trajectory")
+    p.add_argument("--seed", type=int, default=2023, help="root seed")
+    p.add_argument("--config", help="config YAML (default: the paper's values built into flockpipe)")
+    p.add_argument("--k", type=int, nargs="+", help="metric neighbour counts k (default 3)")
+    p.add_argument("--steps", type=int, help="control steps per run (default 2400)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override a scenario parameter, e.g. --set k_u=0.4 (repeatable)")
+    p.add_argument("--option", action="append", metavar="KEY=VALUE",
+                   help="model option, e.g. --option transitions=results/calibration/transitions.parquet")
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from flockpipe.io import write_table
+
+    scen = _load_scenario(args)
+    sim = model_function(args.model)
+    t0 = time.perf_counter()
+    res = sim(scen, args.n, args.runs, args.seed, **_model_options(args))
+    wall = time.perf_counter() - t0
+    meta = {**res.metadata, "wall_s": round(wall, 3)}
+    write_table(res.metrics, args.out, "metrics", **meta)
+    print(f"wrote {args.out}: {len(res.metrics)} rows in {wall:.2f} s")
+    if args.traj_out and res.traj is not None:
+        write_table(res.traj, args.traj_out, "traj", **meta)
+        print(f"wrote {args.traj_out}: {len(res.traj)} rows")
+    return 0
+
+
+def cmd_inspect(args: argparse.Namespace) -> int:
+    import pyarrow.parquet as pq
+
+    from flockpipe.io import ArtifactError, read_metadata
+
+    path = Path(args.file)
+    try:
+        meta = read_metadata(path)
+        pf = pq.ParquetFile(path)
+    except (ArtifactError, OSError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"file: {path}")
+    print(f"rows: {pf.metadata.num_rows}")
+    print("schema:")
+    for field in pf.schema_arrow:
+        print(f"  {field.name}: {field.type}")
+    print("metadata:")
+    for key, value in meta.items():
+        print(f"  {key}: {value}")
+    names = pf.schema_arrow.names
+    if "mc" in names and "md" in names and "step" in names:
+        from flockpipe.metrics import summary_over_runs, time_mean
+
+        df = pf.read(columns=[c for c in ("run", "step", "k", "mc", "md") if c in names]).to_pandas()
+        k_start = int(meta.get("k_start", 400)) if df["step"].max() > 400 else 0
+        summ = summary_over_runs(time_mean(df, k_start))
+        print(f"eq. 5 means over steps >= {k_start} (mean and std over runs):")
+        print(summ.to_string(index=False))
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    import numba
+
+    numba.set_num_threads(1)
+    scen = _load_scenario(args)
+    sim = model_function(args.model)
+    opts = _model_options(args)
+    t0 = time.perf_counter()
+    sim(scen, args.n, 1, args.seed, record_traj=False, **opts)
+    warm = time.perf_counter() - t0
+    times = []
+    for rep in range(args.repeat):
+        t0 = time.perf_counter()
+        sim(scen, args.n, 1, args.seed + 1 + rep, record_traj=False, **opts)
+        times.append(time.perf_counter() - t0)
+    best = min(times)
+    print(f"model: {args.model}  N: {args.n}  steps: {scen.n_steps}  threads: 1")
+    print(f"warm-up (includes JIT compilation): {warm:.3f} s")
+    print(f"wall per run (best of {args.repeat}, JIT excluded): {best:.5f} s")
+    print(f"robot-steps per second: {args.n * scen.n_steps / best:,.0f}")
+    print(f"speedup: {REAL_TIME_S * scen.n_steps / 2400 / best:.1f}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="flockpipe", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("simulate", help="run one model and write its metrics as Parquet")
+    _add_model_args(p)
+    p.add_argument("--runs", type=int, default=1, help="number of independent runs")
+    p.add_argument("--out", required=True, help="metrics Parquet file to write")
+    p.add_argument("--traj-out", help="trajectory Parquet file to write (spatial models)")
+    p.set_defaults(func=cmd_simulate)
+    p = sub.add_parser("inspect", help="print schema, metadata, rows and a metric summary of a Parquet file")
+    p.add_argument("file")
+    p.set_defaults(func=cmd_inspect)
+    p = sub.add_parser("bench", help="time one run after warm-up on one thread; last line 'speedup: X'")
+    _add_model_args(p)
+    p.add_argument("--repeat", type=int, default=3, help="timed runs (the best is reported)")
+    p.set_defaults(func=cmd_bench)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    for name in ("n", "runs", "steps", "repeat"):
+        value = getattr(args, name, None)
+        if value is not None and value < 1:
+            parser.error(f"--{name} must be >= 1, got {value}")
+    try:
+        return args.func(args)
+    except (ValueError, KeyError, NotImplementedError) as exc:
+        print(f"flockpipe: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,127 @@
+"""THE flocking controller, shared by every spatial model (sub-uM, uM-A, uM-R).
+
+Per robot and control period T (SCENARIO.md, Controller):
+
+1. flocking vector ``F = (1/N_seen) sum_j u(z_j) e_j`` with the pairwise control law
+   ``u(z) = 1 - D^7 / z^7`` (eq. 2, the derivative of the potential of eq. 1), z clamped below
+   at ``z_min`` (the robot diameter) so that u stays finite;
+2. migration vector ``M = k_mig v_ref(t)`` rotated into the robot frame;
+3. target ``X = F + M``, converted to wheel speeds of a differential drive with
+   curvature-preserving saturation, or, without kinematics, to a holonomic velocity.
+
+All functions are numba-jitted so that the models' kernels call this very code.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+
+@nb.njit(inline="always")
+def potential(z, D):
+    """Potential psi(z) = D^7 / (6 z^6) + z (eq. 1), minimal at z = D."""
+    return D**7 / (6.0 * z**6) + z
+
+
+@nb.njit(inline="always")
+def action(z, D, z_min):
+    """Pairwise control law u(z) = 1 - D^7 / z^7 (eq. 2); z is clamped below at z_min."""
+    if z < z_min:
+        z = z_min
+    r = D / z
+    r2 = r * r
+    return 1.0 - r2 * r2 * r2 * r
+
+
+@nb.njit
+def flocking_vector(rx, ry, n, D, z_min):
+    """F = (1/N_seen) sum_j u(z_j) r_j / z_j over the first n sensed relative positions.
+
+    ``rx, ry`` are neighbour positions relative to the robot, in any frame; F is returned in the
+    same frame. No neighbour (n = 0) gives F = 0. A neighbour at z = 0 has no bearing: it is
+    skipped in the sum but still counted in N_seen (its direction is undefined, not its presence).
+    """
+    fx = 0.0
+    fy = 0.0
+    if n == 0:
+        return fx, fy
+    for j in range(n):
+        z = math.sqrt(rx[j] * rx[j] + ry[j] * ry[j])
+        if z > 0.0:
+            g = action(z, D, z_min) / z
+            fx += g * rx[j]
+            fy += g * ry[j]
+    return fx / n, fy / n
+
+
+@nb.njit(inline="always")
+def to_body_frame(vx, vy, theta):
+    """Rotate a common-frame vector into the frame of a robot with heading theta."""
+    c = math.cos(theta)
+    s = math.sin(theta)
+    return c * vx + s * vy, -s * vx + c * vy
+
+
+@nb.njit(inline="always")
+def migration_vector(vref_x, vref_y, theta, k_mig):
+    """M = k_mig v_ref(t), rotated into the robot frame (the robot knows its heading)."""
+    bx, by = to_body_frame(vref_x, vref_y, theta)
+    return k_mig * bx, k_mig * by
+
+
+@nb.njit(inline="always")
+def wheel_speeds(xx, xy, k_u, k_w, axle, v_max):
+    """Differential-drive conversion of a body-frame target X (SCENARIO.md, step 3).
+
+    alpha = atan2(X_y, X_x), v = K_u |X| cos(alpha), omega = K_w alpha,
+    v_l,r = v -+ omega L / 2; if a wheel exceeds v_max both are scaled by the same factor,
+    which keeps the curvature omega / v of the commanded arc.
+    """
+    alpha = math.atan2(xy, xx)
+    v = k_u * math.hypot(xx, xy) * math.cos(alpha)
+    omega = k_w * alpha
+    vl = v - 0.5 * omega * axle
+    vr = v + 0.5 * omega * axle
+    m = max(abs(vl), abs(vr))
+    if m > v_max:
+        f = v_max / m
+        vl *= f
+        vr *= f
+    return vl, vr
+
+
+@nb.njit(inline="always")
+def holonomic_velocity(xx, xy, k_u, v_max):
+    """Velocity K_u X of a holonomic point robot, its norm capped at v_max (uM-A without kinematics)."""
+    vx = k_u * xx
+    vy = k_u * xy
+    speed = math.hypot(vx, vy)
+    if speed > v_max:
+        f = v_max / speed
+        vx *= f
+        vy *= f
+    return vx, vy
+
+
+@nb.njit(inline="always")
+def target_vector(rx, ry, n, theta, vref_x, vref_y, D, z_min, k_mig):
+    """Target X = F + M in the robot frame, from neighbour readings in that frame."""
+    fx, fy = flocking_vector(rx, ry, n, D, z_min)
+    mx, my = migration_vector(vref_x, vref_y, theta, k_mig)
+    return fx + mx, fy + my
+
+
+@nb.njit
+def controller_step(rx, ry, n, theta, vref_x, vref_y, D, z_min, k_u, k_w, k_mig, axle, v_max):
+    """One control period of one robot: body-frame sensed neighbours -> wheel speeds (v_l, v_r)."""
+    xx, xy = target_vector(rx, ry, n, theta, vref_x, vref_y, D, z_min, k_mig)
+    return wheel_speeds(xx, xy, k_u, k_w, axle, v_max)
+
+
+def action_np(z: np.ndarray, D: float, z_min: float) -> np.ndarray:
+    """Vectorised u(z) for plots and tests (same law as :func:`action`)."""
+    z = np.maximum(np.asarray(z, dtype=float), z_min)
+    return 1.0 - (D / z) ** 7

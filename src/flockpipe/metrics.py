@@ -1,0 +1,142 @@
+"""Flocking metrics: M_c,k and M_d,k per step (eqs. 3, 4; eq. 14 for one robot) and means (eq. 5).
+
+M_c,k is the signed mean of z - D over the k nearest neighbours, M_d,k the fraction of those k
+within [D - eps, D + eps]; both use true distances. The flock versions average over robots.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+import pandas as pd
+
+
+@nb.njit
+def nearest_distances(d2row, self_index, kmax, out):
+    """Sorted distances of the kmax nearest entries of a row of squared distances, skipping self_index.
+
+    Insertion into a sorted buffer of length kmax: O(N kmax) worst case, O(N) typical.
+    Returns the number filled (kmax unless the row has fewer others).
+    """
+    filled = 0
+    for j in range(d2row.size):
+        if j == self_index:
+            continue
+        d = d2row[j]
+        if filled == kmax and d >= out[kmax - 1]:
+            continue
+        pos = filled if filled < kmax else kmax - 1
+        while pos > 0 and out[pos - 1] > d:
+            if pos < kmax:
+                out[pos] = out[pos - 1]
+            pos -= 1
+        out[pos] = d
+        if filled < kmax:
+            filled += 1
+    for i in range(filled):
+        out[i] = math.sqrt(out[i])
+    return filled
+
+
+@nb.njit
+def accumulate_knn(sorted_z, ks, D, eps, mc, md):
+    """Add one robot's M_c,k and M_d,k (eq. 14) for every k in ks to mc[:], md[:]."""
+    ik = 0
+    sum_z = 0.0
+    n_ideal = 0
+    for m in range(ks[-1]):
+        z = sorted_z[m]
+        sum_z += z
+        if D - eps <= z <= D + eps:
+            n_ideal += 1
+        while ik < ks.size and ks[ik] == m + 1:
+            mc[ik] += sum_z / ks[ik] - D
+            md[ik] += n_ideal / ks[ik]
+            ik += 1
+
+
+@nb.njit
+def flock_metrics(d2, ks, D, eps, buf, mc, md):
+    """M_c,k and M_d,k of a flock (eqs. 3, 4) from its N x N squared-distance matrix.
+
+    ``ks`` must be sorted ascending with ks[-1] <= N - 1; results are written to mc, md.
+    """
+    n = d2.shape[0]
+    kmax = ks[-1]
+    mc[:] = 0.0
+    md[:] = 0.0
+    for i in range(n):
+        nearest_distances(d2[i], i, kmax, buf)
+        accumulate_knn(buf, ks, D, eps, mc, md)
+    for ik in range(ks.size):
+        mc[ik] /= n
+        md[ik] /= n
+
+
+@nb.njit
+def pairwise_d2(x, y, d2):
+    """Squared pair distances of N points into d2 (N x N, diagonal set to +inf)."""
+    n = x.size
+    for i in range(n):
+        d2[i, i] = np.inf
+        for j in range(i + 1, n):
+            dx = x[j] - x[i]
+            dy = y[j] - y[i]
+            v = dx * dx + dy * dy
+            d2[i, j] = v
+            d2[j, i] = v
+
+
+def check_ks(ks, n_robots: int) -> np.ndarray:
+    """Validated, sorted int64 array of metric neighbour counts k (1 <= k <= N - 1)."""
+    arr = np.unique(np.asarray(ks, dtype=np.int64))
+    if arr.size == 0:
+        raise ValueError("metrics need at least one k")
+    if arr[0] < 1 or arr[-1] > n_robots - 1:
+        raise ValueError(
+            f"metric k must satisfy 1 <= k <= N - 1 = {n_robots - 1}, got {sorted(arr.tolist())}"
+        )
+    return arr
+
+
+def metrics_of_positions(xy: np.ndarray, ks, D: float, eps: float) -> tuple[np.ndarray, np.ndarray]:
+    """M_c,k and M_d,k (eqs. 3, 4) of one configuration of N robots, ``xy`` of shape (N, 2)."""
+    xy = np.asarray(xy, dtype=float)
+    karr = check_ks(ks, xy.shape[0])
+    d2 = np.empty((xy.shape[0], xy.shape[0]))
+    pairwise_d2(np.ascontiguousarray(xy[:, 0]), np.ascontiguousarray(xy[:, 1]), d2)
+    mc = np.zeros(karr.size)
+    md = np.zeros(karr.size)
+    flock_metrics(d2, karr, D, eps, np.empty(karr[-1]), mc, md)
+    return mc, md
+
+
+def central_metrics(offsets: np.ndarray, ks, D: float, eps: float) -> tuple[np.ndarray, np.ndarray]:
+    """M_c,k and M_d,k of one robot from its neighbours' offsets (eq. 14, uM-R)."""
+    offsets = np.asarray(offsets, dtype=float)
+    karr = check_ks(ks, offsets.shape[0] + 1)
+    d2row = (offsets**2).sum(axis=1)
+    buf = np.empty(karr[-1])
+    nearest_distances(d2row, -1, karr[-1], buf)
+    mc = np.zeros(karr.size)
+    md = np.zeros(karr.size)
+    accumulate_knn(buf, karr, D, eps, mc, md)
+    return mc, md
+
+
+def time_mean(metrics: pd.DataFrame, k_start: int) -> pd.DataFrame:
+    """Per-run means over steps k_start .. k_max (eq. 5): columns run, k, mc, md."""
+    kept = metrics[metrics["step"] >= k_start]
+    cols = [c for c in ("mc", "md") if c in kept.columns]
+    return kept.groupby(["run", "k"], as_index=False)[cols].mean()
+
+
+def summary_over_runs(per_run: pd.DataFrame) -> pd.DataFrame:
+    """Mean and standard deviation over runs of the eq. 5 means: one row per k."""
+    cols = [c for c in ("mc", "md") if c in per_run.columns]
+    agg = per_run.groupby("k")[cols].agg(["mean", "std"])
+    agg.columns = [f"{a}_{b}" for a, b in agg.columns]
+    agg["n_runs"] = per_run.groupby("k").size()
+    return agg.reset_index()

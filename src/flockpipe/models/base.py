@@ -1,0 +1,61 @@
+"""What every model returns, and the conversion of its arrays into the artifact tables."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+
+@dataclass
+class Result:
+    """Per-step metrics (columns run, step, t, k, mc, md), trajectories for spatial models, metadata."""
+
+    metrics: pd.DataFrame
+    traj: pd.DataFrame | None = None
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+
+def metrics_frame(mc: np.ndarray, md: np.ndarray, ks, dt: float) -> pd.DataFrame:
+    """Long metrics table from arrays of shape (runs, steps + 1, len(ks)); mc may be None (uM-C)."""
+    n_runs, n_t, n_k = md.shape
+    run, step, kidx = np.meshgrid(np.arange(n_runs), np.arange(n_t), np.arange(n_k), indexing="ij")
+    frame = pd.DataFrame(
+        {
+            "run": run.ravel().astype(np.int32),
+            "step": step.ravel().astype(np.int32),
+            "t": step.ravel() * dt,
+            "k": np.asarray(ks, dtype=np.int16)[kidx.ravel()],
+            "mc": np.full(md.size, np.nan) if mc is None else mc.ravel(),
+            "md": md.ravel(),
+        }
+    )
+    return frame
+
+
+def traj_frame(poses: np.ndarray) -> pd.DataFrame:
+    """Long trajectory table from an array of shape (runs, steps + 1, N, 3) of (x, y, theta)."""
+    n_runs, n_t, n_rob, _ = poses.shape
+    run, step, rob = np.meshgrid(np.arange(n_runs), np.arange(n_t), np.arange(n_rob), indexing="ij")
+    flat = poses.reshape(-1, 3)
+    return pd.DataFrame(
+        {
+            "run": run.ravel().astype(np.int32),
+            "step": step.ravel().astype(np.int32),
+            "robot": rob.ravel().astype(np.int32),
+            "x": flat[:, 0].astype(np.float32),
+            "y": flat[:, 1].astype(np.float32),
+            "theta": flat[:, 2].astype(np.float32),
+        }
+    )
+
+
+def traj_array(traj: pd.DataFrame) -> np.ndarray:
+    """Inverse of :func:`traj_frame`: (runs, steps + 1, N, 3) float64, rows sorted by run, step, robot."""
+    t = traj.sort_values(["run", "step", "robot"])
+    n_runs = t["run"].nunique()
+    n_t = t["step"].nunique()
+    n_rob = t["robot"].nunique()
+    return t[["x", "y", "theta"]].to_numpy(dtype=np.float64).reshape(n_runs, n_t, n_rob, 3)

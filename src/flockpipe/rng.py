@@ -1,0 +1,134 @@
+"""Seeded random streams, usable inside numba kernels.
+
+Every stream is derived from ``numpy.random.SeedSequence(seed, spawn_key=(model, N, traj, run))``
+(DESIGN.md, Reproducibility), so a run's numbers do not depend on job order, ``-j`` or the executor.
+Inside kernels each run owns a xoshiro256** state (Blackman & Vigna) seeded from that sequence, and
+Gaussian draws use the Marsaglia-Tsang ziggurat: numba's own ``np.random`` has one global state per
+thread and a slow normal sampler, which would dominate the uM-A step.
+"""
+
+from __future__ import annotations
+
+import zlib
+
+import numba as nb
+import numpy as np
+
+_U64 = np.uint64
+_MASK_LAYER = np.uint64(127)
+
+
+def stream_key(*parts: object) -> tuple[int, ...]:
+    """Spawn key of non-negative ints for any mix of names and numbers (names hashed with CRC32)."""
+    key = []
+    for part in parts:
+        if isinstance(part, (int, np.integer)):
+            if part < 0:
+                raise ValueError(f"stream key parts must be >= 0, got {part}")
+            key.append(int(part))
+        else:
+            key.append(zlib.crc32(str(part).encode()))
+    return tuple(key)
+
+
+def seed_sequence(seed: int, *parts: object) -> np.random.SeedSequence:
+    """The SeedSequence of one stream: ``SeedSequence(seed, spawn_key=stream_key(*parts))``."""
+    return np.random.SeedSequence(int(seed), spawn_key=stream_key(*parts))
+
+
+def generator(seed: int, *parts: object) -> np.random.Generator:
+    """A NumPy Generator for one stream (used outside kernels, e.g. for initial placement)."""
+    return np.random.default_rng(seed_sequence(seed, *parts))
+
+
+def kernel_states(seed: int, *parts: object, n_runs: int) -> np.ndarray:
+    """xoshiro256** states, one row of four uint64 per run, for run = 0 .. n_runs-1."""
+    states = np.empty((n_runs, 4), dtype=np.uint64)
+    for run in range(n_runs):
+        words = seed_sequence(seed, *parts, run).generate_state(4, dtype=np.uint64)
+        if not words.any():
+            words[0] = 1
+        states[run] = words
+    return states
+
+
+@nb.njit(inline="always")
+def _rotl(x, k):
+    return (x << _U64(k)) | (x >> _U64(64 - k))
+
+
+@nb.njit
+def next_u64(s):
+    """Next 64-bit output of xoshiro256** with state ``s`` (uint64[4], updated in place)."""
+    result = _rotl(s[1] * _U64(5), 7) * _U64(9)
+    t = s[1] << _U64(17)
+    s[2] ^= s[0]
+    s[3] ^= s[1]
+    s[1] ^= s[2]
+    s[0] ^= s[3]
+    s[2] ^= t
+    s[3] = _rotl(s[3], 45)
+    return result
+
+
+@nb.njit
+def uniform(s):
+    """Uniform double in the open interval (0, 1)."""
+    return (float(next_u64(s) >> _U64(11)) + 0.5) * (1.0 / 9007199254740992.0)
+
+
+def _ziggurat_tables(layers: int = 128):
+    """Marsaglia & Tsang (2000) tables for 128 layers of the standard normal density."""
+    m1 = 2147483648.0
+    dn = 3.442619855899
+    tn = dn
+    vn = 9.91256303526217e-3
+    kn = np.zeros(layers, dtype=np.int64)
+    wn = np.zeros(layers)
+    fn = np.zeros(layers)
+    q = vn / np.exp(-0.5 * dn * dn)
+    kn[0] = int((dn / q) * m1)
+    kn[1] = 0
+    wn[0] = q / m1
+    wn[layers - 1] = dn / m1
+    fn[0] = 1.0
+    fn[layers - 1] = np.exp(-0.5 * dn * dn)
+    for i in range(layers - 2, 0, -1):
+        dn = np.sqrt(-2.0 * np.log(vn / dn + np.exp(-0.5 * dn * dn)))
+        kn[i + 1] = int((dn / tn) * m1)
+        tn = dn
+        fn[i] = np.exp(-0.5 * dn * dn)
+        wn[i] = dn / m1
+    return kn, wn, fn
+
+
+_KN, _WN, _FN = _ziggurat_tables()
+_R_TAIL = 3.442620
+
+
+@nb.njit
+def normal(s):
+    """Standard normal draw (ziggurat; layer from the low 7 bits, value from the high 32)."""
+    while True:
+        u = next_u64(s)
+        iz = np.int64(u & _MASK_LAYER)
+        hz = np.int64(np.int32(np.uint32(u >> _U64(32))))
+        if abs(hz) < _KN[iz]:
+            return hz * _WN[iz]
+        x = hz * _WN[iz]
+        if iz == 0:
+            while True:
+                xt = -np.log(uniform(s)) / _R_TAIL
+                y = -np.log(uniform(s))
+                if y + y >= xt * xt:
+                    break
+            return _R_TAIL + xt if hz > 0 else -_R_TAIL - xt
+        if _FN[iz] + uniform(s) * (_FN[iz - 1] - _FN[iz]) < np.exp(-0.5 * x * x):
+            return x
+
+
+@nb.njit
+def fill_normal(s, out):
+    """Fill ``out`` with standard normal draws (for tests and vectorised callers)."""
+    for i in range(out.size):
+        out[i] = normal(s)

@@ -1,0 +1,52 @@
+# uM-A (Section 3): every N and trajectory, with and without kinematics, and the per-run summary.
+
+MMA_MODELS = ["mma", "mma-nokin"]
+
+
+def motor_calibration(wildcards):
+    """The uM-A rules read the sub-uM motor calibration when mma.calibrate is true."""
+    if config["mma"]["calibrate"]:
+        return "results/calibration/motor.parquet"
+    return []
+
+
+rule simulate_mma:
+    input:
+        calibration=motor_calibration,
+    output:
+        metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
+        traj="results/sim/{model}/{traj}/N{n}.traj.parquet",
+    wildcard_constraints:
+        model="mma|mma-nokin",
+    params:
+        runs=REPS["mma"],
+        ks=lambda wc: metric_ks(wc.n),
+    log:
+        "logs/simulate_mma/{model}_{traj}_N{n}.log",
+    benchmark:
+        "benchmarks/simulate_mma/{model}_{traj}_N{n}.tsv"
+    threads: 1
+    resources:
+        mem_mb=lambda wc: 500 + int(wc.n) * 40,
+        runtime=10,
+    script:
+        "../scripts/simulate_model.py"
+
+
+rule summarise_runs:
+    input:
+        lambda wc: [sim_metrics(wc.model, t, n) for t in TRAJS for n in N_ROBOTS],
+    output:
+        "results/summary/{model}.runs.parquet",
+    params:
+        k_start=config["experiment"]["k_start"],
+    log:
+        "logs/summarise_runs/{model}.log",
+    script:
+        "../scripts/summarise_runs.py"
+
+
+ALL_TARGETS.extend(
+    sim_metrics(m, t, n) for m in MMA_MODELS for t in TRAJS for n in N_ROBOTS
+)
+ALL_TARGETS.extend(f"results/summary/{m}.runs.parquet" for m in MMA_MODELS)

@@ -1,0 +1,234 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: flockpipe configuration
+description: >-
+  The experiment of Baumann & Martinoli (2023) with the decisions of SCENARIO.md. Every number
+  lives here; the library never hard-codes one. Units are SI (m, s, kg, rad).
+type: object
+additionalProperties: false
+required: [seed, robot, sensing, controller, trajectory, experiment, metrics, submicro, mma, mmc, mmr]
+properties:
+  seed:
+    type: integer
+    minimum: 0
+    default: 2023
+    description: Root entropy of every random stream (SeedSequence(seed, spawn_key=(model, N, traj, run))).
+
+  robot:
+    type: object
+    additionalProperties: false
+    description: Khepera IV (Webots Khepera4 PROTO, K-Team libkhepera headers).
+    required: [body_radius, body_height, body_mass, wheel_radius, wheel_width, wheel_mass,
+               axle_length, caster_radius, caster_offset, caster_lift, diameter, max_wheel_speed,
+               max_wheel_acceleration]
+    properties:
+      body_radius: {type: number, exclusiveMinimum: 0, default: 0.0704, description: "Body cylinder radius [m]."}
+      body_height: {type: number, exclusiveMinimum: 0, default: 0.053, description: "Body cylinder height [m]."}
+      body_mass: {type: number, exclusiveMinimum: 0, default: 0.566, description: "Body mass [kg]."}
+      wheel_radius: {type: number, exclusiveMinimum: 0, default: 0.021, description: "Wheel radius [m]."}
+      wheel_width: {type: number, exclusiveMinimum: 0, default: 0.003, description: "Wheel width [m]."}
+      wheel_mass: {type: number, exclusiveMinimum: 0, default: 0.01, description: "Mass of one wheel [kg]."}
+      axle_length: {type: number, exclusiveMinimum: 0, default: 0.1054, description: "Distance between the wheels L [m]."}
+      caster_radius: {type: number, exclusiveMinimum: 0, default: 0.005, description: "Radius of the two frictionless caster spheres [m]."}
+      caster_offset: {type: number, exclusiveMinimum: 0, default: 0.05, description: "Caster position along the heading, front and back [m]."}
+      caster_lift: {type: number, minimum: 0, maximum: 0.01, default: 0.001, description: "Casters are lifted this much so the wheels carry the weight [m]."}
+      diameter: {type: number, exclusiveMinimum: 0, default: 0.14, description: "Robot diameter: smallest centre distance of two robots, z clamp of u(z), initial spacing [m]."}
+      max_wheel_speed: {type: number, exclusiveMinimum: 0, default: 0.81, description: "Wheel speed limit (paper) [m/s]."}
+      max_wheel_acceleration: {type: number, exclusiveMinimum: 0, default: 130.45, description: "Wheel angular acceleration limit (PROTO) [rad/s^2], sub-uM only."}
+
+  sensing:
+    type: object
+    additionalProperties: false
+    required: [range, control_period, board, aggregated]
+    description: Range-and-bearing board (Pugh et al. 2009) and the aggregated sensor of uM-A/uM-R.
+    properties:
+      range: {type: number, exclusiveMinimum: 0, default: 1.5, description: "Sensing range R_w [m]; also R_S of uM-C."}
+      control_period: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.05, description: "Control period T [s]."}
+      board:
+        type: object
+        additionalProperties: false
+        required: [range_noise, bearing_noise, loss_probability, max_missed]
+        description: Board model, used by sub-uM only.
+        properties:
+          range_noise: {type: number, minimum: 0, maximum: 1, default: 0.08, description: "Multiplicative Gaussian range noise, sigma as a fraction of z."}
+          bearing_noise: {type: number, minimum: 0, maximum: 3.14159, default: 0.1, description: "Additive Gaussian bearing noise sigma [rad]."}
+          loss_probability: {type: number, minimum: 0, maximum: 1, default: 0.1, description: "Probability that a message is lost (the last reading is held)."}
+          max_missed: {type: integer, minimum: 1, default: 3, description: "A neighbour is dropped after this many missed periods."}
+      aggregated:
+        type: object
+        additionalProperties: false
+        required: [range_noise, bearing_noise]
+        description: >-
+          Aggregated sensor of uM-A and uM-R. These are the uncalibrated defaults; when
+          mma.calibrate is true the rules use the sigmas fitted by calibrate_motor instead.
+        properties:
+          range_noise: {type: number, minimum: 0, maximum: 1, default: 0.08, description: "Multiplicative range noise sigma (fraction of z)."}
+          bearing_noise: {type: number, minimum: 0, maximum: 3.14159, default: 0.1, description: "Bearing noise sigma [rad]."}
+
+  controller:
+    type: object
+    additionalProperties: false
+    required: [D, z_min, k_u, k_w, k_mig]
+    description: The shared controller (SCENARIO.md, Controller); gains chosen as described in config/README.md.
+    properties:
+      D: {type: number, exclusiveMinimum: 0, default: 0.6, description: "Desired inter-robot distance D of eq. 2 [m]."}
+      z_min: {type: number, exclusiveMinimum: 0, default: 0.14, description: "Lower clamp of z in u(z) (robot diameter) [m]."}
+      k_u: {type: number, exclusiveMinimum: 0, default: 0.5, description: "Forward gain K_u [m/s per unit of |X|]."}
+      k_w: {type: number, exclusiveMinimum: 0, default: 2.0, description: "Angular gain K_w [rad/s per rad]."}
+      k_mig: {type: number, minimum: 0, default: 2.0, description: "Migration gain k_mig [1/(m/s)] on the reference velocity."}
+
+  trajectory:
+    type: object
+    additionalProperties: false
+    required: [kinds, amplitude, period]
+    properties:
+      kinds:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, enum: [static, eight]}
+        default: [static, eight]
+        description: Trajectories simulated (eight = lemniscate of Gerono; static = no migration).
+      amplitude: {type: number, exclusiveMinimum: 0, default: 2.0, description: "A of the figure eight [m]."}
+      period: {type: number, exclusiveMinimum: 0, default: 120.0, description: "P, one lap of the figure eight [s]."}
+
+  experiment:
+    type: object
+    additionalProperties: false
+    required: [n_robots, n_steps, k_start, repetitions]
+    properties:
+      n_robots:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 2, maximum: 100000}
+        default: [4, 10, 20, 40, 100]
+        description: Flock sizes N of the comparisons.
+      n_steps: {type: integer, minimum: 1, default: 2400, description: "k_max: control steps per run (2400 = 120 s)."}
+      k_start: {type: integer, minimum: 0, default: 400, description: "First step of the eq. 5 average (400 = 20 s); must be < n_steps."}
+      repetitions:
+        type: object
+        additionalProperties: false
+        required: [submicro, mma, mmc, mmr, perturbation]
+        properties:
+          submicro: {type: integer, minimum: 1, default: 20, description: "Runs of sub-uM per N and trajectory."}
+          mma: {type: integer, minimum: 1, default: 20, description: "Runs of uM-A per N and trajectory."}
+          mmc: {type: integer, minimum: 1, default: 40, description: "Runs of uM-C per N."}
+          mmr: {type: integer, minimum: 1, default: 80, description: "Runs of uM-R per N."}
+          perturbation: {type: integer, minimum: 1, default: 20, description: "L, uM-A perturbation runs per N for system identification."}
+
+  metrics:
+    type: object
+    additionalProperties: false
+    required: [eps, k, sensitivity]
+    properties:
+      eps: {type: number, exclusiveMinimum: 0, default: 0.15, description: "Half-width eps of the ideal range [D - eps, D + eps] [m]."}
+      k:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
+        default: [3]
+        description: Neighbour counts k of M_c,k and M_d,k recorded for every N (each must be <= N - 1).
+      sensitivity:
+        type: object
+        additionalProperties: false
+        required: [n_robots, k]
+        properties:
+          n_robots: {type: integer, minimum: 2, default: 20, description: "N of the sensitivity analysis (Section 6); must be one of experiment.n_robots."}
+          k:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: integer, minimum: 1}
+            default: [3, 5, 10, 19]
+            description: k values of the sensitivity analysis (each <= n_robots - 1).
+
+  submicro:
+    type: object
+    additionalProperties: false
+    required: [modes, physics_timestep, floor_friction, threads]
+    properties:
+      modes:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, enum: [full, kin]}
+        default: [full, kin]
+        description: "full: MuJoCo contact dynamics; kin: poses integrated from wheel speeds (the paper's sub-uM (kin))."
+      physics_timestep: {type: number, exclusiveMinimum: 0, maximum: 0.05, default: 0.002, description: "MuJoCo timestep [s] (the control period must be a multiple); chosen by a convergence check."}
+      floor_friction: {type: number, minimum: 0, default: 1.0, description: "Sliding friction coefficient of wheel on floor."}
+      threads: {type: integer, minimum: 1, default: 2, description: "Processes used for independent runs of one sub-uM job."}
+
+  mma:
+    type: object
+    additionalProperties: false
+    required: [motor_gain, calibrate]
+    properties:
+      motor_gain: {type: number, exclusiveMinimum: 0, maximum: 2, default: 1.0, description: "Uncalibrated linear motor-command-to-displacement coefficient of uM-A."}
+      calibrate: {type: boolean, default: true, description: "Use results/calibration/motor.parquet (fitted from sub-uM) for the coefficient and sensor sigmas."}
+
+  mmc:
+    type: object
+    additionalProperties: false
+    required: [n_robots, R_p, init, sysid]
+    properties:
+      n_robots:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 2}
+        default: [4, 8, 10, 20, 40, 100]
+        description: Flock sizes of the recorded transition probabilities (Table 1).
+      R_p: {type: number, exclusiveMinimum: 0, default: 0.14, description: "Innermost radius R_p of eq. 8 (robot diameter) [m]."}
+      init:
+        type: string
+        enum: [paper, area]
+        default: paper
+        description: "Initial zone counts: eqs. 10-12 as printed (paper) or annulus area ratios (area)."
+      sysid:
+        type: object
+        additionalProperties: false
+        required: [n_robots, n_eval, max_calls, tolerance, gamma0]
+        properties:
+          n_robots:
+            type: array
+            minItems: 1
+            items: {type: integer, minimum: 2}
+            default: [4, 10, 20, 40]
+            description: N of the perturbation experiments used in the fit (eq. 13).
+          n_eval:
+            type: array
+            items: {type: integer, minimum: 2}
+            default: [100]
+            description: N at which the fitted model is evaluated without having been fitted there.
+          max_calls: {type: integer, minimum: 1, default: 2000, description: "Nelder-Mead maximum number of function calls."}
+          tolerance: {type: number, exclusiveMinimum: 0, default: 0.0001, description: "Nelder-Mead xatol and fatol."}
+          gamma0:
+            type: array
+            minItems: 4
+            maxItems: 4
+            items: {type: number, minimum: 0, maximum: 1}
+            default: [0.5, 0.5, 0.5, 0.5]
+            description: Starting Gamma_R-F, Gamma_F-R, Gamma_F-A, Gamma_A-F (random-motion guess, Section 4.2.2).
+
+  mmr:
+    type: object
+    additionalProperties: false
+    required: [gmm, lattice]
+    properties:
+      gmm:
+        type: object
+        additionalProperties: false
+        required: [n_init, max_iter, subsample, silhouette_sample]
+        properties:
+          n_init: {type: integer, minimum: 1, default: 4, description: "k-means initialisations per K."}
+          max_iter: {type: integer, minimum: 1, default: 100, description: "EM iterations per initialisation."}
+          subsample: {type: integer, minimum: 100, default: 20000, description: "Seeded subsample of pooled neighbour positions the GMM is fitted on."}
+          silhouette_sample: {type: integer, minimum: 100, default: 5000, description: "Points used for the silhouette score."}
+      lattice:
+        type: object
+        additionalProperties: false
+        required: [d0, noise]
+        properties:
+          d0: {type: number, exclusiveMinimum: 0, default: 0.5, description: "Nelder-Mead start of the lattice spacing d (eq. 21) [m]."}
+          noise: {type: number, minimum: 0, default: 0.2, description: "Gaussian displacement sigma of lattice neighbours [m]."}

@@ -1,0 +1,20 @@
+"""Per-run eq. 5 means of one model over every N and trajectory, as one table."""
+
+import pandas as pd
+
+from flockpipe.io import read_metadata, read_table, write_table
+from flockpipe.jobs import job
+from flockpipe.metrics import time_mean
+
+sm = snakemake  # noqa: F821
+with job(sm.log[0]):
+    frames = []
+    for path in sm.input:
+        meta = read_metadata(path)
+        per_run = time_mean(read_table(path, "metrics"), sm.params.k_start)
+        per_run.insert(0, "model", sm.wildcards.model)
+        per_run.insert(1, "traj", meta["traj"])
+        per_run.insert(2, "n", int(meta["n"]))
+        frames.append(per_run)
+    table = pd.concat(frames, ignore_index=True)
+    write_table(table, sm.output[0], "summary", model=sm.wildcards.model, k_start=sm.params.k_start)
