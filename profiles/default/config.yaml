@@ -1,0 +1,6 @@
+# Local defaults, picked up automatically by Snakemake as the workflow profile.
+cores: 2
+printshellcmds: true
+rerun-incomplete: true
+keep-going: false
+latency-wait: 5
