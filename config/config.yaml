@@ -34,7 +34,7 @@ sensing:
 controller:
   D: 0.6
   z_min: 0.14
-  k_u: 0.5
+  k_u: 0.6
   k_w: 2.0
   k_mig: 2.0
 

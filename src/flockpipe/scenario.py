@@ -58,7 +58,7 @@ class Controller:
 
     D: float = 0.6
     z_min: float = 0.14
-    k_u: float = 0.5
+    k_u: float = 0.6
     k_w: float = 2.0
     k_mig: float = 2.0
 

@@ -72,7 +72,7 @@ properties:
     properties:
       D: {type: number, exclusiveMinimum: 0, default: 0.6, description: "Desired inter-robot distance D of eq. 2 [m]."}
       z_min: {type: number, exclusiveMinimum: 0, default: 0.14, description: "Lower clamp of z in u(z) (robot diameter) [m]."}
-      k_u: {type: number, exclusiveMinimum: 0, default: 0.5, description: "Forward gain K_u [m/s per unit of |X|]."}
+      k_u: {type: number, exclusiveMinimum: 0, default: 0.6, description: "Forward gain K_u [m/s per unit of |X|]."}
       k_w: {type: number, exclusiveMinimum: 0, default: 2.0, description: "Angular gain K_w [rad/s per rad]."}
       k_mig: {type: number, minimum: 0, default: 2.0, description: "Migration gain k_mig [1/(m/s)] on the reference velocity."}
 

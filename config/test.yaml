@@ -1,0 +1,41 @@
+# Small settings for CI and the workflow tests: use on top of config/config.yaml,
+#   snakemake -j2 all --configfile config/test.yaml --directory <scratch dir>
+# Only the keys below differ from the paper's experiment.
+experiment:
+  n_robots: [4, 10]
+  n_steps: 400
+  k_start: 100
+  repetitions:
+    submicro: 2
+    mma: 3
+    mmc: 4
+    mmr: 4
+    perturbation: 3
+
+metrics:
+  eps: 0.15
+  k: [3]
+  sensitivity:
+    n_robots: 10
+    k: [3, 5]
+
+mmc:
+  n_robots: [4, 10]
+  R_p: 0.14
+  init: paper
+  sysid:
+    n_robots: [4, 10]
+    n_eval: [10]
+    max_calls: 200
+    tolerance: 0.001
+    gamma0: [0.5, 0.5, 0.5, 0.5]
+
+mmr:
+  gmm:
+    n_init: 2
+    max_iter: 50
+    subsample: 2000
+    silhouette_sample: 500
+  lattice:
+    d0: 0.5
+    noise: 0.2

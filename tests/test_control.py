@@ -1,0 +1,131 @@
+"""The shared controller: potential (eq. 1), u(z) (eq. 2), flocking vector, wheel conversion."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from flockpipe.control import (
+    action,
+    action_np,
+    controller_step,
+    flocking_vector,
+    holonomic_velocity,
+    migration_vector,
+    potential,
+    wheel_speeds,
+)
+from flockpipe.kinematics import diff_drive_step
+
+D, ZMIN, AXLE, VMAX = 0.6, 0.14, 0.1054, 0.81
+
+
+def test_action_zero_at_desired_distance():
+    assert action(D, D, ZMIN) == pytest.approx(0.0, abs=1e-15)
+
+
+@given(st.floats(min_value=0.15, max_value=0.599))
+def test_action_repulsive_inside(z):
+    assert action(z, D, ZMIN) < 0.0
+
+
+@given(st.floats(min_value=0.601, max_value=10.0))
+def test_action_attractive_outside(z):
+    assert 0.0 < action(z, D, ZMIN) < 1.0
+
+
+def test_action_is_derivative_of_potential():
+    z = np.linspace(0.3, 1.5, 50)
+    h = 1e-6
+    numeric = (np.array([potential(v + h, D) - potential(v - h, D) for v in z])) / (2 * h)
+    assert np.allclose(numeric, action_np(z, D, ZMIN), atol=1e-5)
+    # the potential is minimal at D
+    assert np.argmin([potential(v, D) for v in z]) == np.argmin(np.abs(z - D))
+
+
+def test_action_clamped_below_z_min():
+    assert action(0.01, D, ZMIN) == action(ZMIN, D, ZMIN)
+    assert math.isfinite(action(0.0, D, ZMIN))
+
+
+def test_flocking_vector_hand_computed():
+    # one neighbour ahead at 1.2 m: F = u(1.2) * [1, 0]; one behind at 0.3 m: u(0.3) * [-1, 0]
+    rx = np.array([1.2, -0.3])
+    ry = np.array([0.0, 0.0])
+    fx, fy = flocking_vector(rx, ry, 2, D, ZMIN)
+    expected = (action(1.2, D, ZMIN) - action(0.3, D, ZMIN)) / 2
+    assert fx == pytest.approx(expected)
+    assert fy == pytest.approx(0.0)
+
+
+def test_flocking_vector_no_neighbour_is_zero():
+    assert flocking_vector(np.zeros(3), np.zeros(3), 0, D, ZMIN) == (0.0, 0.0)
+
+
+def test_flocking_vector_symmetric_neighbours_cancel():
+    ang = np.linspace(0, 2 * np.pi, 7)[:-1]
+    fx, fy = flocking_vector(0.9 * np.cos(ang), 0.9 * np.sin(ang), 6, D, ZMIN)
+    assert abs(fx) < 1e-12 and abs(fy) < 1e-12
+
+
+def test_migration_vector_in_body_frame():
+    # reference moves along +y; a robot facing +y sees it straight ahead
+    mx, my = migration_vector(0.0, 0.1, math.pi / 2, 2.0)
+    assert mx == pytest.approx(0.2) and my == pytest.approx(0.0, abs=1e-12)
+
+
+def test_wheel_speeds_straight_and_turning():
+    vl, vr = wheel_speeds(0.5, 0.0, 0.6, 2.0, AXLE, VMAX)
+    assert vl == pytest.approx(0.3) and vr == pytest.approx(0.3)
+    vl, vr = wheel_speeds(0.0, 0.1, 0.6, 2.0, AXLE, VMAX)  # target to the left: turn in place
+    assert vl == pytest.approx(-vr, abs=1e-12) and vr > 0
+
+
+@given(st.floats(-50, 50), st.floats(-50, 50))
+def test_wheel_saturation_preserves_curvature(xx, xy):
+    if math.hypot(xx, xy) < 1e-6:
+        return
+    k_u, k_w = 0.6, 2.0
+    vl, vr = wheel_speeds(xx, xy, k_u, k_w, AXLE, VMAX)
+    assert max(abs(vl), abs(vr)) <= VMAX + 1e-12
+    alpha = math.atan2(xy, xx)
+    v = k_u * math.hypot(xx, xy) * math.cos(alpha)
+    omega = k_w * alpha
+    raw_l, raw_r = v - omega * AXLE / 2, v + omega * AXLE / 2
+    # same direction in the (v_l, v_r) plane: the commanded arc's curvature is unchanged
+    assert vl * raw_r - vr * raw_l == pytest.approx(0.0, abs=1e-9)
+    assert vl * raw_l + vr * raw_r >= 0.0
+
+
+def test_holonomic_velocity_capped():
+    vx, vy = holonomic_velocity(10.0, 10.0, 0.6, VMAX)
+    assert math.hypot(vx, vy) == pytest.approx(VMAX)
+    assert vx == pytest.approx(vy)
+
+
+def test_straight_drive_covers_v_t():
+    x, y, th = 0.0, 0.0, 0.3
+    for _ in range(100):
+        x, y, th = diff_drive_step(x, y, th, 0.2, 0.2, AXLE, 0.05)
+    assert math.hypot(x, y) == pytest.approx(0.2 * 5.0, rel=1e-12)
+    assert th == 0.3 and math.atan2(y, x) == pytest.approx(0.3)
+
+
+def test_turning_follows_the_arc():
+    # v = 0.1, omega = 0.5 rad/s for 2 pi / omega: back to the start, heading advanced by 2 pi
+    vl, vr = 0.1 - 0.25 * AXLE, 0.1 + 0.25 * AXLE
+    x = y = th = 0.0
+    steps = 1000
+    dt = (2 * math.pi / 0.5) / steps
+    for _ in range(steps):
+        x, y, th = diff_drive_step(x, y, th, vl, vr, AXLE, dt)
+    assert abs(x) < 1e-9 and abs(y) < 1e-9
+    assert th == pytest.approx(2 * math.pi)
+
+
+def test_controller_step_drives_towards_far_neighbour():
+    vl, vr = controller_step(np.array([1.0]), np.array([0.0]), 1, 0.0, 0.0, 0.0,
+                             D, ZMIN, 0.6, 2.0, 2.0, AXLE, VMAX)
+    assert vl > 0 and vr > 0 and vl == pytest.approx(vr)

@@ -1,0 +1,81 @@
+"""Random streams, Parquet artifacts, and the scenario built from the config."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from flockpipe import io
+from flockpipe.rng import fill_normal, generator, kernel_states, uniform
+from flockpipe.scenario import Scenario, Trajectory, initial_positions
+
+
+def test_normal_draws_are_standard_normal():
+    s = kernel_states(3, "test", n_runs=1)[0].copy()
+    out = np.empty(200_000)
+    fill_normal(s, out)
+    assert abs(out.mean()) < 0.01 and abs(out.std() - 1) < 0.01
+    assert stats.kstest(out, "norm").pvalue > 1e-3
+    assert abs(stats.kurtosis(out)) < 0.05
+
+
+def test_uniform_in_open_interval():
+    s = kernel_states(3, "u", n_runs=1)[0].copy()
+    u = np.array([uniform(s) for _ in range(10_000)])
+    assert (u > 0).all() and (u < 1).all() and abs(u.mean() - 0.5) < 0.02
+
+
+def test_streams_depend_on_every_key_part():
+    a = kernel_states(1, "mma", 10, "eight", n_runs=2)
+    assert not np.array_equal(a[0], a[1])
+    assert not np.array_equal(a, kernel_states(1, "mma", 10, "static", n_runs=2))
+    assert np.array_equal(a, kernel_states(1, "mma", 10, "eight", n_runs=2))
+    assert generator(1, "x").random() == generator(1, "x").random()
+
+
+def test_initial_positions_respect_min_distance():
+    pts = initial_positions(np.random.default_rng(0), 100, 0.14)
+    d = np.linalg.norm(pts[:, None] - pts[None], axis=-1)
+    np.fill_diagonal(d, np.inf)
+    assert d.min() >= 0.14 and np.abs(pts).max() <= 5.0
+
+
+def test_eight_velocity_is_derivative_of_position():
+    tr = Trajectory("eight", 2.0, 120.0)
+    t = np.linspace(0, 120, 1001)
+    num = np.gradient(tr.position(t), t, axis=0)
+    assert np.allclose(num[1:-1], tr.velocity(t)[1:-1], atol=1e-4)
+    assert np.allclose(tr.position(np.array([0.0, 120.0])), 0.0, atol=1e-12)
+    with pytest.raises(ValueError, match="unknown trajectory"):
+        Trajectory("circle")
+
+
+def test_config_matches_builtin_defaults(config):
+    """The CLI's built-in defaults are the paper config (no silent drift between the two)."""
+    assert Scenario.from_config(config, traj="eight") == Scenario()
+
+
+def test_parquet_roundtrip_metadata_and_schema(tmp_path):
+    df = pd.DataFrame({"run": [0], "step": [1], "t": [0.05], "k": [3], "mc": [0.1], "md": [0.5]})
+    path = io.write_table(df, tmp_path / "m.parquet", "metrics", model="mma", n=4)
+    assert io.read_metadata(path)["model"] == "mma"
+    back = io.read_table(path, "metrics")
+    assert back["k"].dtype == np.int16 and back["mc"].iloc[0] == 0.1
+    with pytest.raises(io.ArtifactError, match="traj"):
+        io.read_table(path, "traj")
+    assert not list(tmp_path.glob("*.tmp"))
+
+
+def test_truncated_and_foreign_files_are_named(tmp_path):
+    df = pd.DataFrame({"run": [0], "step": [1], "t": [0.05], "k": [3], "mc": [0.1], "md": [0.5]})
+    path = io.write_table(df, tmp_path / "m.parquet", "metrics")
+    bad = tmp_path / "bad.parquet"
+    bad.write_bytes(path.read_bytes()[:-20])
+    with pytest.raises(io.ArtifactError, match="bad.parquet"):
+        io.read_table(bad, "metrics")
+    foreign = tmp_path / "foreign.parquet"
+    df.to_parquet(foreign)
+    with pytest.raises(io.ArtifactError, match="foreign.parquet"):
+        io.read_table(foreign, "metrics")
+    with pytest.raises(io.ArtifactError, match="missing columns"):
+        io.write_table(df.drop(columns="md"), tmp_path / "x.parquet", "metrics")
