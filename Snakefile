@@ -1,11 +1,14 @@
 # flockpipe: the multi-level modelling study of Baumann & Martinoli (2023) as one DAG.
 # `snakemake -j2 all` reproduces the paper; see README.md and config/README.md.
+import os
+
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
 
 
-configfile: "config/config.yaml"
+# The paper config, found relative to this file so `--directory` scratch runs work too.
+configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
 validate(config, "workflow/schemas/config.schema.yaml")

@@ -79,3 +79,9 @@ def test_truncated_and_foreign_files_are_named(tmp_path):
         io.read_table(foreign, "metrics")
     with pytest.raises(io.ArtifactError, match="missing columns"):
         io.write_table(df.drop(columns="md"), tmp_path / "x.parquet", "metrics")
+
+
+def test_config_readme_documents_every_key():
+    from flockpipe import configdoc
+
+    assert configdoc.main(["--check"]) == 0, "run: python -m flockpipe.configdoc"

@@ -66,9 +66,5 @@ def warm_kernels(names: list[str]) -> None:
 
     scen = Scenario().with_(n_steps=2)
     for name in names:
-        sim = model_function(name)
-        try:
-            sim(scen, 4, 1, 0, record_traj=False)
-        except TypeError:
-            sim(scen, 4, 1, 0)
+        model_function(name)(scen, 4, 1, 0, record_traj=False)
         print(f"warm: {name}", file=sys.stderr)

@@ -3,32 +3,29 @@
 MMA_MODELS = ["mma", "mma-nokin"]
 
 
-def motor_calibration(wildcards):
-    """The uM-A rules read the sub-uM motor calibration when mma.calibrate is true."""
-    if config["mma"]["calibrate"]:
-        return "results/calibration/motor.parquet"
-    return []
-
-
 rule simulate_mma:
     input:
         calibration=motor_calibration,
+        kernels=ancient(rules.warm_kernels.output),
     output:
         metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
         traj="results/sim/{model}/{traj}/N{n}.traj.parquet",
-    wildcard_constraints:
-        model="mma|mma-nokin",
-    params:
-        runs=REPS["mma"],
-        ks=lambda wc: metric_ks(wc.n),
     log:
         "logs/simulate_mma/{model}_{traj}_N{n}.log",
     benchmark:
         "benchmarks/simulate_mma/{model}_{traj}_N{n}.tsv"
+    wildcard_constraints:
+        model="mma|mma-nokin",
+    conda:
+        CONDA_ENV
     threads: 1
     resources:
         mem_mb=lambda wc: 500 + int(wc.n) * 40,
         runtime=10,
+    params:
+        runs=REPS["mma"],
+        ks=lambda wc: metric_ks(wc.n),
+        code=code_fingerprint(*CODE_CORE, "models/absolute.py"),
     script:
         "../scripts/simulate_model.py"
 
@@ -38,10 +35,12 @@ rule summarise_runs:
         lambda wc: [sim_metrics(wc.model, t, n) for t in TRAJS for n in N_ROBOTS],
     output:
         "results/summary/{model}.runs.parquet",
-    params:
-        k_start=config["experiment"]["k_start"],
     log:
         "logs/summarise_runs/{model}.log",
+    conda:
+        CONDA_ENV
+    params:
+        k_start=config["experiment"]["k_start"],
     script:
         "../scripts/summarise_runs.py"
 

@@ -3,12 +3,22 @@ import os
 import sys
 
 from flockpipe.configcheck import check_config
+from flockpipe.jobs import code_fingerprint
 
 check_config(config)
 
-# Each job compiles numba kernels into its own cache directory: parallel jobs never race on
-# one cache index (DESIGN.md, Snakemake pitfalls); a job's second run reuses its cache.
-NUMBA_CACHE = ".numba_cache"
+# Code that every simulation depends on. Rules pass code_fingerprint(...) of the modules they
+# run as a param: Snakemake's params rerun trigger then reruns a job when that code changes.
+CODE_CORE = [
+    "control.py",
+    "kinematics.py",
+    "sensing.py",
+    "metrics.py",
+    "rng.py",
+    "scenario.py",
+    "models/base.py",
+]
+
 
 wildcard_constraints:
     n=r"\d+",
@@ -16,6 +26,9 @@ wildcard_constraints:
 
 
 ALL_TARGETS = []
+
+# The software environment of every rule (used with --use-conda; see workflow/envs/).
+CONDA_ENV = "../envs/flockpipe.yaml"
 
 N_ROBOTS = lookup(dpath="experiment/n_robots", within=config)
 TRAJS = lookup(dpath="trajectory/kinds", within=config)
@@ -37,3 +50,25 @@ def sim_metrics(model, traj, n):
 
 def sim_traj(model, traj, n):
     return f"results/sim/{model}/{traj}/N{n}.traj.parquet"
+
+
+def motor_calibration(wildcards):
+    """The uM-A rules read the sub-uM motor calibration when mma.calibrate is true."""
+    if config["mma"]["calibrate"]:
+        return "results/calibration/motor.parquet"
+    return []
+
+
+rule warm_kernels:
+    """Compile every model's numba kernels once into the on-disk cache before the simulations,
+    so parallel jobs only read the cache instead of compiling (and writing) it concurrently."""
+    output:
+        touch("results/.kernels/warm.ok"),
+    params:
+        code=code_fingerprint("."),
+    conda:
+        CONDA_ENV
+    log:
+        "logs/warm_kernels/warm.log",
+    script:
+        "../scripts/warm_kernels.py"

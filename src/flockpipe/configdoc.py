@@ -1,0 +1,93 @@
+"""Write config/README.md from the config schema, so every key is documented exactly once.
+
+    python -m flockpipe.configdoc            # rewrite config/README.md
+    python -m flockpipe.configdoc --check    # exit 1 if it is out of date
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+CONFIG = ROOT / "config" / "config.yaml"
+OUT = ROOT / "config" / "README.md"
+
+INTRO = """# Configuration
+
+`config/config.yaml` is the paper's experiment; `config/test.yaml` is a small version used by CI
+(`snakemake -j2 all --configfile config/test.yaml` applies it on top). The Snakefile validates
+the merged config against `workflow/schemas/config.schema.yaml` (types, ranges, unknown keys) and
+then `flockpipe.configcheck` (cross-key rules: k < N, k_start < n_steps, ...), before any job runs.
+
+This page is generated from the schema by `python -m flockpipe.configdoc`; edit the schema's
+descriptions, not this file.
+
+## How the controller gains were chosen
+
+K_u, K_w and k_mig were chosen once, before any comparison between models, by a sweep of uM-A
+(with kinematics, 2 runs per setting, N in {4, 20, 100}, figure eight) over K_u in {0.3, 0.5, 0.6,
+0.8, 1.0}, K_w in {1, 2, 3} and k_mig in {1, 1.5, 2, 2.5}. Criteria: the flock stays one connected
+group (1.5 m links) for N <= 20, and the flock centroid follows the reference displacement of the
+figure eight (mean distance over k >= 400). K_u = 0.6, K_w = 2, k_mig = 2 gave the best tracking
+(0.13-0.35 m mean centroid error on a 4 m x 2 m figure eight) with cohesive flocks of 4 and 20
+robots. Flocks of 100 started in a 10 m x 10 m square with 1.5 m sensing split into several groups
+for every setting tried: the split comes from the initial placement (SCENARIO.md), not the gains.
+
+## Keys
+"""
+
+
+def _rows(node: dict[str, Any], config: Any, prefix: str = "") -> list[str]:
+    rows = []
+    for key, spec in node.get("properties", {}).items():
+        name = f"{prefix}{key}"
+        value = config.get(key) if isinstance(config, dict) else None
+        if spec.get("type") == "object":
+            desc = " ".join(str(spec.get("description", "")).split())
+            if desc:
+                rows.append(f"| `{name}` | section | | {desc} |")
+            rows.extend(_rows(spec, value, name + "."))
+            continue
+        kind = spec.get("type", "")
+        if kind == "array":
+            kind = f"list of {spec.get('items', {}).get('type', '')}"
+        bounds = []
+        for word, sym in (("minimum", ">="), ("exclusiveMinimum", ">"), ("maximum", "<="),
+                          ("exclusiveMaximum", "<")):
+            if word in spec:
+                bounds.append(f"{sym} {spec[word]}")
+        enum = spec.get("enum") or spec.get("items", {}).get("enum")
+        if enum:
+            bounds.append("one of " + ", ".join(map(str, enum)))
+        desc = " ".join(str(spec.get("description", "")).split())
+        rows.append(f"| `{name}` | {kind} {'; '.join(bounds)} | `{value}` | {desc} |")
+    return rows
+
+
+def render() -> str:
+    schema = yaml.safe_load(SCHEMA.read_text())
+    config = yaml.safe_load(CONFIG.read_text())
+    lines = [INTRO, "| key | type and range | paper value | meaning |", "|---|---|---|---|"]
+    lines += _rows(schema, config)
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    text = render()
+    if "--check" in argv:
+        if not OUT.exists() or OUT.read_text() != text:
+            print(f"{OUT} is out of date: run python -m flockpipe.configdoc", file=sys.stderr)
+            return 1
+        return 0
+    OUT.write_text(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,104 @@
+"""The workflow itself: lint, formatting, dry run of the paper DAG, a small real run, bad config."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from flockpipe.io import read_metadata, read_table
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+pytestmark = pytest.mark.workflow
+
+
+def run(args, cwd=ROOT, check=True):
+    proc = subprocess.run(args, cwd=cwd, capture_output=True, text=True)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"{' '.join(map(str, args))} failed:\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+def test_lint_is_clean():
+    out = run([*SNAKEMAKE, "--lint"])
+    assert "Congratulations" in out.stdout + out.stderr
+
+
+def test_snakefmt_check():
+    if shutil.which("snakefmt") is None:
+        pytest.skip("snakefmt not installed")
+    run(["snakefmt", "--check", "."])
+
+
+def test_dry_run_of_the_full_paper_dag(tmp_path):
+    out = run([*SNAKEMAKE, "-n", "all", "--directory", str(tmp_path), "-s", str(ROOT / "Snakefile")])
+    text = out.stdout + out.stderr
+    assert "simulate_mma" in text
+    # every N and trajectory of the paper config is in the DAG
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    for n in cfg["experiment"]["n_robots"]:
+        assert f"N{n}.metrics.parquet" in text
+
+
+@pytest.fixture(scope="module")
+def small_run(tmp_path_factory):
+    work = tmp_path_factory.mktemp("wf")
+    run([*SNAKEMAKE, "-j2", "all", "--configfile", str(ROOT / "config" / "test.yaml"),
+         "--directory", str(work), "-s", str(ROOT / "Snakefile")])
+    return work
+
+
+def test_small_real_run_writes_valid_artifacts(small_run):
+    cfg = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())
+    for n in cfg["experiment"]["n_robots"]:
+        path = small_run / f"results/sim/mma/eight/N{n}.metrics.parquet"
+        df = read_table(path, "metrics")
+        meta = read_metadata(path)
+        assert meta["model"] == "mma" and int(meta["n"]) == n
+        assert df["run"].nunique() == cfg["experiment"]["repetitions"]["mma"]
+        assert df["step"].max() == cfg["experiment"]["n_steps"]
+        assert df["md"].between(0, 1).all()
+    summary = read_table(small_run / "results/summary/mma.runs.parquet", "summary")
+    assert set(summary["n"]) == set(cfg["experiment"]["n_robots"])
+
+
+def test_second_run_has_nothing_to_do(small_run):
+    out = run([*SNAKEMAKE, "-j2", "all", "--configfile", str(ROOT / "config" / "test.yaml"),
+               "--directory", str(small_run), "-s", str(ROOT / "Snakefile")])
+    assert "Nothing to be done" in out.stdout + out.stderr
+
+
+@pytest.mark.parametrize(
+    "patch, key",
+    [
+        ({"experiment": {"n_robots": [-4, 10]}}, "n_robots"),
+        ({"metrics": {"k": [4]}}, "metrics.k"),
+        ({"trajectory": {"kinds": ["circle"]}}, "kinds"),
+        ({"controller": {"D": "far"}}, "D"),
+    ],
+)
+def test_bad_config_stops_before_any_job(tmp_path, patch, key):
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text(yaml.safe_dump(patch))
+    out = run([*SNAKEMAKE, "-n", "all", "--configfile", str(cfg), "--directory", str(tmp_path),
+               "-s", str(ROOT / "Snakefile")], check=False)
+    assert out.returncode != 0
+    assert key in out.stdout + out.stderr
+    assert not (tmp_path / "results").exists()
+
+
+def test_missing_key_is_named(tmp_path):
+    full = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    del full["controller"]["k_mig"]
+    snake = tmp_path / "wf"
+    shutil.copytree(ROOT / "workflow", snake / "workflow")
+    shutil.copy(ROOT / "Snakefile", snake / "Snakefile")
+    (snake / "config").mkdir()
+    (snake / "config" / "config.yaml").write_text(yaml.safe_dump(full))
+    out = run([*SNAKEMAKE, "-n", "all", "-s", str(snake / "Snakefile"), "--directory", str(snake)],
+              check=False)
+    assert out.returncode != 0 and "k_mig" in out.stdout + out.stderr
