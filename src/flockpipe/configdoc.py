@@ -30,8 +30,9 @@ descriptions, not this file.
 ## How the controller gains were chosen
 
 K_u, K_w and k_mig were chosen once, before any comparison between models, by a sweep of uM-A
-(with kinematics, 2 runs per setting, N in {4, 20, 100}, figure eight) over K_u in {0.3, 0.5, 0.6,
-0.8, 1.0}, K_w in {1, 2, 3} and k_mig in {1, 1.5, 2, 2.5}. Criteria: the flock stays one connected
+(with kinematics, 2 runs per setting, N in {4, 20, 100}, figure eight): a grid K_u in {0.3, 0.6,
+1.0} x K_w in {1, 3} x k_mig in {1, 2}, then (K_u, K_w, k_mig) = (0.5, 1, 2), (0.6, 2, 2),
+(0.6, 1, 2.5), (0.8, 1, 1.5) around the best grid point. Criteria: the flock stays one connected
 group (1.5 m links) for N <= 20, and the flock centroid follows the reference displacement of the
 figure eight (mean distance over k >= 400). K_u = 0.6, K_w = 2, k_mig = 2 gave the best tracking
 (0.13-0.35 m mean centroid error on a 4 m x 2 m figure eight) with cohesive flocks of 4 and 20

@@ -13,28 +13,31 @@ import numpy as np
 import pandas as pd
 
 
+@nb.njit(inline="always")
+def knn_insert(out, filled, kmax, d):
+    """Insert d into the ascending buffer out[:filled] of the kmax smallest values; returns filled."""
+    if filled == kmax and d >= out[kmax - 1]:
+        return filled
+    pos = filled if filled < kmax else kmax - 1
+    while pos > 0 and out[pos - 1] > d:
+        if pos < kmax:
+            out[pos] = out[pos - 1]
+        pos -= 1
+    out[pos] = d
+    return filled + 1 if filled < kmax else filled
+
+
 @nb.njit
 def nearest_distances(d2row, self_index, kmax, out):
     """Sorted distances of the kmax nearest entries of a row of squared distances, skipping self_index.
 
-    Insertion into a sorted buffer of length kmax: O(N kmax) worst case, O(N) typical.
-    Returns the number filled (kmax unless the row has fewer others).
+    Insertion into a sorted buffer of length kmax (:func:`knn_insert`): O(N kmax) worst case,
+    O(N) typical. Returns the number filled (kmax unless the row has fewer others).
     """
     filled = 0
     for j in range(d2row.size):
-        if j == self_index:
-            continue
-        d = d2row[j]
-        if filled == kmax and d >= out[kmax - 1]:
-            continue
-        pos = filled if filled < kmax else kmax - 1
-        while pos > 0 and out[pos - 1] > d:
-            if pos < kmax:
-                out[pos] = out[pos - 1]
-            pos -= 1
-        out[pos] = d
-        if filled < kmax:
-            filled += 1
+        if j != self_index:
+            filled = knn_insert(out, filled, kmax, d2row[j])
     for i in range(filled):
         out[i] = math.sqrt(out[i])
     return filled

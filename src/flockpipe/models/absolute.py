@@ -16,8 +16,9 @@ import numpy as np
 
 from flockpipe.control import holonomic_velocity, target_vector, wheel_speeds
 from flockpipe.kinematics import diff_drive_step
-from flockpipe.metrics import check_ks, flock_metrics, pairwise_d2
+from flockpipe.metrics import accumulate_knn, check_ks
 from flockpipe.models.base import Result, metrics_frame, traj_frame
+from flockpipe.neighbours import build_grid, gather, gather_all
 from flockpipe.rng import kernel_states
 from flockpipe.scenario import Scenario, initial_poses, reference_velocity
 from flockpipe.sensing import aggregated_reading
@@ -25,27 +26,49 @@ from flockpipe.sensing import aggregated_reading
 MODEL_NAMES = {True: "mma", False: "mma-nokin"}
 
 
-@nb.njit(cache=True)
-def _sense(x, y, th, i, d2row, range2, sig_r, sig_b, state, rx, ry):
-    """Readings of robot i (body frame) of every neighbour within R_w; returns their number."""
-    c = math.cos(th[i])
-    s = math.sin(th[i])
-    n = 0
-    for j in range(x.size):
-        if j != i and d2row[j] <= range2:
-            dx = x[j] - x[i]
-            dy = y[j] - y[i]
-            bx = c * dx + s * dy
-            by = -s * dx + c * dy
-            rx[n], ry[n] = aggregated_reading(bx, by, sig_r, sig_b, state)
-            n += 1
-    return n
+# Flocks of at least this many robots use the cell list (neighbours.py) by default: below it the
+# all-pairs pass is cheaper (measured by benchmarks/run.py, section "Flocks of 10,000").
+CELL_LIST_MIN_N = 200
+NEIGHBOUR_MODES = ("auto", "all", "cells")
+
+
+@nb.njit(inline="always")
+def _robot_update(i, x, y, th, nbr, m, rx, ry, state, kin, vrx, vry, D, z_min, k_u, k_w, k_mig,
+                  axle, v_max, gain, dt, sig_r, sig_b):
+    """Sense the m neighbours nbr[:m] of robot i (in that order), run the controller, move it.
+
+    Readings are taken in the body frame (heading 0 without kinematics) through the aggregated
+    sensor; returns the new pose (x, y, theta) after one control period.
+    """
+    heading = th[i] if kin else 0.0
+    c = math.cos(heading)
+    s = math.sin(heading)
+    xi = x[i]
+    yi = y[i]
+    for q in range(m):
+        j = nbr[q]
+        dx = x[j] - xi
+        dy = y[j] - yi
+        rx[q], ry[q] = aggregated_reading(c * dx + s * dy, -s * dx + c * dy, sig_r, sig_b, state)
+    xx, xy = target_vector(rx, ry, m, heading, vrx, vry, D, z_min, k_mig)
+    if kin:
+        vl, vr = wheel_speeds(xx, xy, k_u, k_w, axle, v_max)
+        return diff_drive_step(xi, yi, th[i], gain * vl, gain * vr, axle, dt)
+    vx, vy = holonomic_velocity(xx, xy, k_u, v_max)
+    nth = math.atan2(vy, vx) if vx != 0.0 or vy != 0.0 else th[i]
+    return xi + gain * vx * dt, yi + gain * vy * dt, nth
 
 
 @nb.njit(cache=True)
 def _run(pose0, state, n_steps, dt, kin, traj_code, amp, period, D, z_min, k_u, k_w, k_mig,
-         axle, v_max, gain, range2, sig_r, sig_b, ks, eps, mc_out, md_out, pose_out, record):
-    """One run of uM-A: synchronous sense-control-move for n_steps periods, metrics every step."""
+         axle, v_max, gain, range2, sig_r, sig_b, ks, eps, mc_out, md_out, pose_out, record,
+         use_cells):
+    """One run of uM-A: synchronous sense-control-move for n_steps periods, metrics every step.
+
+    One pass per robot and step finds its neighbours within R_w and its k nearest (all pairs, or
+    the cell list when ``use_cells``), adds its M_c,k and M_d,k (eqs. 3, 4) and computes its move
+    from the positions of the step: no N x N matrix is stored.
+    """
     n = pose0.shape[0]
     x = pose0[:, 0].copy()
     y = pose0[:, 1].copy()
@@ -53,38 +76,51 @@ def _run(pose0, state, n_steps, dt, kin, traj_code, amp, period, D, z_min, k_u, 
     nx = np.empty(n)
     ny = np.empty(n)
     nth = np.empty(n)
-    d2 = np.empty((n, n))
+    nbr = np.empty(n, np.int64)
     rx = np.empty(n)
     ry = np.empty(n)
-    buf = np.empty(ks[-1] if ks.size else 1)
+    kmax = ks[-1] if ks.size else 0
+    knn = np.empty(max(kmax, 1))
+    ident = np.arange(n)
+    order = np.empty(n, np.int64)
+    xs = np.empty(n)
+    ys = np.empty(n)
+    cell = ident
+    start = ident
+    h = 0.0
+    ncx = ncy = 1
+    r_w = math.sqrt(range2)
     for step in range(n_steps + 1):
-        pairwise_d2(x, y, d2)
-        if ks.size:
-            flock_metrics(d2, ks, D, eps, buf, mc_out[step], md_out[step])
         if record:
             pose_out[step, :, 0] = x
             pose_out[step, :, 1] = y
             pose_out[step, :, 2] = th
-        if step == n_steps:
-            break
+        last = step == n_steps
+        if use_cells:
+            _, _, h, ncx, ncy, start, cell = build_grid(x, y, r_w, 4 * n + 16, order, xs, ys)
+        mc = mc_out[step]
+        md = md_out[step]
+        mc[:] = 0.0
+        md[:] = 0.0
         vrx, vry = reference_velocity(step * dt, traj_code, amp, period)
         for i in range(n):
-            heading = th[i] if kin else 0.0
-            th_i = th[i]
-            if not kin:
-                th[i] = 0.0
-            m = _sense(x, y, th, i, d2[i], range2, sig_r, sig_b, state, rx, ry)
-            th[i] = th_i
-            xx, xy = target_vector(rx, ry, m, heading, vrx, vry, D, z_min, k_mig)
-            if kin:
-                vl, vr = wheel_speeds(xx, xy, k_u, k_w, axle, v_max)
-                nx[i], ny[i], nth[i] = diff_drive_step(x[i], y[i], th[i], gain * vl, gain * vr,
-                                                       axle, dt)
+            if use_cells:
+                m, filled = gather(x, y, i, cell, ncx, ncy, h, start, order, xs, ys, range2, kmax,
+                                   knn, nbr)
             else:
-                vx, vy = holonomic_velocity(xx, xy, k_u, v_max)
-                nx[i] = x[i] + gain * vx * dt
-                ny[i] = y[i] + gain * vy * dt
-                nth[i] = math.atan2(vy, vx) if vx != 0.0 or vy != 0.0 else th[i]
+                m, filled = gather_all(x, y, i, ident, range2, kmax, knn, nbr)
+            if kmax:
+                for q in range(filled):
+                    knn[q] = math.sqrt(knn[q])
+                accumulate_knn(knn, ks, D, eps, mc, md)
+            if not last:
+                nx[i], ny[i], nth[i] = _robot_update(
+                    i, x, y, th, nbr, m, rx, ry, state, kin, vrx, vry, D, z_min, k_u, k_w, k_mig,
+                    axle, v_max, gain, dt, sig_r, sig_b)
+        mc /= n
+        md /= n
+        if last:
+            break
         x, nx = nx, x
         y, ny = ny, y
         th, nth = nth, th
@@ -92,18 +128,27 @@ def _run(pose0, state, n_steps, dt, kin, traj_code, amp, period, D, z_min, k_u, 
 
 @nb.njit(cache=True, parallel=True)
 def _run_batch(poses0, states, n_steps, dt, kin, traj_code, amp, period, D, z_min, k_u, k_w,
-               k_mig, axle, v_max, gain, range2, sig_r, sig_b, ks, eps, mc, md, poses, record):
+               k_mig, axle, v_max, gain, range2, sig_r, sig_b, ks, eps, mc, md, poses, record,
+               use_cells):
     for r in nb.prange(poses0.shape[0]):
         _run(poses0[r], states[r], n_steps, dt, kin, traj_code, amp, period, D, z_min, k_u, k_w,
              k_mig, axle, v_max, gain, range2, sig_r, sig_b, ks, eps, mc[r], md[r],
-             poses[r], record)
+             poses[r], record, use_cells)
+
+
+def use_cell_list(n_robots: int, neighbours: str = "auto") -> bool:
+    """Whether a flock of ``n_robots`` runs on the cell list: ``auto`` from CELL_LIST_MIN_N on."""
+    if neighbours not in NEIGHBOUR_MODES:
+        raise ValueError(f"neighbours must be one of {NEIGHBOUR_MODES}, got {neighbours!r}")
+    return neighbours == "cells" or (neighbours == "auto" and n_robots >= CELL_LIST_MIN_N)
 
 
 def run_arrays(scenario: Scenario, poses0: np.ndarray, states: np.ndarray, kinematics: bool = True,
-               record_traj: bool = True, ks=None):
+               record_traj: bool = True, ks=None, neighbours: str = "auto"):
     """Run the kernel from given initial poses (R, N, 3) and RNG states (R, 4).
 
-    Returns (mc, md, poses) with shapes (R, S+1, K), (R, S+1, K), (R, S+1, N, 3) (poses is None
+    ``neighbours``: ``all`` (all pairs), ``cells`` (cell list) or ``auto``; both give the same
+    numbers (same neighbours, same noise draws in the same order). Returns (mc, md, poses) with shapes (R, S+1, K), (R, S+1, K), (R, S+1, N, 3) (poses is None
     when not recorded). Used by :func:`simulate` and by callers that need their own placement.
     """
     poses0 = np.ascontiguousarray(poses0, dtype=np.float64)
@@ -119,12 +164,13 @@ def run_arrays(scenario: Scenario, poses0: np.ndarray, states: np.ndarray, kinem
     _run_batch(poses0, states.copy(), steps, s.dt, kinematics, s.trajectory.code,
                s.trajectory.amplitude, s.trajectory.period, c.D, c.z_min, c.k_u, c.k_w, c.k_mig,
                r.axle_length, r.max_wheel_speed, s.motor_gain, se.range**2, se.range_noise,
-               se.bearing_noise, karr, s.eps, mc, md, poses, record_traj)
+               se.bearing_noise, karr, s.eps, mc, md, poses, record_traj,
+               use_cell_list(n_rob, neighbours))
     return mc, md, (poses if record_traj else None)
 
 
 def simulate(scenario: Scenario, n_robots: int, n_runs: int, seed: int, kinematics: bool = True,
-             record_traj: bool = True, ks=None) -> Result:
+             record_traj: bool = True, ks=None, neighbours: str = "auto") -> Result:
     """uM-A: ``n_runs`` independent runs of ``n_robots`` robots from random initial placement.
 
     Run r draws its placement and its noise from the streams (model, N, traj, r) of ``seed``.
@@ -134,7 +180,7 @@ def simulate(scenario: Scenario, n_robots: int, n_runs: int, seed: int, kinemati
     poses0 = initial_poses(seed, model, traj, n_robots, n_runs, scenario.robot.diameter)
     states = kernel_states(seed, model, n_robots, traj, n_runs=n_runs)
     karr = scenario.ks if ks is None else ks
-    mc, md, poses = run_arrays(scenario, poses0, states, kinematics, record_traj, karr)
+    mc, md, poses = run_arrays(scenario, poses0, states, kinematics, record_traj, karr, neighbours)
     meta = {"model": model, "n": n_robots, "traj": traj, "seed": seed, "runs": n_runs,
             "param_hash": scenario.param_hash(), "motor_gain": scenario.motor_gain}
     return Result(
