@@ -63,13 +63,16 @@ metrics:
 
 submicro:
   modes: [full, kin]
-  physics_timestep: 0.002
+  physics_timestep: 0.005
   floor_friction: 1.0
   threads: 2
+  wheel_kv: 0.05
+  wheel_torque: 0.05
+  contact_timeconst: 0.01
 
 mma:
   motor_gain: 1.0
-  calibrate: false
+  calibrate: true
 
 mmc:
   n_robots: [4, 8, 10, 20, 40, 100]
@@ -83,11 +86,29 @@ mmc:
     gamma0: [0.5, 0.5, 0.5, 0.5]
 
 mmr:
+  pdf:
+    bin_width: 0.05
   gmm:
     n_init: 4
     max_iter: 100
-    subsample: 20000
-    silhouette_sample: 5000
+    subsample: 8000
+    silhouette_sample: 2000
   lattice:
     d0: 0.5
     noise: 0.2
+
+analysis:
+  alpha: 0.05
+  tolerance:
+    mc: 0.05
+    md: 0.1
+  speedup_repeat: 1
+  speedup_min_time: 2.0
+  speedup_max_steps: 2400
+  snapshot_n_robots: 20
+  gif_frames: 60
+  gif_fps: 10
+
+scale:
+  n_robots: [1000, 10000]
+  runs: 2

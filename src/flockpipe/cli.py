@@ -40,6 +40,42 @@ def _load_scenario(args: argparse.Namespace) -> Scenario:
     return scen.with_(**overrides) if overrides else scen
 
 
+def _integer(text: str, minimum: int) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if value < minimum:
+        raise argparse.ArgumentTypeError(f"must be >= {minimum}, got {value}")
+    return value
+
+
+def _count(text: str) -> int:
+    """argparse type of N, runs, steps, k, repeat: an integer >= 1."""
+    return _integer(text, 1)
+
+
+def _seed(text: str) -> int:
+    """argparse type of the root seed: an integer >= 0 (SeedSequence entropy)."""
+    return _integer(text, 0)
+
+
+def _check_options(model: str, sim: Any, options: dict[str, Any]) -> None:
+    """Refuse a --option the model's simulate does not take (before any work is done)."""
+    import inspect
+
+    params = inspect.signature(sim).parameters
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
+        return
+    fixed = set(getattr(sim, "keywords", {}) or {})
+    known = [n for n, p in list(params.items())[4:] if n not in fixed
+             and p.kind in (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)]
+    unknown = sorted(set(options) - set(known))
+    if unknown:
+        raise ValueError(f"model {model!r} has no option {', '.join(map(repr, unknown))}; "
+                         f"its options are {known}")
+
+
 def _parse_assignment(text: str) -> tuple[str, Any]:
     if "=" not in text:
         raise argparse.ArgumentTypeError(f"expected KEY=VALUE, got {text!r}")
@@ -56,12 +92,12 @@ def _model_options(args: argparse.Namespace) -> dict[str, Any]:
 
 def _add_model_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("model", choices=sorted(MODELS), help="model to run")
-    p.add_argument("--n", type=int, required=True, help="number of robots N")
+    p.add_argument("--n", type=_count, required=True, help="number of robots N")
     p.add_argument("--traj", choices=TRAJECTORIES, default="eight", help="reference trajectory")
-    p.add_argument("--seed", type=int, default=2023, help="root seed")
+    p.add_argument("--seed", type=_seed, default=2023, help="root seed (>= 0)")
     p.add_argument("--config", help="config YAML (default: the paper's values built into flockpipe)")
-    p.add_argument("--k", type=int, nargs="+", help="metric neighbour counts k (default 3)")
-    p.add_argument("--steps", type=int, help="control steps per run (default 2400)")
+    p.add_argument("--k", type=_count, nargs="+", help="metric neighbour counts k (default 3)")
+    p.add_argument("--steps", type=_count, help="control steps per run (default 2400)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scenario parameter, e.g. --set k_u=0.4 (repeatable)")
     p.add_argument("--option", action="append", metavar="KEY=VALUE",
@@ -73,8 +109,10 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
     scen = _load_scenario(args)
     sim = model_function(args.model)
+    options = _model_options(args)
+    _check_options(args.model, sim, options)
     t0 = time.perf_counter()
-    res = sim(scen, args.n, args.runs, args.seed, **_model_options(args))
+    res = sim(scen, args.n, args.runs, args.seed, **options)
     wall = time.perf_counter() - t0
     meta = {**res.metadata, "wall_s": round(wall, 3)}
     write_table(res.metrics, args.out, "metrics", **meta)
@@ -124,6 +162,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     scen = _load_scenario(args)
     sim = model_function(args.model)
     opts = _model_options(args)
+    _check_options(args.model, sim, opts)
     t0 = time.perf_counter()
     sim(scen, args.n, 1, args.seed, record_traj=False, **opts)
     warm = time.perf_counter() - t0
@@ -147,31 +186,36 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("simulate", help="run one model and write its metrics as Parquet")
     _add_model_args(p)
-    p.add_argument("--runs", type=int, default=1, help="number of independent runs")
+    p.add_argument("--runs", type=_count, default=1, help="number of independent runs")
     p.add_argument("--out", required=True, help="metrics Parquet file to write")
     p.add_argument("--traj-out", help="trajectory Parquet file to write (spatial models)")
-    p.set_defaults(func=cmd_simulate)
+    p.set_defaults(func=cmd_simulate, subparser=p)
     p = sub.add_parser("inspect", help="print schema, metadata, rows and a metric summary of a Parquet file")
     p.add_argument("file")
-    p.set_defaults(func=cmd_inspect)
+    p.set_defaults(func=cmd_inspect, subparser=p)
     p = sub.add_parser("bench", help="time one run after warm-up on one thread; last line 'speedup: X'")
     _add_model_args(p)
-    p.add_argument("--repeat", type=int, default=3, help="timed runs (the best is reported)")
-    p.set_defaults(func=cmd_bench)
+    p.add_argument("--repeat", type=_count, default=3, help="timed runs (the best is reported)")
+    p.set_defaults(func=cmd_bench, subparser=p)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the command; bad arguments exit 2 with the subcommand's usage, bad files name the file."""
+    from flockpipe.io import ArtifactError
+
     parser = build_parser()
     args = parser.parse_args(argv)
-    for name in ("n", "runs", "steps", "repeat"):
-        value = getattr(args, name, None)
-        if value is not None and value < 1:
-            parser.error(f"--{name} must be >= 1, got {value}")
     try:
         return args.func(args)
-    except (ValueError, KeyError, NotImplementedError) as exc:
+    except (ArtifactError, NotImplementedError) as exc:
         print(f"flockpipe: error: {exc}", file=sys.stderr)
+        return 2
+    except (ValueError, KeyError, OSError, argparse.ArgumentTypeError) as exc:
+        # A value that parses but is invalid (k >= N, unknown --set key, missing --config file).
+        args.subparser.print_usage(sys.stderr)
+        message = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
+        print(f"flockpipe {args.command}: error: {message}", file=sys.stderr)
         return 2
 
 

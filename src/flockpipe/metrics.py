@@ -15,7 +15,7 @@ import pandas as pd
 
 @nb.njit(inline="always")
 def knn_insert(out, filled, kmax, d):
-    """Insert d into the ascending buffer out[:filled] of the kmax smallest values; returns filled."""
+    """Insert d into the ascending buffer out[:filled] of the kmax smallest; returns filled."""
     if filled == kmax and d >= out[kmax - 1]:
         return filled
     pos = filled if filled < kmax else kmax - 1
@@ -142,4 +142,65 @@ def summary_over_runs(per_run: pd.DataFrame) -> pd.DataFrame:
     agg = per_run.groupby("k")[cols].agg(["mean", "std"])
     agg.columns = [f"{a}_{b}" for a, b in agg.columns]
     agg["n_runs"] = per_run.groupby("k").size()
+    if "split" in per_run.columns:  # runs whose flock broke apart (flock_split)
+        agg["n_split"] = per_run.groupby("k")["split"].sum().astype(int)
     return agg.reset_index()
+
+
+@nb.njit
+def sensing_components(x, y, range2, parent):
+    """Number of connected components of the sensing graph: robots i, j linked when z_ij <= R_w.
+
+    A flock has broken apart when this exceeds 1: some robots can no longer sense, hence no longer
+    be attracted by, the others. Union-find over all pairs; ``parent`` is scratch of length N.
+    """
+    n = x.size
+    for i in range(n):
+        parent[i] = i
+    count = n
+    for i in range(n):
+        for j in range(i + 1, n):
+            dx = x[j] - x[i]
+            dy = y[j] - y[i]
+            if dx * dx + dy * dy <= range2:
+                a = i
+                while parent[a] != a:
+                    parent[a] = parent[parent[a]]
+                    a = parent[a]
+                b = j
+                while parent[b] != b:
+                    parent[b] = parent[parent[b]]
+                    b = parent[b]
+                if a != b:
+                    parent[b] = a
+                    count -= 1
+    return count
+
+
+@nb.njit
+def _components_per_step(poses, range2, out):
+    parent = np.empty(poses.shape[1], np.int64)
+    for s in range(poses.shape[0]):
+        out[s] = sensing_components(poses[s, :, 0], poses[s, :, 1], range2, parent)
+
+
+def flock_split(traj: pd.DataFrame, sensing_range: float, k_start: int = 0) -> pd.DataFrame:
+    """Per run: is the flock still one group? Columns run, components, split_fraction, split.
+
+    ``components``: connected components of the sensing graph (:func:`sensing_components`) at the
+    last step; ``split_fraction``: fraction of steps >= k_start with more than one; ``split``:
+    components > 1 at the last step. M_c,k and M_d,k stay defined for a split flock (they use the
+    k nearest robots, wherever they are), so this flag is what tells a broken flock apart.
+    """
+    from flockpipe.models.base import traj_array
+
+    poses = traj_array(traj)
+    steps = np.sort(traj["step"].unique())
+    keep = steps >= k_start
+    rows = []
+    for r, run in enumerate(np.sort(traj["run"].unique())):
+        comp = np.empty(poses.shape[1], np.int64)
+        _components_per_step(np.ascontiguousarray(poses[r, :, :, :2]), sensing_range**2, comp)
+        rows.append((int(run), int(comp[-1]), float(np.mean(comp[keep] > 1)) if keep.any()
+                     else 0.0, bool(comp[-1] > 1)))
+    return pd.DataFrame(rows, columns=["run", "components", "split_fraction", "split"])

@@ -91,3 +91,311 @@ def comparison_figure(per_run: pd.DataFrame, metric: str, models: Sequence[str],
         ax.set_title(title)
     fig.tight_layout()
     return fig
+
+
+# ---- issue 6: figures 1, 2, 3 (+ GIF), 4, 5, 6, 14, 15 ------------------------------------------
+from matplotlib.collections import EllipseCollection, LineCollection  # noqa: E402
+from matplotlib.patches import Circle, Wedge  # noqa: E402
+
+ZONE_COLOURS = {"R": "#d62728", "F": "#2ca02c", "A": "#1f77b4"}
+
+
+def select_runs(per_run: pd.DataFrame, traj: str = "eight", k: int | None = 3,
+                n: int | None = None) -> pd.DataFrame:
+    """Rows of a per-run table (eq. 5 means) for one trajectory, and optionally one k and one N."""
+    keep = per_run["traj"] == traj
+    if k is not None:
+        keep &= per_run["k"] == k
+    if n is not None:
+        keep &= per_run["n"] == n
+    return per_run[keep]
+
+
+def models_figure(per_run: pd.DataFrame, metric: str, models: Sequence[str],
+                  title: str | None = None, x: str = "n") -> plt.Figure:
+    """Models side by side on one metric versus N or k (Figures 4, 14, 15).
+
+    Models without values for the metric (M_c of uM-C) are left out; the horizontal offset of
+    the models is scaled so that neighbouring x values never overlap.
+    """
+    present = [m for m in models if per_run.loc[per_run["model"] == m, metric].notna().any()]
+    fig, ax = plt.subplots(figsize=(6.5, 3.6))
+    xs = np.sort(per_run[x].unique()).astype(float)
+    offset = 0.03
+    if x != "n" and xs.size > 1:
+        offset = 0.6 * np.diff(xs).min() / (np.ptp(xs) * max(1, len(present) - 1))
+    metric_vs_n(ax, per_run[per_run["model"].isin(present)], metric, present, x=x, offset=offset)
+    ax.set_xticks(xs)
+    ax.set_xticklabels([f"{v:g}" for v in xs])
+    ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8)
+    if title:
+        ax.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def figure_potential(D: float, eps: float, z_min: float, z_max: float = 2.0) -> plt.Figure:
+    """Figure 1: potential psi(z) (eq. 1) and action function u(z) (eq. 2) with the ideal range."""
+    from flockpipe.control import action_np, potential
+
+    z = np.linspace(z_min, z_max, 600)
+    fig, axes = plt.subplots(1, 2, figsize=(8.0, 3.2))
+    curves = ((potential.py_func(z, D), r"potential $\psi(z)$ [m]", (0.0, 3.0)),
+              (action_np(z, D, z_min), r"action $u(z)$ [-]", (-3.0, 1.2)))
+    for ax, (y, label, ylim), tag in zip(axes, curves, "AB", strict=True):
+        ax.axvspan(D - eps, D + eps, color=ZONE_COLOURS["F"], alpha=0.2,
+                   label=r"ideal range $[\mathcal{D}-\epsilon, \mathcal{D}+\epsilon]$")
+        ax.axvline(D, color="k", lw=0.8, ls="--", label=rf"$\mathcal{{D}}$ = {D} m")
+        ax.plot(z, y, color="k")
+        ax.set_ylim(*ylim)
+        ax.set_xlim(0.0, z_max)
+        ax.set_xlabel("inter-robot distance z [m]")
+        ax.set_ylabel(label)
+        ax.set_title(f"({tag})", loc="left")
+    axes[1].axhline(0.0, color="grey", lw=0.6)
+    axes[0].legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def _robot_artists(ax: plt.Axes, poses: np.ndarray, body_radius: float, colour: str = "tab:red",
+                   markers: bool = True):
+    """Robot outlines to scale (circles of the body radius) and heading segments, for one step."""
+    d = 2.0 * body_radius
+    bodies = EllipseCollection(np.full(len(poses), d), np.full(len(poses), d), np.zeros(len(poses)),
+                               units="xy", offsets=poses[:, :2], offset_transform=ax.transData,
+                               facecolors="none", edgecolors=colour, linewidths=1.0)
+    ax.add_collection(bodies)
+    heads = LineCollection(_heading_segments(poses, body_radius), colors=colour, linewidths=1.0)
+    ax.add_collection(heads)
+    if markers:
+        ax.plot(poses[:, 0], poses[:, 1], "kx", ms=3)
+    return bodies, heads
+
+
+def _heading_segments(poses: np.ndarray, body_radius: float) -> np.ndarray:
+    tip = poses[:, :2] + body_radius * np.stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])], axis=1)
+    return np.stack([poses[:, :2], tip], axis=1)
+
+
+def _arena(ax: plt.Axes, reference: np.ndarray, extent: np.ndarray, margin: float = 0.5) -> None:
+    ax.plot(reference[:, 0], reference[:, 1], color="grey", lw=1.0, ls="--",
+            label="reference trajectory")
+    lo = np.minimum(extent.min(axis=0), reference.min(axis=0)) - margin
+    hi = np.maximum(extent.max(axis=0), reference.max(axis=0)) + margin
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+
+
+def snapshot_figure(traj: np.ndarray, reference: np.ndarray, body_radius: float, step: int,
+                    title: str | None = None, trail_steps: int = 100) -> plt.Figure:
+    """Figures 2 and 3: top-down view of one run's flock at ``step``, robots to scale.
+
+    ``traj`` is one run, shape (steps + 1, N, 3); ``reference`` the reference trajectory (M, 2).
+    The last ``trail_steps`` positions of each robot are drawn as thin trails.
+    """
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    start = max(0, step - trail_steps)
+    trails = np.transpose(traj[start:step + 1, :, :2], (1, 0, 2))
+    ax.add_collection(LineCollection(trails, colors="tab:blue", linewidths=0.5, alpha=0.5))
+    centroid = traj[: step + 1, :, :2].mean(axis=1)
+    ax.plot(centroid[:, 0], centroid[:, 1], color="tab:orange", lw=1.0, label="flock centroid")
+    _robot_artists(ax, traj[step], body_radius)
+    _arena(ax, reference, traj[:, :, :2].reshape(-1, 2))
+    ax.legend(loc="upper right", fontsize=8)
+    if title:
+        ax.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def save_animation(traj: np.ndarray, reference: np.ndarray, body_radius: float, path: str | Path,
+                   dt: float, frames: int = 60, fps: int = 10, dpi: int = 60) -> Path:
+    """Animated GIF of one run (steps + 1, N, 3): ``frames`` evenly spaced steps, to scale."""
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    steps = np.unique(np.linspace(0, traj.shape[0] - 1, frames).astype(int))
+    fig, ax = plt.subplots(figsize=(4.5, 3.2))
+    bodies, heads = _robot_artists(ax, traj[0], body_radius, markers=False)
+    _arena(ax, reference, traj[:, :, :2].reshape(-1, 2))
+    label = ax.set_title("")
+
+    def update(step):
+        bodies.set_offsets(traj[step, :, :2])
+        heads.set_segments(_heading_segments(traj[step], body_radius))
+        label.set_text(f"t = {step * dt:5.1f} s")
+        return bodies, heads, label
+
+    anim = FuncAnimation(fig, update, frames=steps, blit=False)
+    tmp = path.with_name(f".{path.name}.tmp.gif")
+    anim.save(tmp, writer=PillowWriter(fps=fps), dpi=dpi)
+    tmp.replace(path)
+    plt.close(fig)
+    return path
+
+
+def figure_kinematics(per_run: pd.DataFrame, tests: pd.DataFrame, metric: str = "mc") -> plt.Figure:
+    """Figure 5: uM-A with vs without kinematics on one metric, Mann-Whitney p above each N."""
+    fig = models_figure(per_run, metric, ["mma", "mma-nokin"],
+                        title="µM-A with vs without kinematics")
+    ax = fig.axes[0]
+    rows = tests[tests["metric"] == metric]
+    for r in rows.itertuples():
+        ax.annotate(f"p={r.p:.2g}", (r.n, 1.0), xycoords=("data", "axes fraction"),
+                    xytext=(0, -10), textcoords="offset points", ha="center", fontsize=7)
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(lo, hi + 0.12 * (hi - lo))
+    return fig
+
+
+def figure_zones(D: float, eps: float, R_S: float, R_p: float, V: float, T: float) -> plt.Figure:
+    """Figure 6: the uM-C zones R, F, A around a robot and the transition zones of eq. 8, to scale.
+
+    R: R_p <= z < D - eps, F: up to D + eps, A: up to R_S; each transition zone T_X-Y is an annulus
+    of width 2 V T on the side of the boundary it crosses from. (A) the sensing disc, (B) radii.
+    """
+    from flockpipe.geometry import zone_radii
+
+    R_R, R_A, R_S = zone_radii(D, eps, R_S)
+    w = 2.0 * V * T
+    fig, (ax, axr) = plt.subplots(1, 2, figsize=(9.0, 4.2),
+                                  gridspec_kw={"width_ratios": [1.0, 1.3]})
+    zones = (("R", R_p, R_R), ("F", R_R, R_A), ("A", R_A, R_S))
+    for name, r0, r1 in zones:
+        ax.add_patch(Wedge((0, 0), r1, 0, 360, width=r1 - r0, color=ZONE_COLOURS[name], alpha=0.3,
+                           label=f"zone {name}: {r0:.2f}-{r1:.2f} m"))
+    transitions = (("R-F", R_R - w, R_R), ("F-R", R_R, R_R + w), ("F-A", R_A - w, R_A),
+                   ("A-F", R_A, R_A + w))
+    for name, r0, r1 in transitions:
+        ax.add_patch(Wedge((0, 0), r1, 0, 360, width=r1 - r0, facecolor="k", alpha=0.6, lw=0.0,
+                           label="transition zones (width 2VT)" if name == "R-F" else None))
+    ax.add_patch(Circle((0, 0), R_p / 2, color="k", label=f"robot (diameter {R_p} m)"))
+    ax.set_xlim(-R_S * 1.05, R_S * 1.05)
+    ax.set_ylim(-R_S * 1.05, R_S * 1.05)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title("(A)", loc="left")
+    ax.legend(loc="upper right", fontsize=7, framealpha=0.9)
+    for name, r0, r1 in zones:
+        axr.axvspan(r0, r1, color=ZONE_COLOURS[name], alpha=0.3)
+        axr.text((r0 + r1) / 2, 0.9, name, ha="center", fontsize=10)
+    for i, (name, r0, r1) in enumerate(transitions):
+        y = 0.15 + 0.15 * i
+        axr.broken_barh([(r0, r1 - r0)], (y, 0.1), facecolors="k")
+        axr.text(r1 + 0.02, y + 0.05, f"$T_{{{name}}}$", va="center", fontsize=8)
+    axr.set_xlim(0.0, R_S)
+    axr.set_ylim(0.0, 1.0)
+    axr.set_yticks([])
+    axr.set_xlabel("distance z from the robot [m]")
+    axr.set_title(f"(B) radii; transition width 2VT = {w * 100:.1f} cm (V = {V:.2f} m/s)",
+                  loc="left", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def fig07_mmc_recorded(per_run: pd.DataFrame) -> plt.Figure:
+    """Figure 7: uM-C with recorded transition probabilities (Table 1) vs uM-A, M_d over N."""
+    return comparison_figure(per_run, "md", ["mma", "mmc-recorded"],
+                             "µM-C, recorded probabilities")
+
+
+def fig08_mmc_geometric(per_run: pd.DataFrame) -> plt.Figure:
+    """Figure 8: uM-C with geometric probabilities and fitted Gamma (Table 2) vs uM-A, M_d over N."""
+    return comparison_figure(per_run, "md", ["mma", "mmc-geometric"],
+                             "µM-C, geometric probabilities + system identification")
+
+
+def meanfield_figure(per_run: pd.DataFrame, curves: pd.DataFrame, n_robots: int,
+                     k_start: int) -> plt.Figure:
+    """Mean-field uM-C vs the stochastic uM-C (and uM-A): M_d over N (A), M_d[k] at one N (B).
+
+    ``curves`` has columns model, step, md (mean over runs per step) for N = ``n_robots``.
+    """
+    fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(10.0, 3.6))
+    metric_vs_n(ax_a, per_run, "md", ["mma", "mmc-recorded", "meanfield"])
+    ax_a.set_title("(A) eq. 5 means over N")
+    for model, sub in curves.groupby("model"):
+        ax_b.plot(sub["step"], sub["md"], lw=1.0, label=MODEL_LABELS.get(model, model))
+    ax_b.axvline(k_start, color="0.5", ls=":", lw=1.0)
+    ax_b.set_xlabel("time step k")
+    ax_b.set_ylabel(r"$\mathcal{M}_d[k]$ [-]")
+    ax_b.set_title(f"(B) N = {n_robots}, mean over runs")
+    ax_b.legend()
+    fig.tight_layout()
+    return fig
+
+
+# ---- issue 5: figures 9A/B, 10 (uM-R neighbourhood; 11A/B and 13 use models_figure) -----------
+
+
+def _pdf_panel(ax: plt.Axes, pdf: pd.DataFrame, traj: str, n: int, radius: float,
+               cmap: str = "viridis") -> plt.cm.ScalarMappable:
+    """Body-frame neighbour density of one N and trajectory, robot at the origin heading +x."""
+    sub = pdf[(pdf["traj"] == traj) & (pdf["n"] == n)]
+    if sub.empty:
+        raise ValueError(f"no PDF for N = {n}, traj {traj!r}")
+    xs = np.sort(sub["x"].unique())
+    ys = np.sort(sub["y"].unique())
+    grid = sub.pivot(index="y", columns="x", values="density").reindex(index=ys, columns=xs)
+    half = 0.5 * (xs[1] - xs[0]) if xs.size > 1 else 0.5
+    mesh = ax.imshow(grid.to_numpy(), origin="lower", cmap=cmap, aspect="equal",
+                     extent=(xs[0] - half, xs[-1] + half, ys[0] - half, ys[-1] + half))
+    ax.add_patch(Circle((0, 0), radius, fill=False, ls="--", lw=0.8, color="0.5"))
+    ax.annotate("", xy=(0.25, 0), xytext=(0, 0),
+                arrowprops={"arrowstyle": "->", "color": "tab:red", "lw": 1.5})
+    ax.plot(0, 0, "o", color="tab:red", ms=4)
+    ax.set_xlim(-radius, radius)
+    ax.set_ylim(-radius, radius)
+    ax.set_xlabel("x, forward [m]")
+    ax.set_ylabel("y, left [m]")
+    ax.grid(False)
+    return mesh
+
+
+def figure_neighbour_pdf(pdf: pd.DataFrame, traj: str, n: int, radius: float,
+                         title: str | None = None) -> plt.Figure:
+    """Figure 9A/B: PDF of the neighbours' positions in the body frame (Section 5.2.1)."""
+    fig, ax = plt.subplots(figsize=(4.6, 4.0))
+    mesh = _pdf_panel(ax, pdf, traj, n, radius)
+    fig.colorbar(mesh, ax=ax, label=r"density [1/m$^2$]")
+    label = "static flock" if traj == "static" else "figure eight"
+    ax.set_title(f"{title + ': ' if title else ''}N = {n}, {label}")
+    fig.tight_layout()
+    return fig
+
+
+def figure_gmm(gmm: pd.DataFrame, pdf: pd.DataFrame, traj: str, n: int, radius: float,
+               title: str = "Figure 10") -> plt.Figure:
+    """Figure 10: the selected GMM's components (1 and 2 sigma ellipses, weights) over the PDF."""
+    sel = gmm[(gmm["traj"] == traj) & (gmm["n"] == n) & gmm["selected"]]
+    if sel.empty:
+        raise ValueError(f"no selected GMM for N = {n}, traj {traj!r}")
+    fig, ax = plt.subplots(figsize=(4.6, 4.0))
+    _pdf_panel(ax, pdf, traj, n, radius, cmap="Greys")
+    widths, heights, angles = [], [], []
+    for row in sel.itertuples():
+        vals, vecs = np.linalg.eigh(np.array([[row.cov_xx, row.cov_xy], [row.cov_xy, row.cov_yy]]))
+        widths.append(2 * np.sqrt(vals[1]))
+        heights.append(2 * np.sqrt(vals[0]))
+        angles.append(np.degrees(np.arctan2(vecs[1, 1], vecs[0, 1])))
+        ax.annotate(f"{row.weight:.2f}", (row.mean_x, row.mean_y), xytext=(4, 4),
+                    textcoords="offset points", fontsize=7, color="tab:blue")
+    offsets = sel[["mean_x", "mean_y"]].to_numpy()
+    for scale, alpha in ((1.0, 0.9), (2.0, 0.5)):
+        ax.add_collection(EllipseCollection(
+            scale * np.array(widths), scale * np.array(heights), angles, units="xy",
+            offsets=offsets, offset_transform=ax.transData, facecolors="none",
+            edgecolors="tab:blue", alpha=alpha, linewidths=1.0))
+    ax.plot(offsets[:, 0], offsets[:, 1], "x", color="tab:blue", ms=5)
+    k = int(sel["n_components"].iloc[0])
+    score = float(sel["silhouette"].iloc[0])
+    label = "static flock" if traj == "static" else "figure eight"
+    ax.set_title(f"{title}: N = {n}, {label}, K = {k} (silhouette {score:.2f})", fontsize=9)
+    fig.tight_layout()
+    return fig

@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import numbers
 from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
@@ -151,11 +152,18 @@ class Scenario:
         return scen.with_(**overrides) if overrides else scen
 
     def with_(self, **changes: Any) -> Scenario:
-        """A copy with top-level fields or ``controller``/``sensing`` sub-fields replaced."""
-        top = {k: v for k, v in changes.items() if k in self.__dataclass_fields__}
+        """A copy with top-level fields or ``controller``/``sensing`` sub-fields replaced.
+
+        A number replaces a number only (an int field stays int); anything else is a ValueError
+        naming the parameter, raised here rather than deep inside a numba kernel.
+        """
+        top = {k: _typed(k, getattr(self, k), v) for k, v in changes.items()
+               if k in self.__dataclass_fields__}
         for sub in ("robot", "sensing", "controller", "trajectory"):
-            fields = getattr(self, sub).__dataclass_fields__
-            subchanges = {k: v for k, v in changes.items() if k in fields and k not in top}
+            obj = getattr(self, sub)
+            fields = obj.__dataclass_fields__
+            subchanges = {k: _typed(k, getattr(obj, k), v) for k, v in changes.items()
+                          if k in fields and k not in top}
             if subchanges:
                 top[sub] = replace(getattr(self, sub), **subchanges)
         unknown = set(changes) - set(top) - {
@@ -177,6 +185,27 @@ class Scenario:
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
+
+
+def _typed(name: str, old: Any, new: Any) -> Any:
+    """``new`` converted to the type of the field's current value ``old``, or a ValueError."""
+    if isinstance(old, bool):
+        if not isinstance(new, (bool, np.bool_)):
+            raise ValueError(f"scenario parameter {name!r} must be true or false, got {new!r}")
+        return bool(new)
+    if isinstance(old, int):
+        if isinstance(new, (bool, np.bool_)) or not isinstance(new, numbers.Real) \
+                or float(new) != int(new):
+            raise ValueError(f"scenario parameter {name!r} must be an integer, got {new!r}")
+        return int(new)
+    if isinstance(old, float):
+        if isinstance(new, (bool, np.bool_)) or not isinstance(new, numbers.Real) \
+                or not math.isfinite(new):
+            raise ValueError(f"scenario parameter {name!r} must be a finite number, got {new!r}")
+        return float(new)
+    if isinstance(old, str) and not isinstance(new, str):
+        raise ValueError(f"scenario parameter {name!r} must be a string, got {new!r}")
+    return new
 
 
 def initial_positions(rng: np.random.Generator, n_robots: int, min_distance: float) -> np.ndarray:

@@ -114,8 +114,8 @@ def reading_errors(x, y, th, i, rx, ry, idx, n, acc):
         acc[4] += eb * eb
 
 
-def board_state(n_robots: int):
-    """Empty board state for N robots: held offsets (N, N) and missed counters set to never heard."""
+def board_state(n_robots: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Empty board state of N robots: held offsets (N, N), missed counters all at never heard."""
     held_x = np.zeros((n_robots, n_robots))
     held_y = np.zeros((n_robots, n_robots))
     missed = np.full((n_robots, n_robots), NEVER_HEARD, dtype=np.int64)

@@ -1,1 +1,192 @@
-# Rules of this stage are added by its issue.
+# Figures 1-6, 14 and 15 of the paper (PNG + SVG; GIFs of one run), named figNN[a|b]_what so that
+# they sort in the paper's order. A figure whose models have not landed yet is left out of `all`;
+# its rule still names the artifacts it needs, so it resolves as soon as their rules exist.
+
+FIGDIR = "results/figures"
+SNAP_N = min(N_ROBOTS, key=lambda n: abs(n - ANALYSIS["snapshot_n_robots"]))
+PAPER_MODELS = ["submicro", "mma", "mmr-gmm", "mmc-recorded", "meanfield"]
+
+# fig -> metric, models, x axis (n or k), models it cannot do without
+MODEL_FIGURES = {
+    "04a_submicro_mc": (
+        "mc",
+        ["submicro", "submicro-kin", "mma"],
+        "n",
+        ["submicro", "mma"],
+    ),
+    "04b_submicro_md": (
+        "md",
+        ["submicro", "submicro-kin", "mma"],
+        "n",
+        ["submicro", "mma"],
+    ),
+    "14a_models_mc": ("mc", PAPER_MODELS, "n", ["mma"]),
+    "14b_models_md": ("md", PAPER_MODELS, "n", ["mma"]),
+    "15a_sensitivity_mc": ("mc", PAPER_MODELS, "k", ["mma"]),
+    "15b_sensitivity_md": ("md", PAPER_MODELS, "k", ["mma"]),
+}
+SNAPSHOT_FIGURES = {"02": "submicro", "03": "mma"}
+
+
+rule figure_potential:
+    """Figure 1: potential (eq. 1) and action function (eq. 2) with the ideal range."""
+    output:
+        png=report(
+            f"{FIGDIR}/fig01_potential.png",
+            caption="../report/fig1.rst",
+            category="Figures",
+            subcategory="2 Scenario",
+        ),
+        svg=f"{FIGDIR}/fig01_potential.svg",
+    log:
+        "logs/figures/fig01.log",
+    conda:
+        CONDA_ENV
+    params:
+        code=code_fingerprint("plots.py"),
+        D=config["controller"]["D"],
+        eps=config["metrics"]["eps"],
+        z_min=config["controller"]["z_min"],
+        range=config["sensing"]["range"],
+    script:
+        "../scripts/figure_potential.py"
+
+
+rule figure_snapshot:
+    """Figures 2 (sub-uM) and 3 (uM-A): top-down view of a flock on the figure eight, and a GIF."""
+    input:
+        traj=lambda wc: sim_traj(wc.model, "eight", SNAP_N),
+    output:
+        png=report(
+            f"{FIGDIR}/fig{{num}}_{{model}}_snapshot.png",
+            caption="../report/fig_snapshot.rst",
+            category="Figures",
+            subcategory="2-3 Snapshots",
+        ),
+        svg=f"{FIGDIR}/fig{{num}}_{{model}}_snapshot.svg",
+        gif=report(
+            f"{FIGDIR}/fig{{num}}_{{model}}_animation.gif",
+            caption="../report/fig_animation.rst",
+            category="Figures",
+            subcategory="2-3 Snapshots",
+        ),
+    log:
+        "logs/figures/fig{num}_{model}.log",
+    wildcard_constraints:
+        num="|".join(SNAPSHOT_FIGURES),
+        model="|".join(SNAPSHOT_FIGURES.values()),
+    conda:
+        CONDA_ENV
+    params:
+        code=code_fingerprint("plots.py"),
+        model=lambda wc: wc.model,
+        number=lambda wc: paper_number(wc.num),
+        n=SNAP_N,
+        frames=ANALYSIS["gif_frames"],
+        fps=ANALYSIS["gif_fps"],
+    script:
+        "../scripts/figure_snapshot.py"
+
+
+rule figure_models:
+    """Figures 4, 14 and 15: models side by side, mean and std over runs versus N or k."""
+    input:
+        lambda wc: run_summaries(figure_models(wc.fig)),
+    output:
+        png=report(
+            f"{FIGDIR}/fig{{fig}}.png",
+            caption="../report/fig_models.rst",
+            category="Figures",
+            subcategory="Comparisons",
+        ),
+        svg=f"{FIGDIR}/fig{{fig}}.svg",
+    log:
+        "logs/figures/fig{fig}.log",
+    wildcard_constraints:
+        fig="|".join(MODEL_FIGURES),
+    conda:
+        CONDA_ENV
+    params:
+        code=code_fingerprint("plots.py"),
+        number=lambda wc: paper_number(wc.fig),
+        metric=lambda wc: MODEL_FIGURES[wc.fig][0],
+        models=lambda wc: figure_models(wc.fig),
+        x=lambda wc: MODEL_FIGURES[wc.fig][2],
+        traj=MAIN_TRAJ,
+        k=MAIN_K,
+        n=SENS_N,
+    script:
+        "../scripts/figure_models.py"
+
+
+rule figure_kinematics:
+    """Figure 5: uM-A with vs without kinematics on M_c, with the Mann-Whitney p-values."""
+    input:
+        runs=run_summaries(["mma", "mma-nokin"]),
+        tests="results/stats/kinematics_test.parquet",
+    output:
+        png=report(
+            f"{FIGDIR}/fig05_kinematics_mc.png",
+            caption="../report/fig5.rst",
+            category="Figures",
+            subcategory="3 uM-A",
+        ),
+        svg=f"{FIGDIR}/fig05_kinematics_mc.svg",
+    log:
+        "logs/figures/fig05.log",
+    conda:
+        CONDA_ENV
+    params:
+        code=code_fingerprint("plots.py"),
+        traj=MAIN_TRAJ,
+        k=MAIN_K,
+    script:
+        "../scripts/figure_kinematics.py"
+
+
+rule figure_zones:
+    """Figure 6: the uM-C zones and transition zones to scale; V measured in uM-A at SNAP_N."""
+    input:
+        traj=sim_traj("mma", "eight", SNAP_N),
+    output:
+        png=report(
+            f"{FIGDIR}/fig06_mmc_zones.png",
+            caption="../report/fig6.rst",
+            category="Figures",
+            subcategory="4 uM-C",
+        ),
+        svg=f"{FIGDIR}/fig06_mmc_zones.svg",
+    log:
+        "logs/figures/fig06.log",
+    conda:
+        CONDA_ENV
+    params:
+        code=code_fingerprint("plots.py"),
+        D=config["controller"]["D"],
+        eps=config["metrics"]["eps"],
+        R_S=config["sensing"]["range"],
+        R_p=config["mmc"]["R_p"],
+        T=config["sensing"]["control_period"],
+        k_start=config["experiment"]["k_start"],
+    script:
+        "../scripts/figure_zones.py"
+
+
+ALL_TARGETS.extend(figure_paths("fig01_potential"))
+ALL_TARGETS.extend(
+    p
+    for num, model in SNAPSHOT_FIGURES.items()
+    if figure_ready([model])
+    for p in figure_paths(f"fig{num}_{model}_snapshot")
+    + [f"{FIGDIR}/fig{num}_{model}_animation.gif"]
+)
+ALL_TARGETS.extend(
+    p
+    for fig in MODEL_FIGURES
+    if figure_ready(MODEL_FIGURES[fig][3])
+    for p in figure_paths(f"fig{fig}")
+)
+if figure_ready(["mma", "mma-nokin"]):
+    ALL_TARGETS.extend(figure_paths("fig05_kinematics_mc"))
+if figure_ready(["mma"]):
+    ALL_TARGETS.extend(figure_paths("fig06_mmc_zones"))

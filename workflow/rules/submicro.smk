@@ -1,1 +1,68 @@
-# Rules of this stage are added by its issue.
+# sub-uM (Section 2): the MuJoCo ground truth in both modes, and the uM-A motor calibration
+# fitted from its logs (Section 3.2). Recalibrate with `snakemake -j2 calibrate_motor`.
+
+SUBMICRO_MODELS = {"full": "submicro", "kin": "submicro-kin"}
+SUBMICRO = [SUBMICRO_MODELS[m] for m in config["submicro"]["modes"]]
+SUBMICRO_PHYSICS = [
+    "physics_timestep",
+    "floor_friction",
+    "wheel_kv",
+    "wheel_torque",
+    "contact_timeconst",
+]
+
+
+rule simulate_submicro:
+    """REPS['submicro'] runs of one N and trajectory, spread over the job's threads as processes."""
+    input:
+        kernels=ancient(rules.warm_kernels.output),
+    output:
+        metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
+        traj="results/sim/{model}/{traj}/N{n}.traj.parquet",
+        log="results/sim/{model}/{traj}/N{n}.log.parquet",
+    log:
+        "logs/simulate_submicro/{model}_{traj}_N{n}.log",
+    benchmark:
+        "benchmarks/simulate_submicro/{model}_{traj}_N{n}.tsv"
+    wildcard_constraints:
+        model="submicro|submicro-kin",
+    conda:
+        CONDA_ENV
+    threads: config["submicro"]["threads"]
+    resources:
+        mem_mb=lambda wc, threads: 600 * threads + int(wc.n) * 60,
+        runtime=lambda wc: 5 + int(wc.n) // 2,
+    params:
+        runs=REPS["submicro"],
+        ks=lambda wc: metric_ks(wc.n),
+        physics={k: config["submicro"][k] for k in SUBMICRO_PHYSICS},
+        code=code_fingerprint(*CODE_CORE, "models/submicro.py"),
+    script:
+        "../scripts/simulate_submicro.py"
+
+
+rule calibrate_motor:
+    """uM-A's motor coefficient and aggregated sensor sigmas from the full sub-uM logs (Section 3.2)."""
+    input:
+        [f"results/sim/submicro/{t}/N{n}.log.parquet" for t in TRAJS for n in N_ROBOTS],
+    output:
+        "results/calibration/motor.parquet",
+    log:
+        "logs/calibrate_motor/motor.log",
+    conda:
+        CONDA_ENV
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=5,
+    params:
+        k_start=config["experiment"]["k_start"],
+        code=code_fingerprint("calibration/motor.py"),
+    script:
+        "../scripts/calibrate_motor.py"
+
+
+ALL_TARGETS.extend(
+    sim_metrics(m, t, n) for m in SUBMICRO for t in TRAJS for n in N_ROBOTS
+)
+ALL_TARGETS.append("results/calibration/motor.parquet")

@@ -5,7 +5,7 @@ description: >-
   lives here; the library never hard-codes one. Units are SI (m, s, kg, rad).
 type: object
 additionalProperties: false
-required: [seed, robot, sensing, controller, trajectory, experiment, metrics, submicro, mma, mmc, mmr]
+required: [seed, robot, sensing, controller, trajectory, experiment, metrics, submicro, mma, mmc, mmr, analysis]
 properties:
   seed:
     type: integer
@@ -146,7 +146,7 @@ properties:
   submicro:
     type: object
     additionalProperties: false
-    required: [modes, physics_timestep, floor_friction, threads]
+    required: [modes, physics_timestep, floor_friction, threads, wheel_kv, wheel_torque, contact_timeconst]
     properties:
       modes:
         type: array
@@ -155,9 +155,12 @@ properties:
         items: {type: string, enum: [full, kin]}
         default: [full, kin]
         description: "full: MuJoCo contact dynamics; kin: poses integrated from wheel speeds (the paper's sub-uM (kin))."
-      physics_timestep: {type: number, exclusiveMinimum: 0, maximum: 0.05, default: 0.002, description: "MuJoCo timestep [s] (the control period must be a multiple); chosen by a convergence check."}
+      physics_timestep: {type: number, exclusiveMinimum: 0, maximum: 0.05, default: 0.005, description: "MuJoCo timestep [s] (the control period must be a multiple). 0.005 by the convergence check of benchmarks/submicro_timestep.py: steady speed and yaw rate within 0.2 % of those at 0.001 s, flock eq. 5 means within their run-to-run spread; at 0.01 s MuJoCo stretches the contact time constant to 2 timesteps and the wheels chatter (speed ripple 0.05 m/s, mean 6 % low)."}
       floor_friction: {type: number, minimum: 0, default: 1.0, description: "Sliding friction coefficient of wheel on floor."}
       threads: {type: integer, minimum: 1, default: 2, description: "Processes used for independent runs of one sub-uM job."}
+      wheel_kv: {type: number, exclusiveMinimum: 0, default: 0.05, description: "Gain of the wheel velocity servos [N m s/rad] (MuJoCo velocity actuator kv): the loaded wheel's time constant (m/2) r^2 / kv = 2.6 ms, well inside one control period, like the Khepera's motor PID."}
+      wheel_torque: {type: number, exclusiveMinimum: 0, default: 0.05, description: "Wheel torque limit [N m] (actuator forcerange). Not published for the Khepera IV: chosen 3x the 0.017 N m that the PROTO acceleration limit needs, so the ramp, not the torque, limits acceleration."}
+      contact_timeconst: {type: number, exclusiveMinimum: 0, default: 0.01, description: "Time constant of every contact (MuJoCo solref, critically damped) [s]; must be >= 2 physics timesteps. MuJoCo's default 0.02 lets the wheels chatter (0.04 m/s speed ripple at a 0.005 s timestep); 0.01 removes it."}
 
   mma:
     type: object
@@ -214,17 +217,23 @@ properties:
   mmr:
     type: object
     additionalProperties: false
-    required: [gmm, lattice]
+    required: [pdf, gmm, lattice]
     properties:
+      pdf:
+        type: object
+        additionalProperties: false
+        required: [bin_width]
+        properties:
+          bin_width: {type: number, exclusiveMinimum: 0, default: 0.05, description: "Side of the square bins of the body-frame neighbour PDFs over [-R_w, R_w]^2 (Figure 9) [m]."}
       gmm:
         type: object
         additionalProperties: false
         required: [n_init, max_iter, subsample, silhouette_sample]
         properties:
-          n_init: {type: integer, minimum: 1, default: 4, description: "k-means initialisations per K."}
-          max_iter: {type: integer, minimum: 1, default: 100, description: "EM iterations per initialisation."}
-          subsample: {type: integer, minimum: 100, default: 20000, description: "Seeded subsample of pooled neighbour positions the GMM is fitted on."}
-          silhouette_sample: {type: integer, minimum: 100, default: 5000, description: "Points used for the silhouette score."}
+          n_init: {type: integer, minimum: 1, default: 4, description: "k-means initialisations per K (paper: 4)."}
+          max_iter: {type: integer, minimum: 1, default: 100, description: "EM iterations per initialisation (paper: 100)."}
+          subsample: {type: integer, minimum: 100, default: 8000, description: "Seeded uniform subsample (without replacement) of the pooled body-frame neighbour positions that every GMM of one N is fitted on. 8000 keeps >= 80 points per component at K = N = 100 and fits K = 23..100 at N = 100 in about 3 CPU minutes (20000 took about 7 min wall on a shared 2-core machine)."}
+          silhouette_sample: {type: integer, minimum: 100, default: 2000, description: "Seeded sample of the fit subsample on which the silhouette score of each K is computed (its cost grows with the square of this size)."}
       lattice:
         type: object
         additionalProperties: false
@@ -232,3 +241,40 @@ properties:
         properties:
           d0: {type: number, exclusiveMinimum: 0, default: 0.5, description: "Nelder-Mead start of the lattice spacing d (eq. 21) [m]."}
           noise: {type: number, minimum: 0, default: 0.2, description: "Gaussian displacement sigma of lattice neighbours [m]."}
+
+  analysis:
+    type: object
+    additionalProperties: false
+    description: "Statistics, speed-ups, figures and the summary's criteria (issue 6: Sections 3.2 and 6, Table 3)."
+    required: [alpha, tolerance, speedup_repeat, speedup_min_time, speedup_max_steps, snapshot_n_robots, gif_frames, gif_fps]
+    properties:
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: "Significance level of the two-sided Mann-Whitney U tests (Section 3.2)."}
+      tolerance:
+        type: object
+        additionalProperties: false
+        required: [mc, md]
+        description: "A model 'matches' its reference in results/summary.md when the absolute difference of the means over runs is within these at every N (the paper gives no number)."
+        properties:
+          mc: {type: number, exclusiveMinimum: 0, default: 0.05, description: "Tolerance on M_c [m]: a third of the ideal-range half-width eps."}
+          md: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1, description: "Tolerance on M_d [-]: a tenth of its range."}
+      speedup_repeat: {type: integer, minimum: 1, default: 1, description: "Least number of timed runs per model and N in measure_speedups; the fastest is kept (Table 3)."}
+      speedup_max_steps: {type: integer, minimum: 10, default: 2400, description: "A timed run simulates min(this, experiment.n_steps) steps and its speed-up is (steps x T) / wall; 2400 is the paper's full 120 s run, fewer shortens measure_speedups (sub-uM at N = 100) at equal cost per step."}
+      speedup_min_time: {type: number, minimum: 0, default: 2.0, description: "Timed runs are repeated (at most 100) until they took this long together [s], so millisecond runs are timed reliably."}
+      snapshot_n_robots: {type: integer, minimum: 2, default: 20, description: "N of the snapshots of Figures 2 and 3 (the closest of experiment.n_robots is used)."}
+      gif_frames: {type: integer, minimum: 2, maximum: 500, default: 60, description: "Frames of the animated GIF of one run."}
+      gif_fps: {type: integer, minimum: 1, maximum: 50, default: 10, description: "Frames per second of the GIF."}
+
+  scale:
+    type: object
+    additionalProperties: false
+    description: "Flocks of thousands (issue 8): the optional `scale` target, not part of `all`."
+    required: [n_robots, runs]
+    properties:
+      n_robots:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 2, maximum: 100000}
+        default: [1000, 10000]
+        description: "Flock sizes N of the scale target: uM-A (kinematics, cell list) on the figure eight, metrics only."
+      runs: {type: integer, minimum: 1, maximum: 100, default: 2, description: "Runs per N of the scale target (a 10,000-robot run takes about 20 s on one thread)."}

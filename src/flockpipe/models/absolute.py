@@ -18,7 +18,7 @@ from flockpipe.control import holonomic_velocity, target_vector, wheel_speeds
 from flockpipe.kinematics import diff_drive_step
 from flockpipe.metrics import accumulate_knn, check_ks
 from flockpipe.models.base import Result, metrics_frame, traj_frame
-from flockpipe.neighbours import build_grid, gather, gather_all
+from flockpipe.neighbours import build_grid, gather, gather_all, scratch
 from flockpipe.rng import kernel_states
 from flockpipe.scenario import Scenario, initial_poses, reference_velocity
 from flockpipe.sensing import aggregated_reading
@@ -27,19 +27,21 @@ MODEL_NAMES = {True: "mma", False: "mma-nokin"}
 
 
 # Flocks of at least this many robots use the cell list (neighbours.py) by default: below it the
-# all-pairs pass is cheaper (measured by benchmarks/run.py, section "Flocks of 10,000").
-CELL_LIST_MIN_N = 200
+# all-pairs pass is cheaper over a whole run (N = 200: all pairs 20 % faster, N = 400: the cell
+# list 15 % faster; benchmarks/run.py, section "Flocks of 10,000").
+CELL_LIST_MIN_N = 300
 NEIGHBOUR_MODES = ("auto", "all", "cells")
 
 
 @nb.njit(inline="always")
-def _robot_update(i, x, y, th, nbr, m, rx, ry, state, kin, vrx, vry, D, z_min, k_u, k_w, k_mig,
-                  axle, v_max, gain, dt, sig_r, sig_b):
+def _robot_update(i, x, y, th, nbr, m, rx, ry, state, kin, vrx, vry, prm):
     """Sense the m neighbours nbr[:m] of robot i (in that order), run the controller, move it.
 
     Readings are taken in the body frame (heading 0 without kinematics) through the aggregated
-    sensor; returns the new pose (x, y, theta) after one control period.
+    sensor; ``prm`` holds the scenario's numbers (see :func:`_run`). Returns the new pose
+    (x, y, theta) after one control period.
     """
+    D, z_min, k_u, k_w, k_mig, axle, v_max, gain, dt, sig_r, sig_b = prm
     heading = th[i] if kin else 0.0
     c = math.cos(heading)
     s = math.sin(heading)
@@ -60,15 +62,30 @@ def _robot_update(i, x, y, th, nbr, m, rx, ry, state, kin, vrx, vry, D, z_min, k
 
 
 @nb.njit(cache=True)
-def _run(pose0, state, n_steps, dt, kin, traj_code, amp, period, D, z_min, k_u, k_w, k_mig,
-         axle, v_max, gain, range2, sig_r, sig_b, ks, eps, mc_out, md_out, pose_out, record,
-         use_cells):
+def _run(
+    pose0,
+    state,
+    n_steps,
+    kin,
+    traj,
+    prm,
+    range2,
+    ks,
+    eps,
+    mc_out,
+    md_out,
+    pose_out,
+    record,
+    use_cells,
+):
     """One run of uM-A: synchronous sense-control-move for n_steps periods, metrics every step.
 
     One pass per robot and step finds its neighbours within R_w and its k nearest (all pairs, or
     the cell list when ``use_cells``), adds its M_c,k and M_d,k (eqs. 3, 4) and computes its move
     from the positions of the step: no N x N matrix is stored.
     """
+    traj_code, amp, period = traj
+    D, dt = prm[0], prm[8]
     n = pose0.shape[0]
     x = pose0[:, 0].copy()
     y = pose0[:, 1].copy()
@@ -77,6 +94,7 @@ def _run(pose0, state, n_steps, dt, kin, traj_code, amp, period, D, z_min, k_u, 
     ny = np.empty(n)
     nth = np.empty(n)
     nbr = np.empty(n, np.int64)
+    work = scratch(n)
     rx = np.empty(n)
     ry = np.empty(n)
     kmax = ks[-1] if ks.size else 0
@@ -85,11 +103,8 @@ def _run(pose0, state, n_steps, dt, kin, traj_code, amp, period, D, z_min, k_u, 
     order = np.empty(n, np.int64)
     xs = np.empty(n)
     ys = np.empty(n)
-    cell = ident
-    start = ident
-    h = 0.0
-    ncx = ncy = 1
     r_w = math.sqrt(range2)
+    grid = build_grid(x, y, r_w, 1, order, xs, ys)  # one cell until the first step
     for step in range(n_steps + 1):
         if record:
             pose_out[step, :, 0] = x
@@ -97,7 +112,7 @@ def _run(pose0, state, n_steps, dt, kin, traj_code, amp, period, D, z_min, k_u, 
             pose_out[step, :, 2] = th
         last = step == n_steps
         if use_cells:
-            _, _, h, ncx, ncy, start, cell = build_grid(x, y, r_w, 4 * n + 16, order, xs, ys)
+            grid = build_grid(x, y, r_w, 4 * n + 16, order, xs, ys)
         mc = mc_out[step]
         md = md_out[step]
         mc[:] = 0.0
@@ -105,18 +120,17 @@ def _run(pose0, state, n_steps, dt, kin, traj_code, amp, period, D, z_min, k_u, 
         vrx, vry = reference_velocity(step * dt, traj_code, amp, period)
         for i in range(n):
             if use_cells:
-                m, filled = gather(x, y, i, cell, ncx, ncy, h, start, order, xs, ys, range2, kmax,
-                                   knn, nbr)
+                m, filled = gather(x, y, i, grid, range2, kmax, knn, nbr, work)
             else:
-                m, filled = gather_all(x, y, i, ident, range2, kmax, knn, nbr)
+                m, filled = gather_all(x, y, i, ident, range2, kmax, knn, nbr, work)
             if kmax:
                 for q in range(filled):
                     knn[q] = math.sqrt(knn[q])
                 accumulate_knn(knn, ks, D, eps, mc, md)
             if not last:
                 nx[i], ny[i], nth[i] = _robot_update(
-                    i, x, y, th, nbr, m, rx, ry, state, kin, vrx, vry, D, z_min, k_u, k_w, k_mig,
-                    axle, v_max, gain, dt, sig_r, sig_b)
+                    i, x, y, th, nbr, m, rx, ry, state, kin, vrx, vry, prm
+                )
         mc /= n
         md /= n
         if last:
@@ -127,13 +141,27 @@ def _run(pose0, state, n_steps, dt, kin, traj_code, amp, period, D, z_min, k_u, 
 
 
 @nb.njit(cache=True, parallel=True)
-def _run_batch(poses0, states, n_steps, dt, kin, traj_code, amp, period, D, z_min, k_u, k_w,
-               k_mig, axle, v_max, gain, range2, sig_r, sig_b, ks, eps, mc, md, poses, record,
-               use_cells):
+def _run_batch(
+    poses0, states, n_steps, kin, traj, prm, range2, ks, eps, mc, md, poses, record, use_cells
+):
+    """Independent runs of :func:`_run`, in parallel over runs when numba has several threads."""
     for r in nb.prange(poses0.shape[0]):
-        _run(poses0[r], states[r], n_steps, dt, kin, traj_code, amp, period, D, z_min, k_u, k_w,
-             k_mig, axle, v_max, gain, range2, sig_r, sig_b, ks, eps, mc[r], md[r],
-             poses[r], record, use_cells)
+        _run(
+            poses0[r],
+            states[r],
+            n_steps,
+            kin,
+            traj,
+            prm,
+            range2,
+            ks,
+            eps,
+            mc[r],
+            md[r],
+            poses[r],
+            record,
+            use_cells,
+        )
 
 
 def use_cell_list(n_robots: int, neighbours: str = "auto") -> bool:
@@ -143,13 +171,21 @@ def use_cell_list(n_robots: int, neighbours: str = "auto") -> bool:
     return neighbours == "cells" or (neighbours == "auto" and n_robots >= CELL_LIST_MIN_N)
 
 
-def run_arrays(scenario: Scenario, poses0: np.ndarray, states: np.ndarray, kinematics: bool = True,
-               record_traj: bool = True, ks=None, neighbours: str = "auto"):
+def run_arrays(
+    scenario: Scenario,
+    poses0: np.ndarray,
+    states: np.ndarray,
+    kinematics: bool = True,
+    record_traj: bool = True,
+    ks=None,
+    neighbours: str = "auto",
+):
     """Run the kernel from given initial poses (R, N, 3) and RNG states (R, 4).
 
     ``neighbours``: ``all`` (all pairs), ``cells`` (cell list) or ``auto``; both give the same
-    numbers (same neighbours, same noise draws in the same order). Returns (mc, md, poses) with shapes (R, S+1, K), (R, S+1, K), (R, S+1, N, 3) (poses is None
-    when not recorded). Used by :func:`simulate` and by callers that need their own placement.
+    numbers (same neighbours, same noise draws in the same order). Returns (mc, md, poses) with
+    shapes (R, S+1, K), (R, S+1, K), (R, S+1, N, 3) (poses is None when not recorded). Used by
+    :func:`simulate` and by callers that need their own placement.
     """
     poses0 = np.ascontiguousarray(poses0, dtype=np.float64)
     n_runs, n_rob, _ = poses0.shape
@@ -161,16 +197,50 @@ def run_arrays(scenario: Scenario, poses0: np.ndarray, states: np.ndarray, kinem
     shape = (n_runs, steps + 1 if record_traj else 1, n_rob, 3)
     poses = np.empty(shape)
     c, r, se = s.controller, s.robot, s.sensing
-    _run_batch(poses0, states.copy(), steps, s.dt, kinematics, s.trajectory.code,
-               s.trajectory.amplitude, s.trajectory.period, c.D, c.z_min, c.k_u, c.k_w, c.k_mig,
-               r.axle_length, r.max_wheel_speed, s.motor_gain, se.range**2, se.range_noise,
-               se.bearing_noise, karr, s.eps, mc, md, poses, record_traj,
-               use_cell_list(n_rob, neighbours))
+    traj = (s.trajectory.code, s.trajectory.amplitude, s.trajectory.period)
+    # the scenario's numbers in the order _robot_update unpacks them
+    prm = (
+        c.D,
+        c.z_min,
+        c.k_u,
+        c.k_w,
+        c.k_mig,
+        r.axle_length,
+        r.max_wheel_speed,
+        s.motor_gain,
+        s.dt,
+        se.range_noise,
+        se.bearing_noise,
+    )
+    _run_batch(
+        poses0,
+        states.copy(),
+        steps,
+        kinematics,
+        traj,
+        prm,
+        se.range**2,
+        karr,
+        s.eps,
+        mc,
+        md,
+        poses,
+        record_traj,
+        use_cell_list(n_rob, neighbours),
+    )
     return mc, md, (poses if record_traj else None)
 
 
-def simulate(scenario: Scenario, n_robots: int, n_runs: int, seed: int, kinematics: bool = True,
-             record_traj: bool = True, ks=None, neighbours: str = "auto") -> Result:
+def simulate(
+    scenario: Scenario,
+    n_robots: int,
+    n_runs: int,
+    seed: int,
+    kinematics: bool = True,
+    record_traj: bool = True,
+    ks=None,
+    neighbours: str = "auto",
+) -> Result:
     """uM-A: ``n_runs`` independent runs of ``n_robots`` robots from random initial placement.
 
     Run r draws its placement and its noise from the streams (model, N, traj, r) of ``seed``.
@@ -181,10 +251,19 @@ def simulate(scenario: Scenario, n_robots: int, n_runs: int, seed: int, kinemati
     states = kernel_states(seed, model, n_robots, traj, n_runs=n_runs)
     karr = scenario.ks if ks is None else ks
     mc, md, poses = run_arrays(scenario, poses0, states, kinematics, record_traj, karr, neighbours)
-    meta = {"model": model, "n": n_robots, "traj": traj, "seed": seed, "runs": n_runs,
-            "param_hash": scenario.param_hash(), "motor_gain": scenario.motor_gain}
+    meta = {
+        "model": model,
+        "n": n_robots,
+        "traj": traj,
+        "seed": seed,
+        "runs": n_runs,
+        "param_hash": scenario.param_hash(),
+        "motor_gain": scenario.motor_gain,
+    }
     return Result(
-        metrics=metrics_frame(mc, md, check_ks(karr, n_robots) if n_robots > 1 else [], scenario.dt),
+        metrics=metrics_frame(
+            mc, md, check_ks(karr, n_robots) if n_robots > 1 else [], scenario.dt
+        ),
         traj=traj_frame(poses) if record_traj else None,
         metadata=meta,
     )

@@ -1,0 +1,131 @@
+"""Where uM-A's time goes: its step replayed on recorded poses, one stage added at a time.
+
+Stages (cumulative), each built from the very functions the uM-A kernel calls:
+``neighbours`` (distances, neighbours within R_w, the k nearest; all pairs or cell list),
+``metrics`` (+ M_c,k, M_d,k of eqs. 3-4), ``noise`` (+ body-frame rotation and the aggregated
+sensor: two normal draws and a rotation per reading), ``controller`` (+ flocking vector, wheel
+speeds and the differential-drive arc). The difference between consecutive stages is the cost of
+the stage added.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numba as nb
+import numpy as np
+
+from flockpipe.control import target_vector, wheel_speeds
+from flockpipe.kinematics import diff_drive_step
+from flockpipe.metrics import accumulate_knn
+from flockpipe.neighbours import build_grid, gather, gather_all, scratch
+from flockpipe.rng import kernel_states
+from flockpipe.scenario import Scenario
+from flockpipe.sensing import aggregated_reading
+
+STAGES = ("neighbours", "metrics", "noise", "controller")
+
+
+@nb.njit(cache=True)
+def _replay(
+    poses,
+    level,
+    use_cells,
+    ks,
+    state,
+    range2,
+    sig_r,
+    sig_b,
+    D,
+    eps,
+    z_min,
+    k_u,
+    k_w,
+    k_mig,
+    axle,
+    v_max,
+    dt,
+):
+    n = poses.shape[2]
+    nbr = np.empty(n, np.int64)
+    work = scratch(n)
+    knn = np.empty(ks[-1])
+    rx = np.empty(n)
+    ry = np.empty(n)
+    ident = np.arange(n)
+    order = np.empty(n, np.int64)
+    xs = np.empty(n)
+    ys = np.empty(n)
+    grid = build_grid(poses[0, 0], poses[0, 1], math.sqrt(range2), 1, order, xs, ys)
+    mc = np.zeros(ks.size)
+    md = np.zeros(ks.size)
+    sink = 0.0
+    for step in range(poses.shape[0]):
+        x = poses[step, 0]
+        y = poses[step, 1]
+        th = poses[step, 2]
+        if use_cells:
+            grid = build_grid(x, y, math.sqrt(range2), 4 * n + 16, order, xs, ys)
+        for i in range(n):
+            if use_cells:
+                m, f = gather(x, y, i, grid, range2, ks[-1], knn, nbr, work)
+            else:
+                m, f = gather_all(x, y, i, ident, range2, ks[-1], knn, nbr, work)
+            sink += m
+            if level >= 1:
+                for q in range(f):
+                    knn[q] = math.sqrt(knn[q])
+                accumulate_knn(knn, ks, D, eps, mc, md)
+            if level >= 2:
+                c = math.cos(th[i])
+                s = math.sin(th[i])
+                for q in range(m):
+                    dx = x[nbr[q]] - x[i]
+                    dy = y[nbr[q]] - y[i]
+                    rx[q], ry[q] = aggregated_reading(
+                        c * dx + s * dy, -s * dx + c * dy, sig_r, sig_b, state
+                    )
+                sink += rx[0]
+            if level >= 3:
+                xx, xy = target_vector(rx, ry, m, th[i], 0.1, 0.1, D, z_min, k_mig)
+                vl, vr = wheel_speeds(xx, xy, k_u, k_w, axle, v_max)
+                a, b, t = diff_drive_step(x[i], y[i], th[i], vl, vr, axle, dt)
+                sink += a + b + t
+    return sink + mc[0] + md[0]
+
+
+def stage_times(scenario: Scenario, poses: np.ndarray, use_cells: bool, repeat: int = 3):
+    """Best seconds of each cumulative stage on recorded poses (S+1, N, 3) of one run."""
+    c, r, se = scenario.controller, scenario.robot, scenario.sensing
+    frames = np.ascontiguousarray(poses.transpose(0, 2, 1))
+    ks = np.asarray(scenario.ks, dtype=np.int64)
+    out = {}
+    for level, name in enumerate(STAGES):
+        args = (
+            frames,
+            level,
+            use_cells,
+            ks,
+            kernel_states(1, "profile", n_runs=1)[0].copy(),
+            se.range**2,
+            se.range_noise,
+            se.bearing_noise,
+            c.D,
+            scenario.eps,
+            c.z_min,
+            c.k_u,
+            c.k_w,
+            c.k_mig,
+            r.axle_length,
+            r.max_wheel_speed,
+            scenario.dt,
+        )
+        _replay(args[0][:2], *args[1:])
+        best = math.inf
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            _replay(*args)
+            best = min(best, time.perf_counter() - t0)
+        out[name] = best
+    return out

@@ -1,0 +1,675 @@
+"""flockpipe's speed, measured side by side in one run; writes BENCHMARKS.md.
+
+    python benchmarks/run.py            # everything (about 10 minutes on a quiet machine)
+    python benchmarks/run.py --quick    # fewer N, repeats and steps (a few minutes)
+
+One thread (numba and BLAS), JIT compilation excluded by a short warm-up run of every model and
+N before its timed runs. Speed-up = 120 s / wall seconds of one run of 2400 steps (Table 3);
+throughput = N * steps / wall seconds (robot-steps per second). Each figure is the median of
+``--repeat`` runs with fresh seeds; the CPU seconds of the process are given beside the wall
+seconds because a machine shared with other jobs inflates the wall clock. Sections:
+
+1. every model of ``flockpipe.registry.MODELS`` at every N of the config, beside Table 3;
+2. the Mesa peer (``mesa_peer.py``): metrics compared statistically, then speed at N = 100;
+3. the limit (``limit.py``): a minimal numba kernel of the unavoidable work of a uM-A step;
+4. flocks of up to 10,000: all pairs against the cell list, and a full 10,000-robot run;
+5. where the time goes: uM-A by stage (``profile_mma.py``), the other models by cProfile.
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_var] = "1"
+
+import argparse  # noqa: E402
+import cProfile  # noqa: E402
+import datetime  # noqa: E402
+import importlib.metadata as im  # noqa: E402
+import io  # noqa: E402
+import math  # noqa: E402
+import platform  # noqa: E402
+import pstats  # noqa: E402
+import re  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import yaml  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+
+import limit  # noqa: E402
+import profile_mma  # noqa: E402
+
+from flockpipe.models import absolute  # noqa: E402
+from flockpipe.registry import MODELS, model_function  # noqa: E402
+from flockpipe.scenario import Scenario, initial_poses  # noqa: E402
+from flockpipe.speedups import paper_speedup, speedup  # noqa: E402
+
+LEAD_BEGIN = "<!-- lead:begin -->"
+LEAD_END = "<!-- lead:end -->"
+CALIBRATION = ROOT / "results" / "calibration"
+# Calibration tables a model reads, by option name; without them a uM-C chain runs on placeholder
+# probabilities (its speed does not depend on their values) and uM-R GMM is skipped.
+CALIBRATION_OPTIONS = {
+    "mmc-recorded": {"transitions": "transitions.parquet"},
+    "mmc-geometric": {"gamma": "gamma.parquet"},
+    "meanfield": {"transitions": "transitions.parquet"},
+    "mmr-gmm": {"gmm": "gmm.parquet"},
+    "mmr-lattice": {"lattice": "lattice.parquet"},
+}
+PLACEHOLDER = {
+    "mmc-recorded": {"p": [0.1, 0.1, 0.1, 0.1]},
+    "mmc-geometric": {"p": [0.1, 0.1, 0.1, 0.1]},
+    "meanfield": {"p": [0.1, 0.1, 0.1, 0.1]},
+}
+TARGETS = {
+    "mesa_ratio": 300.0,
+    "limit_ratio": 2.0,
+    "mma100": 2000.0,
+    "mma4": 20000.0,
+    "mma10k": 6.0,
+}
+
+
+def one_thread() -> None:
+    import numba
+
+    numba.set_num_threads(1)
+
+
+def timed(fn, *args, **kwargs) -> tuple[float, float]:
+    """(wall seconds, CPU seconds of this process) of one call."""
+    w0, c0 = time.perf_counter(), time.process_time()
+    fn(*args, **kwargs)
+    return time.perf_counter() - w0, time.process_time() - c0
+
+
+def model_options(name: str) -> tuple[dict | None, str]:
+    """Options for a model's simulate (calibration files where present) and a note."""
+    opts, missing = {}, []
+    for key, fname in CALIBRATION_OPTIONS.get(name, {}).items():
+        path = CALIBRATION / fname
+        if path.exists():
+            opts[key] = str(path)
+        else:
+            missing.append(f"results/calibration/{fname}")
+    if not missing:
+        return opts, ""
+    if name in PLACEHOLDER:
+        return PLACEHOLDER[name], f"no {', '.join(missing)}: placeholder probabilities"
+    if name == "mmr-lattice":
+        return {}, "d(N) solved in the run"
+    return None, f"skipped: needs {', '.join(missing)}"
+
+
+def time_model(
+    sim, scen: Scenario, n: int, seed: int, repeat: int, budget_s: float, **opts
+) -> dict:
+    """Median wall / CPU seconds of one full run; extrapolated from a shorter run if slow."""
+    sim(scen.with_(n_steps=3), n, 1, seed, record_traj=False, **opts)  # compile
+    probe = min(scen.n_steps, 50)
+    w, _ = timed(sim, scen.with_(n_steps=probe), n, 1, seed, record_traj=False, **opts)
+    steps = scen.n_steps
+    if w * scen.n_steps / probe > budget_s:
+        steps = max(probe, int(budget_s / max(w, 1e-9) * probe / max(repeat, 1)))
+        steps = min(steps, scen.n_steps)
+    walls, cpus = [], []
+    for rep in range(repeat):
+        w, c = timed(
+            sim, scen.with_(n_steps=steps), n, 1, seed + 1 + rep, record_traj=False, **opts
+        )
+        walls.append(w * scen.n_steps / steps)
+        cpus.append(c * scen.n_steps / steps)
+    return {
+        "wall_s": float(np.median(walls)),
+        "cpu_s": float(np.median(cpus)),
+        "timed_steps": steps,
+        "repeat": repeat,
+    }
+
+
+def section_models(cfg: dict, ns: list[int], repeat: int, budget_s: float, seed: int):
+    rows = []
+    for name in MODELS:
+        try:
+            sim = model_function(name)
+        except NotImplementedError as exc:
+            rows.append({"model": name, "note": f"skipped: {exc}"})
+            continue
+        opts, note = model_options(name)
+        if opts is None:
+            rows.append({"model": name, "note": note})
+            continue
+        for n in ns:
+            scen = Scenario.from_config(cfg, traj="eight")
+            if n - 1 < max(scen.ks):
+                scen = scen.with_(ks=(1,))
+            print(f"  {name} N={n}", flush=True)
+            try:
+                t = time_model(sim, scen, n, seed, repeat, budget_s, **opts)
+            except (ValueError, TypeError, FileNotFoundError, KeyError) as exc:
+                rows.append({"model": name, "n": n, "note": f"failed: {exc}"})
+                break
+            extra = (
+                ""
+                if t["timed_steps"] == scen.n_steps
+                else f"extrapolated from {t['timed_steps']} steps"
+            )
+            rows.append(
+                {
+                    "model": name,
+                    "n": n,
+                    **t,
+                    "speedup": speedup(t["wall_s"], scen.n_steps, scen.dt),
+                    "speedup_cpu": speedup(t["cpu_s"], scen.n_steps, scen.dt),
+                    "robot_steps_per_s": n * scen.n_steps / t["wall_s"],
+                    "paper": paper_speedup("mmr-gmm" if name == "mmr-lattice" else name, n),
+                    "note": "; ".join(x for x in (note, extra) if x),
+                }
+            )
+    df = pd.DataFrame(rows)
+    if "n" in df:
+        df["n"] = df["n"].astype("Int64")
+    return df
+
+
+def section_mesa(scen: Scenario, stat_n: int, stat_runs: int, speed_steps: int, seed: int):
+    import mesa
+    import mesa_peer
+
+    from flockpipe.metrics import time_mean
+
+    print(f"  Mesa metrics check N={stat_n}, {stat_runs} runs", flush=True)
+    ours = time_mean(
+        absolute.simulate(scen, stat_n, stat_runs, seed, record_traj=False).metrics, scen.k_start
+    )
+    peer = time_mean(mesa_peer.simulate(scen, stat_n, stat_runs, seed), scen.k_start)
+    check = mesa_peer.same_distribution(ours, peer)
+    speed = []
+    for controller in ("python", "compiled"):
+        print(f"  Mesa speed N=100 ({controller} controller, {speed_steps} steps)", flush=True)
+        short = scen.with_(n_steps=speed_steps)
+        mesa_peer.simulate(scen.with_(n_steps=3), 100, 1, seed, controller)
+        w, c = timed(mesa_peer.simulate, short, 100, 1, seed, controller)
+        f = scen.n_steps / speed_steps
+        speed.append(
+            {
+                "peer": f"Mesa {mesa.__version__}, {controller} controller",
+                "wall_s": w * f,
+                "cpu_s": c * f,
+                "timed_steps": speed_steps,
+            }
+        )
+    return check, pd.DataFrame(speed)
+
+
+def section_limit(scen: Scenario, ns: list[int], repeat: int, seed: int):
+    rows = []
+    for n in ns:
+        lim = limit.time_limit(scen, n, seed, repeat)
+        t = time_model(
+            absolute.simulate, scen.with_(ks=(1,) if n < 4 else scen.ks), n, seed, repeat, 1e9
+        )
+        rows.append(
+            {
+                "n": n,
+                "limit_s": lim,
+                "mma_s": t["wall_s"],
+                "ratio": t["wall_s"] / lim,
+                "robot_steps_per_s_limit": n * scen.n_steps / lim,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def section_scaling(scen: Scenario, ns: list[int], steps: int, full_n: int, seed: int):
+    """All pairs against the cell list: ``steps`` steps up to N = 1000 (the crossover), then
+    200 steps of the cell list and 20 of all pairs (the sparse start of a run)."""
+    rows = []
+    for n in ns:
+        for mode in ("all", "cells"):
+            st = steps if n <= 1000 else (200 if mode == "cells" else 20)
+            print(f"  scaling N={n} {mode} ({st} steps)", flush=True)
+            short = scen.with_(n_steps=st)
+            poses = initial_poses(seed, "mma", "eight", n, 1, scen.robot.diameter)
+            states = absolute.kernel_states(seed, "mma", n, "eight", n_runs=1)
+            absolute.run_arrays(scen.with_(n_steps=2), poses, states, True, False, neighbours=mode)
+            w, c = timed(absolute.run_arrays, short, poses, states, True, False, neighbours=mode)
+            rows.append(
+                {
+                    "n": n,
+                    "neighbours": mode,
+                    "steps": st,
+                    "wall_s": w,
+                    "cpu_s": c,
+                    "robot_steps_per_s": n * st / w,
+                }
+            )
+    scal = pd.DataFrame(rows)
+    print(f"  full run N={full_n} (as `flockpipe bench mma --n {full_n}`)", flush=True)
+    absolute.simulate(scen.with_(n_steps=2), full_n, 1, seed, record_traj=False)
+    w, c = timed(absolute.simulate, scen, full_n, 1, seed + 1, record_traj=False)
+    full = {
+        "n": full_n,
+        "wall_s": w,
+        "cpu_s": c,
+        "speedup": speedup(w, scen.n_steps, scen.dt),
+        "robot_steps_per_s": full_n * scen.n_steps / w,
+        "neighbours": "cells" if absolute.use_cell_list(full_n) else "all",
+    }
+    return scal, full
+
+
+def crossover(scal: pd.DataFrame) -> str:
+    piv = scal.pivot(index="n", columns="neighbours", values="robot_steps_per_s").dropna()
+    wins = piv[piv["cells"] > piv["all"]]
+    if wins.empty:
+        return "the cell list did not overtake all pairs at the N measured"
+    return (
+        f"the cell list is faster from N = {int(wins.index.min())} on among the N measured "
+        f'(uM-A switches at N >= {absolute.CELL_LIST_MIN_N}, `neighbours="auto"`)'
+    )
+
+
+def section_profiles(cfg: dict, profile_n: int, big_n: int, steps: int, seed: int):
+    scen = Scenario.from_config(cfg, traj="eight")
+    stages = []
+    for n, cells in ((profile_n, False), (big_n, True)):
+        print(f"  profile uM-A N={n}", flush=True)
+        s = scen.with_(n_steps=steps if n > profile_n else scen.n_steps)
+        p0 = initial_poses(seed, "mma", "eight", n, 1, s.robot.diameter)
+        states = absolute.kernel_states(seed, "mma", n, "eight", n_runs=1)
+        poses = absolute.run_arrays(s, p0, states, True, True)[2][0]
+        t = profile_mma.stage_times(s, poses, cells, repeat=3 if n <= profile_n else 1)
+        prev = 0.0
+        for name in profile_mma.STAGES:
+            stages.append(
+                {
+                    "n": n,
+                    "neighbours": "cells" if cells else "all",
+                    "stage": name,
+                    "added_s": t[name] - prev,
+                    "share": (t[name] - prev) / t[profile_mma.STAGES[-1]],
+                }
+            )
+            prev = t[name]
+    prof = {}
+    for name in MODELS:
+        if name in ("mma", "mma-nokin"):
+            continue
+        try:
+            sim = model_function(name)
+        except NotImplementedError:
+            continue
+        opts, _ = model_options(name)
+        if opts is None:
+            continue
+        s = scen.with_(n_steps=min(steps, scen.n_steps))
+        try:
+            sim(s.with_(n_steps=3), 20, 1, seed, record_traj=False, **opts)
+            pr = cProfile.Profile()
+            pr.enable()
+            sim(s, 20, 1, seed, record_traj=False, **opts)
+            pr.disable()
+        except (ValueError, TypeError, FileNotFoundError, KeyError) as exc:
+            prof[name] = f"failed: {exc}"
+            continue
+        buf = io.StringIO()
+        pstats.Stats(pr, stream=buf).sort_stats("tottime").print_stats(6)
+        prof[name] = _top_lines(buf.getvalue())
+    return pd.DataFrame(stages), prof
+
+
+def _top_lines(text: str) -> str:
+    lines = text.splitlines()
+    for i, line in enumerate(lines):
+        if line.strip().startswith("ncalls"):
+            body = [
+                re.sub(r"/\S*/site-packages/|" + re.escape(str(ROOT)) + "/", "", ln)
+                for ln in lines[i:]
+                if ln.strip()
+            ]
+            total = next((ln for ln in lines if "function calls" in ln), "").strip()
+            return "\n".join([total, *body])
+    return text
+
+
+def machine() -> dict:
+    cpu = platform.processor()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    vers = {}
+    for pkg in (
+        "flockpipe",
+        "numpy",
+        "numba",
+        "llvmlite",
+        "scipy",
+        "pandas",
+        "mesa",
+        "mujoco",
+        "scikit-learn",
+    ):
+        try:
+            vers[pkg] = im.version(pkg)
+        except im.PackageNotFoundError:
+            vers[pkg] = "not installed"
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            check=False,
+        ).stdout.strip()
+    except OSError:
+        commit = "?"
+    return {
+        "cpu": cpu,
+        "cores": os.cpu_count(),
+        "os": platform.platform(),
+        "python": platform.python_version(),
+        "versions": vers,
+        "commit": commit,
+        "load": os.getloadavg(),
+    }
+
+
+def md_table(df: pd.DataFrame, fmt: dict | None = None) -> str:
+    fmt = fmt or {}
+    cols = list(df.columns)
+    out = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for _, r in df.iterrows():
+        cells = []
+        for c in cols:
+            v = r[c]
+            if isinstance(v, float) and math.isnan(v):
+                cells.append("")
+            elif c in fmt:
+                cells.append(fmt[c](v))
+            else:
+                cells.append(str(v))
+        out.append("| " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
+def g(x: float) -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return ""
+    if abs(x) >= 100:
+        return f"{x:,.0f}"
+    if abs(x) >= 1:
+        return f"{x:.2f}"
+    return f"{x:.3g}"
+
+
+def table3(models: pd.DataFrame) -> str:
+    ok = models.dropna(subset=["speedup"]) if "speedup" in models else models.iloc[0:0]
+    lines = []
+    if not ok.empty:
+        wide = ok.pivot(index="n", columns="model", values="speedup")
+        paper = ok.pivot(index="n", columns="model", values="paper")
+        cols = ["N"]
+        for m in wide.columns:
+            cols += [m, f"{m} (paper)"]
+        body = []
+        for n in wide.index:
+            row = [str(n)]
+            for m in wide.columns:
+                row += [g(wide.loc[n, m]), g(paper.loc[n, m])]
+            body.append(row)
+        lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+        lines += ["| " + " | ".join(r) + " |" for r in body]
+    return "\n".join(lines)
+
+
+def lead_block(path: Path) -> str:
+    if path.exists():
+        text = path.read_text()
+        if LEAD_BEGIN in text and LEAD_END in text:
+            return text[text.index(LEAD_BEGIN) : text.index(LEAD_END) + len(LEAD_END)]
+    return f"{LEAD_BEGIN}\n## Workflow timings\n\n(maintained by the lead)\n{LEAD_END}"
+
+
+def verdict(ok: bool) -> str:
+    return "met" if ok else "**missed**"
+
+
+def write_report(
+    path: Path,
+    info: dict,
+    args,
+    models,
+    check,
+    mesa_speed,
+    lim,
+    scal,
+    full,
+    stages,
+    prof,
+    mma_ref,
+    wall_total: float,
+    load_end,
+) -> None:
+    v = info["versions"]
+    ver = ", ".join(f"{k} {x}" for k, x in v.items())
+    m100 = mma_ref.get(100)
+    m4 = mma_ref.get(4)
+    out = [
+        "# BENCHMARKS",
+        "",
+        f"Generated by `{args.command}` on {info['date']} in {wall_total / 60:.1f} min "
+        f"(commit {info['commit']}). Regenerate with that one command.",
+        "",
+        f"- Machine: {info['cpu']}, {info['cores']} cores, {info['os']}; Python {info['python']}",
+        f"- Versions: {ver}",
+        f"- Load average (1, 5, 15 min) at start {tuple(round(x, 2) for x in info['load'])}, "
+        f"at end {tuple(round(x, 2) for x in load_end)}: with load above 1 other jobs shared "
+        "the CPU and wall times are inflated; CPU seconds are less affected.",
+        "- One thread (numba, BLAS); JIT compilation excluded (warm-up run first); figures are "
+        f"medians of {args.repeat} runs with fresh seeds; speed-up = 120 s / wall s of one run "
+        "of 2400 steps; throughput = N * steps / wall s.",
+        "",
+        "## Table 3: speed-ups, ours beside the paper's",
+        "",
+        "Paper: Intel i9-11900, one thread, sub-uM in Webots. uM-R (paper) is the paper's uM-R "
+        "(GMM) figure, shown beside both uM-R variants.",
+        "",
+        table3(models),
+        "",
+        "All measurements:",
+        "",
+        md_table(
+            models,
+            {
+                c: g
+                for c in ("wall_s", "cpu_s", "speedup", "speedup_cpu", "robot_steps_per_s", "paper")
+            },
+        ),
+        "",
+        "## Targets",
+        "",
+    ]
+    mesa_py = mesa_speed.iloc[0]
+    ratio = mesa_py["wall_s"] / m100 if m100 else float("nan")
+    lim100 = lim[lim["n"] == 100]
+    lratio = float(lim100["ratio"].iloc[0]) if not lim100.empty else float("nan")
+    targets = [
+        (
+            "uM-A N = 100 >= 2,000x real time",
+            g(120.0 / m100) + "x" if m100 else "",
+            verdict(bool(m100) and 120.0 / m100 >= TARGETS["mma100"]),
+        ),
+        (
+            "uM-A N = 4 >= 20,000x real time",
+            g(120.0 / m4) + "x" if m4 else "",
+            verdict(bool(m4) and 120.0 / m4 >= TARGETS["mma4"]),
+        ),
+        (
+            "uM-A >= 300x faster than Mesa at N = 100",
+            f"{g(ratio)}x",
+            verdict(ratio >= TARGETS["mesa_ratio"]),
+        ),
+        ("uM-A N = 100 <= 2x the limit kernel", f"{g(lratio)}x", verdict(lratio <= 2.0)),
+        (
+            f"uM-A N = {full['n']:,}: 120 s in < 20 s (>= 6x)",
+            f"{full['wall_s']:.1f} s wall, {full['cpu_s']:.1f} s CPU ({g(full['speedup'])}x)",
+            verdict(full["speedup"] >= TARGETS["mma10k"]),
+        ),
+    ]
+    out += ["| target | measured | |", "|---|---|---|"]
+    out += [f"| {a} | {b} | {c} |" for a, b, c in targets]
+    out += [
+        "",
+        "## The peer: the same uM-A scenario as a Mesa model",
+        "",
+        "`benchmarks/mesa_peer.py`: Mesa agents in a `ContinuousSpace`, neighbours from "
+        "`get_neighbors(pos, R_w)`, NumPy sensor noise (same sigmas), synchronous update, the "
+        "same controller and kinematics source (`control.py`, `kinematics.py`) executed by the "
+        "interpreter (`python`) or numba-compiled (`compiled`, kind to Mesa), metrics per step "
+        "by `metrics_of_positions`. The same initial placements as uM-A (same seed), independent "
+        "noise streams (Mesa's NumPy generator).",
+        "",
+        f"Metrics first (eq. 5 means per run, eight trajectory, N = {args.mesa_n}): "
+        "Mann-Whitney U and Kolmogorov-Smirnov p-values; p above 0.05 means no evidence of a "
+        "difference.",
+        "",
+        md_table(check, {"p_mann_whitney": lambda x: f"{x:.3f}", "p_ks": lambda x: f"{x:.3f}"}),
+        "",
+        "Speed at N = 100 (one run of 2400 steps, extrapolated from the steps timed):",
+        "",
+        md_table(
+            mesa_speed.assign(mma_s=m100, ratio=mesa_speed["wall_s"] / m100),
+            {"wall_s": g, "cpu_s": g, "mma_s": g, "ratio": lambda x: f"{g(x)}x"},
+        ),
+        "",
+        "## The limit",
+        "",
+        "`benchmarks/limit.py`: per step and robot the distance to every other robot and, within "
+        "R_w, u(z) (eq. 2, `control.action`) summed into the flocking vector, then a holonomic "
+        "move: no noise, no heading, no wheels, no metrics. uM-A on top: two normal draws and a "
+        "rotation (cos, sin) per reading, the flocking vector from the noisy readings, per robot "
+        "the body-frame rotation, atan2/hypot/cos of the wheel conversion and the arc (sin, cos), "
+        "and the k nearest for M_c, M_d. The stage profile below shows which of these costs what.",
+        "",
+        md_table(lim, {"limit_s": g, "mma_s": g, "ratio": lambda x: f"{g(x)}x"}),
+        "",
+        "## Flocks of 10,000",
+        "",
+        "uM-A with all pairs against the cell list (cells of side R_w, `neighbours.py`), from the "
+        "random initial placement, over the steps given (N > 1000: the first steps only, when "
+        "the flock is sparser than later, so those rates are upper bounds). The two paths "
+        "give bit-identical results: same neighbours, "
+        "noise drawn in the same order (neighbour indices sorted), same kNN metrics "
+        "(`tests/test_neighbours.py`).",
+        "",
+        md_table(scal, {"wall_s": g, "cpu_s": g, "robot_steps_per_s": g}),
+        "",
+        f"Crossover: {crossover(scal)}.",
+        "",
+        f"Full run, N = {full['n']:,}, 2400 steps, eight trajectory, metrics every step "
+        f"(`simulate`, as `flockpipe bench mma --n {full['n']}`; initial placement included): "
+        f"{full['wall_s']:.1f} s wall, {full['cpu_s']:.1f} s CPU, speed-up "
+        f"{g(full['speedup'])}, {g(full['robot_steps_per_s'])} robot-steps/s.",
+        "",
+        "## Where the time goes",
+        "",
+        "uM-A, its step replayed on the poses of one run, one stage added at a time "
+        "(`profile_mma.py`; added_s is the cost of the stage, share its part of the total):",
+        "",
+        md_table(stages, {"added_s": g, "share": lambda x: f"{100 * x:.0f} %"}),
+        "",
+    ]
+    for name, text in prof.items():
+        out += [
+            f"{name} (cProfile of one run, N = 20, {args.profile_steps} steps, top by own time):",
+            "",
+            "```",
+            text,
+            "```",
+            "",
+        ]
+    out += [lead_block(path), ""]
+    path.write_text("\n".join(out))
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    p.add_argument("--quick", action="store_true", help="fewer N, repeats and steps")
+    p.add_argument("--out", default=str(ROOT / "BENCHMARKS.md"))
+    p.add_argument("--config", default=str(ROOT / "config" / "config.yaml"))
+    p.add_argument("--seed", type=int, default=2023)
+    args = p.parse_args(argv)
+    args.command = "python benchmarks/run.py" + (" --quick" if args.quick else "")
+    one_thread()
+    cfg = yaml.safe_load(Path(args.config).read_text())
+    ns = list(cfg["experiment"]["n_robots"])
+    args.repeat = 3 if args.quick else 5
+    args.mesa_n = 10
+    args.profile_steps = 200 if args.quick else 400
+    info = machine()
+    info["date"] = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    t_start = time.perf_counter()
+    scen = Scenario.from_config(cfg, traj="eight")
+    print("1. models", flush=True)
+    models = section_models(
+        cfg, [4, 100] if args.quick else ns, args.repeat, 10.0 if args.quick else 20.0, args.seed
+    )
+    mma = (
+        models[models["model"] == "mma"].set_index("n")["wall_s"].to_dict()
+        if "wall_s" in models
+        else {}
+    )
+    print("2. Mesa peer", flush=True)
+    check, mesa_speed = section_mesa(
+        scen, args.mesa_n, 6 if args.quick else 20, 240 if args.quick else 2400, args.seed
+    )
+    print("3. limit", flush=True)
+    lim = section_limit(scen, [4, 100] if args.quick else ns, args.repeat, args.seed)
+    print("4. scaling", flush=True)
+    scal, full = section_scaling(
+        scen,
+        [100, 300, 1000, 10_000] if args.quick else [100, 200, 300, 500, 1000, 2000, 10_000],
+        600 if args.quick else 2400,
+        10_000,
+        args.seed,
+    )
+    print("5. profiles", flush=True)
+    stages, prof = section_profiles(cfg, 100, 10_000, args.profile_steps, args.seed)
+    write_report(
+        Path(args.out),
+        info,
+        args,
+        models,
+        check,
+        mesa_speed,
+        lim,
+        scal,
+        full,
+        stages,
+        prof,
+        mma,
+        time.perf_counter() - t_start,
+        os.getloadavg(),
+    )
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

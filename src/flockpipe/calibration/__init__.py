@@ -1,0 +1,1 @@
+"""Calibrators: pure functions from simulation artifacts to small parameter tables."""

@@ -1,0 +1,430 @@
+"""uM-C, the canonical microscopic model (Section 4): zone counts of each robot's neighbours.
+
+Every robot is one Markov chain on its counts (N_R, N_F, N_A), N_R + N_F + N_A = N_ngb (eq. 18).
+Per step each neighbour in R moves to F with probability p_R-F, each in F to R or A with p_F-R or
+p_F-A, each in A to F with p_A-F, independently (eqs. 6-7): the new counts are binomial draws.
+The probabilities are recorded from uM-A (Table 1, ``source="recorded"``) or geometric (eq. 8)
+times Gamma (eq. 9, Table 2, ``source="geometric"``). M_d,k follows from the counts: the k nearest
+fill R first, then F, so M_d,k = min(N_F, max(0, k - N_R)) / k.
+
+Sampling: the count vector takes S = (N_ngb + 1)(N_ngb + 2) / 2 values, so the exact one-step law
+of eq. 7 (the convolution of the four binomials) is tabulated once per run set, and a step of a
+chain is one draw from Walker's alias table of its row: one 64-bit random number per chain-step
+instead of N_ngb Bernoulli trials, with the same distribution (terms below 1e-15 are dropped).
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+import os
+from typing import Any
+
+import numba as nb
+import numpy as np
+
+from flockpipe.geometry import (
+    initial_fractions,
+    n_neighbours,
+    transition_zone_probabilities,
+    zone_radii,
+)
+from flockpipe.metrics import check_ks
+from flockpipe.models.base import Result, metrics_frame
+from flockpipe.rng import kernel_states, next_u64, uniform
+from flockpipe.scenario import Scenario
+
+SOURCES = ("recorded", "geometric")
+MODEL_NAMES = {"recorded": "mmc-recorded", "geometric": "mmc-geometric"}
+UNVISITED_P = (
+    0.5  # outflow of a zone uM-A never visited after k_start: Section 4.2.2's random guess
+)
+_DROP = 1e-15
+_TINY = 1e-18  # partial products below this cannot lift a next-state probability over _DROP
+_U32 = np.uint64(0xFFFFFFFF)
+_U16 = np.uint64(0xFFFF)
+_S32 = np.uint64(32)
+_S16 = np.uint64(16)
+_FULL = np.uint64(0xFFFFFFFF)  # threshold of a slot that always keeps its own column
+
+
+@nb.njit(cache=True, inline="always")
+def md_from_counts(n_r, n_f, k):
+    """M_d,k of one robot from its zone counts: min(N_F, max(0, k - N_R)) / k (works for reals)."""
+    return min(n_f, max(0.0, k - n_r)) / k
+
+
+@nb.njit(cache=True)
+def _binomial_pmfs(p, n_max):
+    """pmf[n, j] = P(Bin(n, p) = j) for n, j <= n_max, by the Pascal recursion."""
+    pmf = np.zeros((n_max + 1, n_max + 1))
+    pmf[0, 0] = 1.0
+    for n in range(1, n_max + 1):
+        pmf[n, 0] = pmf[n - 1, 0] * (1.0 - p)
+        for j in range(1, n + 1):
+            pmf[n, j] = pmf[n - 1, j] * (1.0 - p) + pmf[n - 1, j - 1] * p
+    return pmf
+
+
+@nb.njit(cache=True)
+def state_tables(n_ngb):
+    """Index of every count vector: sid[n_R, n_A] -> state, and counts[state] = (n_R, n_F, n_A)."""
+    sid = -np.ones((n_ngb + 1, n_ngb + 1), dtype=np.int64)
+    n_states = (n_ngb + 1) * (n_ngb + 2) // 2
+    counts = np.empty((n_states, 3), dtype=np.int64)
+    s = 0
+    for r in range(n_ngb + 1):
+        for a in range(n_ngb + 1 - r):
+            sid[r, a] = s
+            counts[s, 0] = r
+            counts[s, 1] = n_ngb - r - a
+            counts[s, 2] = a
+            s += 1
+    return sid, counts
+
+
+@nb.njit(cache=True)
+def _transition_row(r, f, a, b_rf, b_fr, b_fa, b_af, grid, xbuf, ybuf):
+    """grid[r', a'] = P(next counts = (r', ., a') | (r, f, a)) under eq. 7 (F-R first, then F-A)."""
+    grid[:, :] = 0.0
+    for b in range(f + 1):  # b neighbours F -> R
+        wb = b_fr[f, b]
+        if wb < _TINY:
+            continue
+        xbuf[:] = 0.0
+        for i in range(r + 1):  # i neighbours R -> F
+            xbuf[r - i + b] += b_rf[r, i]
+        ybuf[:] = 0.0
+        for c in range(f - b + 1):  # c of the remaining F -> A
+            wc = b_fa[f - b, c]
+            if wc < _TINY:
+                continue
+            for d in range(a + 1):  # d neighbours A -> F
+                ybuf[a - d + c] += wc * b_af[a, d]
+        for rr in range(r + b + 1):
+            xr = wb * xbuf[rr]
+            if xr > _TINY:
+                for aa in range(a + f - b + 1):
+                    grid[rr, aa] += xr * ybuf[aa]
+
+
+@nb.njit(cache=True)
+def new_table(p, n_ngb):
+    """Empty alias table of the one-step law of eq. 7: (pmfs, sid, counts, rows, packed, scratch).
+
+    Rows are built on a chain's first visit (:func:`build_row`): a run visits few of the S states.
+    ``scratch`` is the work space of the row builder.
+    rows[s] = (offset, length) in ``packed``, length -1 while unbuilt; each slot of ``packed`` is
+    (threshold << 32) | (column << 16) | alias, column and alias being state indices.
+    """
+    sid, counts = state_tables(n_ngb)
+    n_states = counts.shape[0]
+    pmfs = np.empty((4, n_ngb + 1, n_ngb + 1))
+    pmfs[0] = _binomial_pmfs(p[0], n_ngb)  # R -> F
+    pmfs[1] = _binomial_pmfs(p[1], n_ngb)  # F -> R
+    pmfs[2] = _binomial_pmfs(p[2] / (1.0 - p[1]) if p[1] < 1.0 else 0.0, n_ngb)  # F -> A | not R
+    pmfs[3] = _binomial_pmfs(p[3], n_ngb)  # A -> F
+    rows = np.empty((n_states, 2), dtype=np.int64)
+    rows[:, 0] = 0
+    rows[:, 1] = -1
+    scratch = np.empty((n_ngb + 3) * (n_ngb + 1) + 6 * n_states)
+    return pmfs, sid, counts, rows, np.empty(n_states * n_states, dtype=np.uint64), scratch
+
+
+@nb.njit(cache=True)
+def build_row(s, pmfs, sid, counts, rows, packed, scratch):
+    """Tabulate row s: the exact law of the next counts, then Walker's alias slots (Vose).
+
+    ``scratch`` holds the work arrays; rows are appended to ``packed`` after the last built one.
+    """
+    n_ngb = sid.shape[0] - 1
+    n_states = counts.shape[0]
+    m1 = n_ngb + 1
+    grid = scratch[: m1 * m1].reshape((m1, m1))
+    xbuf = scratch[m1 * m1 : m1 * m1 + m1]
+    ybuf = scratch[m1 * m1 + m1 : m1 * m1 + 2 * m1]
+    work = scratch[m1 * (m1 + 2) :]
+    _transition_row(
+        counts[s, 0],
+        counts[s, 1],
+        counts[s, 2],
+        pmfs[0],
+        pmfs[1],
+        pmfs[2],
+        pmfs[3],
+        grid,
+        xbuf,
+        ybuf,
+    )
+    prob = work[:n_states]
+    cols = work[n_states : 2 * n_states].view(np.int64)
+    m = 0
+    total = 0.0
+    for rr in range(n_ngb + 1):
+        for aa in range(n_ngb + 1 - rr):
+            w = grid[rr, aa]
+            if w > _DROP:
+                cols[m] = sid[rr, aa]
+                prob[m] = w
+                total += w
+                m += 1
+    thresh = work[2 * n_states : 3 * n_states].view(np.uint64)
+    alias = work[3 * n_states : 4 * n_states].view(np.int64)
+    small = work[4 * n_states : 5 * n_states].view(np.int64)
+    large = work[5 * n_states : 6 * n_states].view(np.int64)
+    alias[:m] = cols[:m]
+    ns = 0
+    nl = 0
+    for j in range(m):
+        prob[j] = prob[j] * m / total
+        thresh[j] = _FULL
+        if prob[j] < 1.0:
+            small[ns] = j
+            ns += 1
+        else:
+            large[nl] = j
+            nl += 1
+    while ns > 0 and nl > 0:
+        ns -= 1
+        j = small[ns]
+        g = large[nl - 1]
+        thresh[j] = np.uint64(prob[j] * 4294967296.0)
+        alias[j] = cols[g]
+        prob[g] = prob[g] + prob[j] - 1.0
+        if prob[g] < 1.0:
+            nl -= 1
+            small[ns] = g
+            ns += 1
+    off = 0
+    for t in range(n_states):  # rows are packed back to back: the next free slot follows them
+        if rows[t, 1] > 0:
+            off = max(off, rows[t, 0] + rows[t, 1])
+    for j in range(m):
+        packed[off + j] = (thresh[j] << _S32) | (np.uint64(cols[j]) << _S16) | np.uint64(alias[j])
+    rows[s, 0] = off
+    rows[s, 1] = m
+
+
+@nb.njit(cache=True)
+def row_law(table, s):
+    """The next-state probabilities of state s as the alias table encodes them (for tests)."""
+    pmfs, sid, counts, rows, packed, scratch = table
+    if rows[s, 1] < 0:
+        build_row(s, pmfs, sid, counts, rows, packed, scratch)
+    law = np.zeros(counts.shape[0])
+    off, m = rows[s, 0], rows[s, 1]
+    for j in range(m):
+        e = packed[off + j]
+        keep = float(e >> _S32) / 4294967296.0 if (e >> _S32) != _FULL else 1.0
+        law[np.int64((e >> _S16) & _U16)] += keep / m
+        law[np.int64(e & _U16)] += (1.0 - keep) / m
+    return law
+
+
+@nb.njit(cache=True)
+def _initial_state(n_ngb, fractions, sid, state):
+    """Counts of one chain at k = 0: each neighbour's zone drawn from the eqs. 10-12 fractions."""
+    r = 0
+    a = 0
+    for _ in range(n_ngb):
+        u = uniform(state)
+        if u < fractions[0]:
+            r += 1
+        elif u >= fractions[0] + fractions[1]:
+            a += 1
+    return sid[r, a]
+
+
+@nb.njit(cache=True)
+def run_chains(n_chains, n_steps, fractions, table, md_table, state, md_out, states_out, record):
+    """One run: n_chains chains for n_steps steps; md_out[k] is the chain mean of md_table.
+
+    With ``record`` the state of every chain at every step goes to states_out (S+1, chains).
+    """
+    pmfs, sid, counts, rows, packed, scratch = table
+    n_ngb = sid.shape[0] - 1
+    cur = np.empty(n_chains, dtype=np.int64)
+    for c in range(n_chains):
+        cur[c] = _initial_state(n_ngb, fractions, sid, state)
+    n_k = md_table.shape[1]
+    inv = 1.0 / n_chains
+    for k in range(n_steps + 1):
+        for ik in range(n_k):
+            acc = 0.0
+            for c in range(n_chains):
+                acc += md_table[cur[c], ik]
+            md_out[k, ik] = acc * inv
+        if record:
+            states_out[k, :] = cur
+        if k == n_steps:
+            break
+        for c in range(n_chains):  # one alias draw: slot from the high 32 bits, accept from the low
+            s = cur[c]
+            if rows[s, 1] < 0:
+                build_row(s, pmfs, sid, counts, rows, packed, scratch)
+            u = next_u64(state)
+            off = rows[s, 0]
+            e = packed[off + np.int64(((u >> _S32) * np.uint64(rows[s, 1])) >> _S32)]
+            keep = (u & _U32) < (e >> _S32)
+            cur[c] = np.int64((e >> _S16) & _U16) if keep else np.int64(e & _U16)
+
+
+def md_table(counts: np.ndarray, ks: np.ndarray) -> np.ndarray:
+    """M_d,k of every state (rows) and k (columns)."""
+    nr = counts[:, 0:1].astype(float)
+    nf = counts[:, 1:2].astype(float)
+    k = np.asarray(ks, dtype=float)[None, :]
+    return np.minimum(nf, np.maximum(0.0, k - nr)) / k
+
+
+def check_probabilities(p) -> np.ndarray:
+    """(p_R-F, p_F-R, p_F-A, p_A-F) as float64, each in [0, 1] and p_F-R + p_F-A <= 1."""
+    arr = np.asarray(p, dtype=np.float64).reshape(-1)
+    if arr.size != 4 or not np.all(np.isfinite(arr)):
+        raise ValueError(f"need four finite probabilities (R-F, F-R, F-A, A-F), got {p!r}")
+    if np.any(arr < 0) or np.any(arr > 1) or arr[1] + arr[2] > 1 + 1e-12:
+        raise ValueError(f"probabilities must lie in [0, 1] with p_F-R + p_F-A <= 1, got {arr}")
+    return arr
+
+
+@functools.lru_cache(maxsize=64)
+def _from_file(path: str, kind: str, mtime_ns: int, size: int, derive, *args):
+    """``derive(table, *args)`` of a calibration file, computed once per file version."""
+    from flockpipe.io import read_table
+
+    return derive(read_table(path, kind), *args)
+
+
+def _calibration(obj: Any, kind: str, derive, *args):
+    """``derive(table, *args)`` of a calibration table given as a DataFrame or a Parquet path
+    (a path is read once per process and file version: path, mtime, size)."""
+    if isinstance(obj, (str, os.PathLike)):
+        stat = os.stat(obj)
+        key = (os.fspath(obj), kind, stat.st_mtime_ns, stat.st_size)
+        return copy.deepcopy(_from_file(*key, derive, *args))
+    return derive(obj, *args)
+
+
+def chain_probabilities(
+    scenario: Scenario,
+    n_robots: int,
+    source: str,
+    *,
+    p=None,
+    transitions=None,
+    gamma=None,
+    speed: float | None = None,
+    R_p: float | None = None,
+) -> np.ndarray:
+    """The four transition probabilities of the chains at N = n_robots.
+
+    ``p`` (explicit list) wins. ``recorded``: Table 1 row of N from ``transitions`` (path or table);
+    a zone uM-A never visited after k_start gets outflow UNVISITED_P. ``geometric``: eq. 8 with
+    V = ``speed`` (default: the speed stored in the gamma table) times Gamma (eq. 9) from
+    ``gamma`` (path, table, or list of four).
+    """
+    if p is not None:
+        return check_probabilities(p)
+    if source == "recorded":
+        if transitions is None:
+            raise ValueError("uM-C recorded needs --option transitions=PATH (or p=[...])")
+        from flockpipe.calibration.transitions import recorded_probabilities
+
+        rec = _calibration(
+            transitions, "transitions", recorded_probabilities, n_robots, scenario.trajectory.kind
+        )
+        return check_probabilities(np.where(np.isnan(rec), UNVISITED_P, rec))
+    if source == "geometric":
+        if gamma is None:
+            raise ValueError("uM-C geometric needs --option gamma=PATH or gamma=[...] and speed=V")
+        from flockpipe.calibration.sysid import gamma_and_speed
+
+        g, v = _calibration(gamma, "gamma", gamma_and_speed)
+        v = v if speed is None else float(speed)
+        if v is None:
+            raise ValueError("uM-C geometric with an explicit gamma list also needs speed=V")
+        return check_probabilities(geometric_probabilities(scenario, v, g, R_p))
+    raise ValueError(f"unknown source {source!r}; choose from {SOURCES}")
+
+
+def geometric_probabilities(scenario: Scenario, speed: float, gamma, R_p: float | None = None):
+    """Eq. 9 per neighbour: P_T(X-Y)|X of eq. 8 at speed V times Gamma_X-Y."""
+    r_r, r_a, r_s = scenario_radii(scenario)
+    rp = scenario.robot.diameter if R_p is None else R_p
+    pt = transition_zone_probabilities(speed, scenario.dt, r_r, r_a, r_s, rp)
+    return pt * np.clip(np.asarray(gamma, dtype=np.float64), 0.0, 1.0)
+
+
+def scenario_radii(scenario: Scenario) -> tuple[float, float, float]:
+    """(R_R, R_A, R_S) of the scenario: D -+ eps and the sensing range R_w."""
+    return zone_radii(scenario.controller.D, scenario.eps, scenario.sensing.range)
+
+
+def chain_start(scenario: Scenario, n_robots: int, init: str) -> tuple[int, np.ndarray]:
+    """(N_ngb of eq. 18, initial zone fractions of eqs. 10-12) of a robot in a flock of N."""
+    n_ngb = n_neighbours(n_robots, scenario.controller.D, scenario.sensing.range)
+    return n_ngb, initial_fractions(*scenario_radii(scenario), mode=init)
+
+
+def run_metadata(
+    model: str,
+    scenario: Scenario,
+    n_robots: int,
+    seed: int,
+    runs: int,
+    p,
+    n_ngb: int,
+    init: str,
+    **extra: Any,
+) -> dict[str, Any]:
+    """Provenance of a uM-C or mean-field run set (stored in the metrics table)."""
+    return {
+        "model": model,
+        "n": n_robots,
+        "traj": scenario.trajectory.kind,
+        "seed": seed,
+        "runs": runs,
+        "param_hash": scenario.param_hash(),
+        "p": np.asarray(p).tolist(),
+        "n_ngb": n_ngb,
+        "init": init,
+        **extra,
+    }
+
+
+def simulate(
+    scenario: Scenario,
+    n_robots: int,
+    n_runs: int,
+    seed: int,
+    source: str = "recorded",
+    record_traj: bool = False,
+    ks=None,
+    init: str = "paper",
+    record_counts: bool = False,
+    **options: Any,
+) -> Result:
+    """uM-C: ``n_runs`` runs of ``n_robots`` chains (one per robot), metrics M_d,k per step.
+
+    ``record_traj`` is accepted and ignored (the model is not spatial). ``options`` are those of
+    :func:`chain_probabilities` (p, transitions, gamma, speed, R_p). With ``record_counts`` the
+    metadata holds ``counts``, an int array (runs, steps + 1, chains, 3) of the zone counts.
+    """
+    karr = check_ks(scenario.ks if ks is None else ks, n_robots)
+    p = chain_probabilities(scenario, n_robots, source, **options)
+    n_ngb, fractions = chain_start(scenario, n_robots, init)
+    table = new_table(p, n_ngb)
+    mdt = md_table(table[2], karr)
+    model = MODEL_NAMES.get(source, "mmc")
+    states = kernel_states(seed, model, n_robots, scenario.trajectory.kind, n_runs=n_runs)
+    steps = scenario.n_steps
+    md = np.empty((n_runs, steps + 1, karr.size))
+    rec = np.empty((n_runs, steps + 1, n_robots) if record_counts else (n_runs, 1, 1), np.int64)
+    for run in range(n_runs):
+        run_chains(
+            n_robots, steps, fractions, table, mdt, states[run], md[run], rec[run], record_counts
+        )
+    meta = run_metadata(model, scenario, n_robots, seed, n_runs, p, n_ngb, init)
+    if record_counts:
+        meta["counts"] = table[2][rec]
+    return Result(metrics=metrics_frame(None, md, karr, scenario.dt), metadata=meta)

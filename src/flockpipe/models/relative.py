@@ -1,0 +1,322 @@
+"""uM-R, the relative microscopic model (Section 5): one robot among an averaged neighbourhood.
+
+A central robot starts at the origin with heading 0 and runs the shared controller (no migration,
+differential-drive kinematics, aggregated sensor) among N_ngb neighbours that stay where they
+were placed. Its metric is eq. 14: M_c,k and M_d,k of its own k nearest neighbours. The
+neighbourhood is drawn per run either from the GMM fitted to uM-A positions (Section 5.2.1:
+N_ngb components without replacement by weight, one position from each) or from the hexagonal
+lattice of edge d(N) plus Gaussian noise (Section 5.2.2). Runs are batched in one numba kernel.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from functools import lru_cache
+
+import numba as nb
+import numpy as np
+import pandas as pd
+
+from flockpipe.calibration.neighbourhood import gmm_components, lattice_spacing
+from flockpipe.control import controller_step, to_body_frame
+from flockpipe.geometry import n_neighbours
+from flockpipe.io import read_table
+from flockpipe.kinematics import diff_drive_step
+from flockpipe.metrics import accumulate_knn, check_ks, nearest_distances
+from flockpipe.models.base import Result, metrics_frame, traj_frame
+from flockpipe.rng import generator, kernel_states
+from flockpipe.scenario import Scenario
+from flockpipe.sensing import aggregated_reading
+
+MODEL_NAMES = {"gmm": "mmr-gmm", "lattice": "mmr-lattice"}
+MAX_PLACEMENT_TRIES = 10_000
+
+
+# --- the kernel ----------------------------------------------------------------------------------
+
+
+# Scalar parameters of the kernel, packed in this order by :func:`kernel_params`.
+_P = ("dt", "D", "z_min", "k_u", "k_w", "axle", "v_max", "gain", "range2", "sig_r", "sig_b", "eps")
+DT, D_, Z_MIN, K_U, K_W, AXLE, V_MAX, GAIN, RANGE2, SIG_R, SIG_B, EPS = range(len(_P))
+
+
+def kernel_params(scenario: Scenario) -> np.ndarray:
+    """The scenario's scalars in the order of ``_P`` (controller, robot, sensor, metric)."""
+    s, c, rb, se = scenario, scenario.controller, scenario.robot, scenario.sensing
+    return np.array(
+        [s.dt, c.D, c.z_min, c.k_u, c.k_w, rb.axle_length, rb.max_wheel_speed, s.motor_gain,
+         se.range**2, se.range_noise, se.bearing_noise, s.eps]
+    )  # fmt: skip
+
+
+@nb.njit(cache=True)
+def _run(nbx, nby, state, n_steps, p, ks, mc_out, md_out, pose_out, record):
+    """One run: the central robot senses, controls and moves; the neighbours stay put (eq. 14)."""
+    D, eps, range2, sig_r, sig_b = p[D_], p[EPS], p[RANGE2], p[SIG_R], p[SIG_B]
+    z_min, k_u, k_w, axle = p[Z_MIN], p[K_U], p[K_W], p[AXLE]
+    v_max, gain, dt = p[V_MAX], p[GAIN], p[DT]
+    n = nbx.size
+    x = 0.0
+    y = 0.0
+    th = 0.0
+    d2 = np.empty(n)
+    rx = np.empty(n)
+    ry = np.empty(n)
+    buf = np.empty(ks[-1] if ks.size else 1)
+    for step in range(n_steps + 1):
+        for j in range(n):
+            dx = nbx[j] - x
+            dy = nby[j] - y
+            d2[j] = dx * dx + dy * dy
+        if ks.size:
+            mc_out[step, :] = 0.0
+            md_out[step, :] = 0.0
+            nearest_distances(d2, -1, ks[-1], buf)
+            accumulate_knn(buf, ks, D, eps, mc_out[step], md_out[step])
+        if record:
+            pose_out[step, 0, 0] = x
+            pose_out[step, 0, 1] = y
+            pose_out[step, 0, 2] = th
+        if step == n_steps:
+            break
+        m = 0
+        for j in range(n):
+            if d2[j] <= range2:
+                bx, by = to_body_frame(nbx[j] - x, nby[j] - y, th)
+                rx[m], ry[m] = aggregated_reading(bx, by, sig_r, sig_b, state)
+                m += 1
+        vl, vr = controller_step(rx, ry, m, th, 0.0, 0.0, D, z_min, k_u, k_w, 0.0, axle, v_max)
+        x, y, th = diff_drive_step(x, y, th, gain * vl, gain * vr, axle, dt)
+
+
+@nb.njit(cache=True)
+def _run_batch(nbx, nby, states, n_steps, p, ks, mc, md, poses, record):
+    """Every run in one compiled loop (a run costs milliseconds: threads would not pay off)."""
+    for r in range(nbx.shape[0]):
+        _run(nbx[r], nby[r], states[r], n_steps, p, ks, mc[r], md[r], poses[r], record)
+
+
+def run_arrays(
+    scenario: Scenario,
+    neighbours: np.ndarray,
+    states: np.ndarray,
+    record_traj: bool = False,
+    ks=None,
+):
+    """Run the kernel for given neighbour positions (R, N_ngb, 2) and RNG states (R, 4).
+
+    Returns (mc, md, poses): (R, S+1, K) metrics of eq. 14 and, when recorded, the central
+    robot's poses (R, S+1, 1, 3), else None.
+    """
+    nbrs = np.asarray(neighbours, dtype=np.float64)
+    n_runs, n_ngb, _ = nbrs.shape
+    steps = scenario.n_steps
+    karr = check_ks(scenario.ks if ks is None else ks, n_ngb + 1)
+    mc = np.empty((n_runs, steps + 1, karr.size))
+    md = np.empty_like(mc)
+    poses = np.zeros((n_runs, steps + 1 if record_traj else 1, 1, 3))
+    nbx = np.ascontiguousarray(nbrs[:, :, 0])
+    nby = np.ascontiguousarray(nbrs[:, :, 1])
+    params = kernel_params(scenario)
+    _run_batch(nbx, nby, states.copy(), steps, params, karr, mc, md, poses, record_traj)
+    return mc, md, (poses if record_traj else None)
+
+
+# --- the averaged neighbourhood ------------------------------------------------------------------
+
+
+def draw_separated(
+    rng: np.random.Generator, centres: np.ndarray, chols: np.ndarray, min_distance: float
+) -> np.ndarray:
+    """Positions ``centres[i] + chols[i] @ n``, n ~ N(0, I), where no two robots (the central one
+    at the origin included) are closer than ``min_distance``: no two at one place.
+
+    All are drawn at once; then, in order, a neighbour too close to the origin or to an earlier
+    one is redrawn from its own Gaussian until it is clear (rejection, as uM-A's placement).
+    """
+    n = centres.shape[0]
+    out = centres + np.einsum("nij,nj->ni", chols, rng.standard_normal((n, 2)))
+    min2 = min_distance**2
+    pts = np.vstack([np.zeros((1, 2)), out])
+    d2 = np.sum((pts[:, None, :] - pts[None, :, :]) ** 2, axis=-1)
+    np.fill_diagonal(d2, np.inf)
+    close = np.flatnonzero((d2[1:] < min2).any(axis=1))
+    for i in range(close[0] if close.size else n, n):  # from the first neighbour too close on
+        p = out[i]
+        for _ in range(MAX_PLACEMENT_TRIES):
+            if p @ p >= min2 and (i == 0 or np.min(np.sum((out[:i] - p) ** 2, axis=1)) >= min2):
+                break
+            p = centres[i] + chols[i] @ rng.standard_normal(2)
+        else:
+            raise RuntimeError(f"could not place neighbour {i} of {n} at >= {min_distance} m")
+        out[i] = p
+    return out
+
+
+def draw_gmm_neighbours(
+    rng: np.random.Generator,
+    weights: np.ndarray,
+    means: np.ndarray,
+    chols: np.ndarray,
+    n_ngb: int,
+    min_distance: float,
+) -> np.ndarray:
+    """N_ngb neighbours from a GMM (Section 5.2.1): components drawn without replacement with
+    probabilities proportional to their weights, one position drawn from each.
+
+    ``chols`` are the Cholesky factors of the components' covariances (K, 2, 2).
+    """
+    if weights.size < n_ngb:
+        raise ValueError(f"a GMM of {weights.size} components cannot place {n_ngb} neighbours")
+    comps = rng.choice(weights.size, size=n_ngb, replace=False, p=weights)
+    return draw_separated(rng, means[comps], chols[comps], min_distance)
+
+
+def lattice_sites(d: float, n_sites: int, rng: np.random.Generator) -> np.ndarray:
+    """The n_sites sites nearest to the origin of a hexagonal lattice of edge d through it.
+
+    The lattice is turned by a uniform random angle and ties on the last shell are broken at
+    random, so no direction relative to the robot's heading is preferred.
+    """
+    rings = int(math.ceil(math.sqrt(n_sites / 3.0))) + 2
+    i, j = np.meshgrid(np.arange(-rings, rings + 1), np.arange(-rings, rings + 1), indexing="ij")
+    pts = np.stack([d * (i + 0.5 * j), d * (math.sqrt(3.0) / 2.0) * j], axis=-1).reshape(-1, 2)
+    r = np.round(np.hypot(pts[:, 0], pts[:, 1]) / d, 9)
+    order = np.lexsort((rng.random(r.size), r))
+    sites = pts[order[1 : n_sites + 1]]  # order[0] is the origin, the central robot's own site
+    a = rng.uniform(-math.pi, math.pi)
+    rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+    return sites @ rot.T
+
+
+def draw_lattice_neighbours(
+    rng: np.random.Generator, d: float, n_ngb: int, noise: float, min_distance: float
+) -> np.ndarray:
+    """N_ngb neighbours on the hexagonal lattice of edge d, displaced by N(0, noise^2) (5.2.2)."""
+    sites = lattice_sites(d, n_ngb, rng)
+    return draw_separated(
+        rng, sites, np.broadcast_to(noise * np.eye(2), (n_ngb, 2, 2)), min_distance
+    )
+
+
+@lru_cache(maxsize=32)
+def _cached_table(path: str, mtime: float, kind: str) -> pd.DataFrame:
+    return read_table(path, kind)
+
+
+def _with_cholesky(weights: np.ndarray, means: np.ndarray, covs: np.ndarray):
+    return weights, means, np.linalg.cholesky(covs)
+
+
+@lru_cache(maxsize=256)
+def _cached_mixture(path: str, mtime: float, n_robots: int, traj: str):
+    return _with_cholesky(*gmm_components(_cached_table(path, mtime, "gmm"), n_robots, traj))
+
+
+@lru_cache(maxsize=64)
+def _param_hash(scenario: Scenario) -> str:
+    return scenario.param_hash()
+
+
+def _table(source, kind: str) -> pd.DataFrame:
+    """A calibration table given as a DataFrame or a Parquet path (read once per file version)."""
+    if isinstance(source, pd.DataFrame):
+        return source
+    path = os.fspath(source)
+    return _cached_table(path, os.path.getmtime(path), kind)
+
+
+def mixture(gmm, n_robots: int, traj: str):
+    """Kept GMM of N and traj, from a table or Parquet path (parsed once): weights, means and
+    Cholesky factors of the covariances."""
+    if isinstance(gmm, pd.DataFrame):
+        return _with_cholesky(*gmm_components(gmm, n_robots, traj))
+    path = os.fspath(gmm)
+    return _cached_mixture(path, os.path.getmtime(path), n_robots, traj)
+
+
+@lru_cache(maxsize=256)
+def _solved_spacing(n_robots: int, D: float, R_w: float, d0: float) -> tuple[float, int]:
+    d, n_ngb, _ = lattice_spacing(n_robots, D, R_w, d0)
+    return d, n_ngb
+
+
+def lattice_geometry(scenario: Scenario, n_robots: int, lattice=None, d0: float = 0.5):
+    """(d, N_ngb) of the lattice for N: from a lattice table, or solved on the fly (eqs. 18-21)."""
+    if lattice is None:
+        return _solved_spacing(n_robots, scenario.controller.D, scenario.sensing.range, d0)
+    tab = _table(lattice, "lattice")
+    row = tab[tab["n"] == n_robots]
+    if row.empty:
+        raise ValueError(f"the lattice table has no row for N = {n_robots}")
+    return float(row["d"].iloc[0]), int(row["n_ngb"].iloc[0])
+
+
+# --- the model -----------------------------------------------------------------------------------
+
+
+def simulate(
+    scenario: Scenario,
+    n_robots: int,
+    n_runs: int,
+    seed: int,
+    neighbourhood: str = "gmm",
+    gmm=None,
+    lattice=None,
+    lattice_noise: float = 0.2,
+    d0: float = 0.5,
+    record_traj: bool = False,
+    ks=None,
+) -> Result:
+    """uM-R: ``n_runs`` runs of the central robot among an averaged neighbourhood of a flock of N.
+
+    ``gmm``: GMM table (DataFrame or Parquet path, from :func:`fit_gmm`), needed for
+    ``neighbourhood="gmm"``. ``lattice``: lattice table or path; without it d(N) is solved here
+    from ``d0``. Run r draws its neighbours and its noise from the streams (model, N, traj, r).
+    """
+    if neighbourhood not in MODEL_NAMES:
+        raise ValueError(
+            f"unknown neighbourhood {neighbourhood!r}; choose from {sorted(MODEL_NAMES)}"
+        )
+    model = MODEL_NAMES[neighbourhood]
+    traj = scenario.trajectory.kind
+    min_distance = scenario.robot.diameter
+    meta = {
+        "model": model,
+        "n": n_robots,
+        "traj": traj,
+        "seed": seed,
+        "runs": n_runs,
+        "param_hash": _param_hash(scenario),
+        "motor_gain": scenario.motor_gain,
+    }
+    if neighbourhood == "gmm":
+        if gmm is None:
+            raise ValueError("mmr-gmm needs a GMM table, e.g. --option gmm=PATH.parquet")
+        weights, means, chols = mixture(gmm, n_robots, traj)
+        n_ngb = n_neighbours(n_robots, scenario.controller.D, scenario.sensing.range)
+
+        def draw(rng):
+            return draw_gmm_neighbours(rng, weights, means, chols, n_ngb, min_distance)
+
+        meta["n_components"] = int(weights.size)
+    else:
+        d, n_ngb = lattice_geometry(scenario, n_robots, lattice, d0)
+
+        def draw(rng):
+            return draw_lattice_neighbours(rng, d, n_ngb, lattice_noise, min_distance)
+
+        meta.update(d=d, lattice_noise=lattice_noise)
+    meta["n_ngb"] = n_ngb
+    neighbours = np.stack(
+        [draw(generator(seed, "place", model, n_robots, traj, run)) for run in range(n_runs)]
+    )
+    states = kernel_states(seed, model, n_robots, traj, n_runs=n_runs)
+    karr = check_ks(scenario.ks if ks is None else ks, n_ngb + 1)
+    mc, md, poses = run_arrays(scenario, neighbours, states, record_traj, karr)
+    return Result(
+        metrics=metrics_frame(mc, md, karr, scenario.dt),
+        traj=traj_frame(poses) if record_traj else None,
+        metadata=meta,
+    )

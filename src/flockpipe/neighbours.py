@@ -1,0 +1,209 @@
+"""Neighbour search for large flocks: a uniform cell list (grid of square cells of side h >= R_w).
+
+Every robot within R_w of robot i lies in the 3 x 3 block of cells around i's cell, so a step of
+uM-A costs O(N) instead of O(N^2) once the flock is larger than a few cells. The k nearest
+neighbours of the metrics (eqs. 3, 4) are searched ring by ring around the robot's cell until
+the k-th distance found is no larger than the distance to any cell not yet searched: the result is
+exactly the all-pairs one. Candidates of one cell are in ascending robot index (stable counting
+sort), and :func:`gather` returns the neighbours within R_w sorted by index, so a caller that
+draws noise per neighbour in that order draws the same numbers as an all-pairs loop.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from flockpipe.metrics import knn_insert
+
+# Cell side h = R_w times this factor: a robot of a cell two rings away is then strictly farther
+# than R_w, even at the boundary (a robot at exactly R_w is a neighbour).
+_CELL_MARGIN = 1.0 + 1e-9
+
+
+@nb.njit(cache=True)
+def build_grid(x, y, r_w, max_cells, order, xs, ys):
+    """Counting sort of the robots into square cells of side >= R_w over their bounding box.
+
+    Writes ``order`` (robot indices, cell by cell, ascending inside a cell) and their positions
+    ``xs, ys`` in that order. The side grows beyond R_w only if the box would need more than
+    ``max_cells`` cells. Returns the grid (cell, ncx, ncy, h, start, order, xs, ys): ``cell`` the
+    cell of each robot, ``start`` the offsets of the cells in ``order`` (length ncx * ncy + 1).
+    """
+    n = x.size
+    x0 = x.min()
+    y0 = y.min()
+    wx = x.max() - x0
+    wy = y.max() - y0
+    h = r_w * _CELL_MARGIN
+    if (wx / h + 1.0) * (wy / h + 1.0) > max_cells:
+        h = max(h, math.sqrt((wx + h) * (wy + h) / max_cells) * _CELL_MARGIN)
+    ncx = int(wx / h) + 1
+    ncy = int(wy / h) + 1
+    cell = np.empty(n, np.int64)
+    start = np.zeros(ncx * ncy + 1, np.int64)
+    for i in range(n):
+        cx = min(int((x[i] - x0) / h), ncx - 1)
+        cy = min(int((y[i] - y0) / h), ncy - 1)
+        c = cy * ncx + cx
+        cell[i] = c
+        start[c + 1] += 1
+    for c in range(ncx * ncy):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    for i in range(n):
+        c = cell[i]
+        k = fill[c]
+        order[k] = i
+        xs[k] = x[i]
+        ys[k] = y[i]
+        fill[c] = k + 1
+    return cell, ncx, ncy, h, start, order, xs, ys
+
+
+@nb.njit(inline="always")
+def _within(xi, yi, i, a, b, order, xs, ys, range2, d2buf, nbr, nd2, m):
+    """Append the candidates order[a:b] within R_w of (xi, yi), other than robot i, to nbr / nd2.
+
+    Two passes: squared distances of the whole range (a loop the compiler vectorises), then a
+    branch-free compaction. Returns the new count m.
+    """
+    for k in range(a, b):
+        dx = xs[k] - xi
+        dy = ys[k] - yi
+        d2buf[k - a] = dx * dx + dy * dy
+    for k in range(a, b):
+        j = order[k]
+        d2 = d2buf[k - a]
+        nbr[m] = j
+        nd2[m] = d2
+        m += (d2 <= range2) & (j != i)
+    return m
+
+
+@nb.njit(inline="always")
+def _knn_scan(xi, yi, i, a, b, order, xs, ys, knn, filled, kmax):
+    """kNN insertion of the squared distances of the candidates order[a:b] (robot i skipped)."""
+    for k in range(a, b):
+        if order[k] != i:
+            dx = xs[k] - xi
+            dy = ys[k] - yi
+            filled = knn_insert(knn, filled, kmax, dx * dx + dy * dy)
+    return filled
+
+
+@nb.njit(inline="always")
+def _rank_sort(src, dst, m):
+    """dst[:m] = src[:m] in ascending order, for distinct values: each goes to its rank.
+
+    O(m^2) but branch-free and vectorised, faster than insertion sort for the ~20 neighbours
+    of a robot gathered from nine cells.
+    """
+    for p in range(m):
+        v = src[p]
+        r = 0
+        for q in range(m):
+            r += src[q] < v
+        dst[r] = v
+
+
+@nb.njit(inline="always")
+def _knn_of_neighbours(nd2, m, knn, kmax):
+    """The kmax nearest from the neighbours within R_w, which hold them whenever m >= kmax."""
+    filled = 0
+    for q in range(m):
+        filled = knn_insert(knn, filled, kmax, nd2[q])
+    return filled
+
+
+@nb.njit
+def scratch(n):
+    """Work arrays of :func:`gather` and :func:`gather_all` for a flock of n robots."""
+    return np.empty(n), np.empty(n), np.empty(n, np.int64)
+
+
+@nb.njit
+def gather(x, y, i, grid, range2, kmax, knn, nbr, work):
+    """Neighbours of robot i within R_w, sorted by index, into nbr, and the sorted squared
+    distances of its kmax nearest robots into knn (``grid`` from :func:`build_grid`, ``work``
+    from :func:`scratch`).
+
+    The kNN are exact: with fewer than kmax neighbours within R_w the search grows ring by ring
+    while a closer robot could lie outside the searched block. Returns (neighbours, kNN filled).
+    """
+    cell, ncx, ncy, h, start, order, xs, ys = grid
+    nd2, d2buf, found = work
+    xi = x[i]
+    yi = y[i]
+    ci = cell[i]
+    cx = ci % ncx
+    cy = ci // ncx
+    m = 0
+    for gy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+        row = gy * ncx
+        a = start[row + max(cx - 1, 0)]
+        b = start[row + min(cx + 2, ncx)]
+        m = _within(xi, yi, i, a, b, order, xs, ys, range2, d2buf, found, nd2, m)
+    _rank_sort(found, nbr, m)
+    if kmax == 0 or m >= kmax:
+        return m, _knn_of_neighbours(nd2, m, knn, kmax)
+    filled = 0
+    r = 0
+    while True:
+        for gy in range(cy - r, cy + r + 1):
+            if gy < 0 or gy >= ncy:
+                continue
+            row = gy * ncx
+            if gy == cy - r or gy == cy + r:
+                a = start[row + max(cx - r, 0)]
+                b = start[row + min(cx + r + 1, ncx)]
+                filled = _knn_scan(xi, yi, i, a, b, order, xs, ys, knn, filled, kmax)
+            else:
+                for gx in (cx - r, cx + r):
+                    if 0 <= gx < ncx:
+                        a = start[row + gx]
+                        b = start[row + gx + 1]
+                        filled = _knn_scan(xi, yi, i, a, b, order, xs, ys, knn, filled, kmax)
+        # every robot outside the block of radius r is farther than r h from robot i
+        if filled == kmax and knn[kmax - 1] <= (r * h) ** 2:
+            break
+        if cx - r <= 0 and cy - r <= 0 and cx + r >= ncx - 1 and cy + r >= ncy - 1:
+            break
+        r += 1
+    return m, filled
+
+
+@nb.njit
+def gather_all(x, y, i, ident, range2, kmax, knn, nbr, work):
+    """All-pairs version of :func:`gather`: one pass over every robot in index order.
+
+    ``ident`` is ``arange(N)``: the whole flock is one cell, already in index order.
+    """
+    nd2, d2buf, _ = work
+    m = _within(x[i], y[i], i, 0, x.size, ident, x, y, range2, d2buf, nbr, nd2, 0)
+    if kmax == 0 or m >= kmax:
+        return m, _knn_of_neighbours(nd2, m, knn, kmax)
+    return m, _knn_scan(x[i], y[i], i, 0, x.size, ident, x, y, knn, 0, kmax)
+
+
+def neighbours_of(x: np.ndarray, y: np.ndarray, r_w: float, kmax: int, cells: bool = True):
+    """Python view for tests: per robot, (sorted neighbour indices within R_w, kNN distances)."""
+    x = np.ascontiguousarray(x, dtype=float)
+    y = np.ascontiguousarray(y, dtype=float)
+    n = x.size
+    nbr = np.empty(n, np.int64)
+    knn = np.empty(max(kmax, 1))
+    work = scratch(n)
+    ident = np.arange(n)
+    if cells:
+        grid = build_grid(x, y, r_w, 4 * n + 16, np.empty(n, np.int64), np.empty(n), np.empty(n))
+    out = []
+    for i in range(n):
+        if cells:
+            m, f = gather(x, y, i, grid, r_w * r_w, kmax, knn, nbr, work)
+        else:
+            m, f = gather_all(x, y, i, ident, r_w * r_w, kmax, knn, nbr, work)
+        out.append((nbr[:m].copy(), np.sqrt(knn[:f])))
+    return out

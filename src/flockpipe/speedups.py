@@ -1,0 +1,91 @@
+"""Simulation speed-ups against wall-clock time (Table 3, Section 6).
+
+speed-up = simulated time / wall-clock time of one run of one model at one N, on one thread with
+nothing else running; JIT compilation is excluded by a short warm-up run before the timed one.
+A run of k_max = 2400 steps of T = 50 ms simulates 120 s, the duration of a real-robot experiment.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import pandas as pd
+import pyarrow as pa
+
+from flockpipe.io import register_schema
+from flockpipe.scenario import Scenario
+
+# Table 3 of the paper: speed-ups per N (Intel i9-11900, one thread; sub-uM in Webots).
+PAPER_SPEEDUPS: dict[str, dict[int, float]] = {
+    "submicro": {4: 25, 10: 8, 20: 2, 40: 0.5, 100: 0.01},
+    "submicro-kin": {4: 28, 10: 9, 20: 2.3, 40: 0.5, 100: 0.01},
+    "mma": {4: 200, 10: 67, 20: 26, 40: 9, 100: 2},
+    "mmr-gmm": {4: 239, 10: 146, 20: 79, 40: 59, 100: 40},
+    "mmc-recorded": {4: 15000, 10: 8500, 20: 5000, 40: 3200, 100: 3000},
+}
+
+SPEEDUP_COLUMNS: dict[str, pa.DataType] = {
+    "model": pa.string(),
+    "n": pa.int32(),
+    "steps": pa.int32(),
+    "warmup_s": pa.float64(),
+    "wall_s": pa.float64(),
+    "speedup": pa.float64(),
+    "paper_speedup": pa.float64(),
+}
+register_schema("speedups", SPEEDUP_COLUMNS)
+
+
+def time_one_run(
+    sim: Callable,
+    scenario: Scenario,
+    n_robots: int,
+    seed: int,
+    repeat: int = 1,
+    min_time: float = 0.0,
+    warmup_steps: int = 5,
+    max_repeat: int = 100,
+    **options,
+) -> tuple[float, float]:
+    """(warm-up seconds, best wall seconds) of one run of ``sim``, each run with a fresh seed.
+
+    The warm-up run has ``warmup_steps`` steps and compiles every numba kernel the timed runs
+    need (same argument types). Runs are repeated at least ``repeat`` times and until they took
+    ``min_time`` seconds together (at most ``max_repeat``), so that millisecond runs are timed
+    reliably; the fastest, least disturbed run is reported.
+    """
+    t0 = time.perf_counter()
+    sim(scenario.with_(n_steps=warmup_steps), n_robots, 1, seed, **options)
+    warm = time.perf_counter() - t0
+    best, total, rep = float("inf"), 0.0, 0
+    while rep < max(1, repeat) or (total < min_time and rep < max_repeat):
+        t0 = time.perf_counter()
+        sim(scenario, n_robots, 1, seed + 1 + rep, **options)
+        wall = time.perf_counter() - t0
+        best, total, rep = min(best, wall), total + wall, rep + 1
+    return warm, best
+
+
+def speedup(wall_s: float, steps: int, dt: float) -> float:
+    """Simulated time over wall-clock time: steps * T / wall (Table 3)."""
+    return steps * dt / wall_s if wall_s > 0 else float("inf")
+
+
+def paper_speedup(model: str, n_robots: int) -> float:
+    """The paper's Table 3 entry (NaN where the paper has none, e.g. the mean-field model)."""
+    return float(PAPER_SPEEDUPS.get(model, {}).get(int(n_robots), float("nan")))
+
+
+def speedup_table(speedups: pd.DataFrame) -> pd.DataFrame:
+    """Table 3 layout: one row per N, for each model its speed-up and the paper's beside it."""
+    rows: list[dict[str, float | int]] = []
+    for n, sub in speedups.groupby("n"):
+        row = {"N": int(n)}
+        for _, r in sub.iterrows():
+            row[r["model"]] = r["speedup"]
+            row[f"{r['model']} (paper)"] = r["paper_speedup"]
+        rows.append(row)
+    if not rows:
+        return pd.DataFrame({"N": pd.Series(dtype=int)})
+    return pd.DataFrame(rows).sort_values("N").reset_index(drop=True)

@@ -1,0 +1,155 @@
+"""Statistics: Mann-Whitney U tests and every model's error against its reference model.
+
+Section 3.2 tests uM-A with against without kinematics on the per-run means of M_c (eq. 5) with a
+Mann-Whitney U test over 20 runs each; Sections 3-6 compare each model with the next more
+accurate one (uM-A against sub-uM, uM-C and uM-R against uM-A). Inputs are per-run tables
+(columns model, traj, n, run, k, mc, md: the ``summary`` artifacts); outputs are small tables.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+from scipy.stats import mannwhitneyu
+
+from flockpipe.io import register_schema
+
+METRICS = ("mc", "md")
+
+# Each model and the model it is calibrated against / compared with in the paper (Figs. 4, 5, 7-14).
+REFERENCES: dict[str, str] = {
+    "submicro-kin": "submicro",
+    "mma": "submicro",
+    "mma-nokin": "submicro",
+    "mmc-recorded": "mma",
+    "mmc-geometric": "mma",
+    "meanfield": "mma",
+    "mmr-gmm": "mma",
+    "mmr-lattice": "mma",
+}
+
+COMPARISON_COLUMNS: dict[str, pa.DataType] = {
+    "model": pa.string(),
+    "reference": pa.string(),
+    "traj": pa.string(),
+    "n": pa.int32(),
+    "k": pa.int16(),
+    "metric": pa.string(),
+    "n_model": pa.int32(),
+    "n_ref": pa.int32(),
+    "mean_model": pa.float64(),
+    "std_model": pa.float64(),
+    "mean_ref": pa.float64(),
+    "std_ref": pa.float64(),
+    "error": pa.float64(),
+    "abs_error": pa.float64(),
+    "rel_error": pa.float64(),
+    "u": pa.float64(),
+    "p": pa.float64(),
+}
+register_schema("comparison", COMPARISON_COLUMNS)
+
+
+def mann_whitney(a: Sequence[float], b: Sequence[float]) -> tuple[float, float]:
+    """Two-sided Mann-Whitney U test of samples a and b (NaNs dropped): (U of a, p-value).
+
+    Returns (nan, nan) when a sample is empty; p = 1 when every value of both samples is equal
+    (no evidence of a shift), where SciPy's normal approximation is undefined.
+    """
+    x = np.asarray(a, dtype=float)
+    y = np.asarray(b, dtype=float)
+    x = x[np.isfinite(x)]
+    y = y[np.isfinite(y)]
+    if x.size == 0 or y.size == 0:
+        return float("nan"), float("nan")
+    if np.all(x == x[0]) and np.all(y == x[0]):
+        return float(x.size * y.size) / 2.0, 1.0
+    res = mannwhitneyu(x, y, alternative="two-sided")
+    return float(res.statistic), float(res.pvalue)
+
+
+def compare(
+    per_run: pd.DataFrame,
+    model: str,
+    reference: str,
+    metrics: Iterable[str] = METRICS,
+) -> pd.DataFrame:
+    """Error of ``model`` against ``reference`` per trajectory, N, k and metric, with its U test.
+
+    ``error`` is the difference of the means over runs (model - reference), ``rel_error`` that
+    difference over |mean of the reference|; ``p`` the two-sided Mann-Whitney p-value of the two
+    sets of per-run means. A metric the model does not produce (M_c of uM-C: all NaN) is skipped.
+    """
+    a_all = per_run[per_run["model"] == model]
+    b_all = per_run[per_run["model"] == reference]
+    rows = []
+    keys = ["traj", "n", "k"]
+    b_groups = dict(tuple(b_all.groupby(keys)))
+    for key, a in a_all.groupby(keys):
+        b = b_groups.get(key)
+        if b is None:
+            continue
+        for metric in metrics:
+            xa = a[metric].to_numpy(dtype=float)
+            xb = b[metric].to_numpy(dtype=float)
+            xa = xa[np.isfinite(xa)]
+            xb = xb[np.isfinite(xb)]
+            if xa.size == 0 or xb.size == 0:
+                continue
+            u, p = mann_whitney(xa, xb)
+            mean_a, mean_b = float(xa.mean()), float(xb.mean())
+            err = mean_a - mean_b
+            rows.append(
+                {
+                    "model": model,
+                    "reference": reference,
+                    "traj": key[0],
+                    "n": int(key[1]),
+                    "k": int(key[2]),
+                    "metric": metric,
+                    "n_model": xa.size,
+                    "n_ref": xb.size,
+                    "mean_model": mean_a,
+                    "std_model": float(xa.std(ddof=1)) if xa.size > 1 else float("nan"),
+                    "mean_ref": mean_b,
+                    "std_ref": float(xb.std(ddof=1)) if xb.size > 1 else float("nan"),
+                    "error": err,
+                    "abs_error": abs(err),
+                    "rel_error": err / abs(mean_b) if mean_b != 0 else float("nan"),
+                    "u": u,
+                    "p": p,
+                }
+            )
+    return pd.DataFrame(rows, columns=list(COMPARISON_COLUMNS))
+
+
+def model_errors(per_run: pd.DataFrame, references: Mapping[str, str] = REFERENCES) -> pd.DataFrame:
+    """Each present model against its present reference (Sections 3-6), per group and metric."""
+    present = set(per_run["model"].unique())
+    frames = [
+        compare(per_run, m, r) for m, r in references.items() if m in present and r in present
+    ]
+    frames = [f for f in frames if not f.empty]
+    if not frames:
+        return pd.DataFrame(columns=list(COMPARISON_COLUMNS))
+    return pd.concat(frames, ignore_index=True)
+
+
+def kinematics_test(per_run: pd.DataFrame, traj: str = "eight", k: int = 3) -> pd.DataFrame:
+    """Section 3.2: uM-A with (``mma``) against without kinematics (``mma-nokin``), per N.
+
+    ``error`` is nokin - kin; the paper reports the p-values of M_c (M_d is included as well).
+    """
+    sub = per_run[(per_run["traj"] == traj) & (per_run["k"] == k)]
+    return compare(sub, "mma-nokin", "mma")
+
+
+def sensitivity(
+    errors: pd.DataFrame, n_robots: int, ks: Sequence[int], traj: str = "eight"
+) -> pd.DataFrame:
+    """Section 6: the model errors at one N for each k of the sensitivity analysis (Fig. 15)."""
+    keep = (errors["n"] == n_robots) & (errors["k"].isin(list(ks))) & (errors["traj"] == traj)
+    return errors[keep].sort_values(["metric", "model", "k"]).reset_index(drop=True)

@@ -1,0 +1,131 @@
+"""Helpers of the workflow tests: a scratch copy of the workflow, running snakemake, artifacts.
+
+Each test runs the workflow in its own copy (Snakefile, workflow/, config/, profiles/) under a
+temporary directory, so that it never touches the repository's results/ and tests can run side by
+side. The config is config/config.yaml with config/test.yaml and the test's overrides on top.
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pyarrow.parquet as pq
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+WORKFLOW_PARTS = ("Snakefile", "workflow", "config", "profiles")
+
+# The stage of the DAG the fault-tolerance and SLURM tests run: every uM-A simulation of the test
+# config and the per-run summaries (and whatever those need, e.g. the kernel warm-up).
+STAGE_TARGETS = ("results/summary/mma.runs.parquet", "results/summary/mma-nokin.runs.parquet")
+
+# Keys of the small config of these tests on top of config/test.yaml: few steps, few runs.
+SMALL = {
+    "experiment": {"n_robots": [4, 10], "n_steps": 200, "k_start": 50},
+    "mma": {"calibrate": False},
+}
+
+# Provenance keys that legitimately differ between two runs of the same job.
+VOLATILE_METADATA = {"wall_s", "created", "host"}
+
+
+def merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    """Recursive dict merge as Snakemake does for --configfile (lists and scalars replace)."""
+    out = copy.deepcopy(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def load_yaml(path: Path) -> dict[str, Any]:
+    with open(path) as fh:
+        return yaml.safe_load(fh) or {}
+
+
+def small_config(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
+    """config.yaml + test.yaml + SMALL + ``overrides``: a complete, valid small config."""
+    cfg = load_yaml(ROOT / "config" / "config.yaml")
+    if (ROOT / "config" / "test.yaml").exists():
+        cfg = merge(cfg, load_yaml(ROOT / "config" / "test.yaml"))
+    return merge(merge(cfg, SMALL), overrides or {})
+
+
+def make_workdir(path: Path, config: dict[str, Any] | None = None) -> Path:
+    """Copy the workflow into ``path`` and write ``config`` (default: small_config()) as run.yaml."""
+    path.mkdir(parents=True, exist_ok=True)
+    for part in WORKFLOW_PARTS:
+        src = ROOT / part
+        if src.is_dir():
+            shutil.copytree(src, path / part, dirs_exist_ok=True,
+                            ignore=shutil.ignore_patterns("__pycache__"))
+        elif src.exists():
+            shutil.copy2(src, path / part)
+    write_config(path, small_config() if config is None else config)
+    return path
+
+
+def write_config(workdir: Path, config: dict[str, Any], name: str = "run.yaml") -> Path:
+    target = workdir / "config" / name
+    with open(target, "w") as fh:
+        yaml.safe_dump(config, fh, sort_keys=False)
+    return target
+
+
+def snakemake_cmd(*args: str, configfile: str = "config/run.yaml") -> list[str]:
+    return [sys.executable, "-m", "snakemake", "--configfile", configfile, "--nocolor", *args]
+
+
+def run_snakemake(workdir: Path, *args: str, timeout: float = 300,
+                  configfile: str = "config/run.yaml",
+                  check: bool = True) -> subprocess.CompletedProcess:
+    """Run snakemake in ``workdir``; with ``check`` a failure raises with its output."""
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    proc = subprocess.run(snakemake_cmd(*args, configfile=configfile), cwd=workdir, env=env,
+                          capture_output=True, text=True, timeout=timeout)
+    if check and proc.returncode != 0:
+        raise AssertionError(
+            f"snakemake {' '.join(args)} failed ({proc.returncode}):\n"
+            f"{proc.stdout[-4000:]}\n{proc.stderr[-6000:]}"
+        )
+    return proc
+
+
+def parquet_artifacts(workdir: Path) -> dict[str, Path]:
+    """Every Parquet file under results/, by path relative to the workdir."""
+    base = workdir / "results"
+    return {str(p.relative_to(workdir)): p for p in sorted(base.rglob("*.parquet"))}
+
+
+def artifact_content(path: Path) -> tuple[Any, dict[str, Any]]:
+    """(data table without schema metadata, provenance metadata without volatile keys)."""
+    from flockpipe.io import read_metadata
+
+    table = pq.read_table(path)
+    meta = {k: v for k, v in read_metadata(path).items() if k not in VOLATILE_METADATA}
+    return table.replace_schema_metadata(None), meta
+
+
+def assert_same_artifacts(a: Path, b: Path) -> int:
+    """Assert that workdirs ``a`` and ``b`` hold the same Parquet files with identical data.
+
+    Returns the number of files compared.
+    """
+    fa, fb = parquet_artifacts(a), parquet_artifacts(b)
+    assert fa, f"no Parquet artifacts under {a}/results"
+    assert sorted(fa) == sorted(fb), f"different artifact sets: {sorted(set(fa) ^ set(fb))}"
+    for rel in fa:
+        ta, ma = artifact_content(fa[rel])
+        tb, mb = artifact_content(fb[rel])
+        assert ta.schema == tb.schema, f"{rel}: schemas differ"
+        assert ta.equals(tb), f"{rel}: data differ"
+        assert ma == mb, f"{rel}: metadata differ: {ma} != {mb}"
+    return len(fa)

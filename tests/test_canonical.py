@@ -1,0 +1,177 @@
+"""uM-C (eqs. 6-7): the alias-table chain, zone counts, metric from counts, options."""
+
+import itertools
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from flockpipe.models.canonical import (
+    chain_probabilities,
+    check_probabilities,
+    md_from_counts,
+    new_table,
+    row_law,
+    simulate,
+    state_tables,
+)
+from flockpipe.scenario import Scenario
+
+P = np.array([0.2, 0.1, 0.05, 0.03])
+SCEN = Scenario().with_(n_steps=300)
+
+
+def binom(n, k, p):
+    return math.comb(n, k) * p**k * (1 - p) ** (n - k)
+
+
+def brute_force_law(r, f, a, p):
+    """Next-count law of eq. 7 by enumerating every neighbour's Bernoulli outcome counts."""
+    law = {}
+    for i, b, c, d in itertools.product(range(r + 1), range(f + 1), range(f + 1), range(a + 1)):
+        if b + c > f:
+            continue
+        w = (
+            binom(r, i, p[0])
+            * binom(a, d, p[3])
+            * math.factorial(f)
+            / (math.factorial(b) * math.factorial(c) * math.factorial(f - b - c))
+            * p[1] ** b
+            * p[2] ** c
+            * (1 - p[1] - p[2]) ** (f - b - c)
+        )
+        key = (r - i + b, a - d + c)
+        law[key] = law.get(key, 0.0) + w
+    return law
+
+
+@pytest.mark.parametrize("n_ngb", [1, 3, 5])
+def test_alias_rows_are_the_law_of_eq7(n_ngb):
+    table = new_table(P, n_ngb)
+    sid, counts = state_tables(n_ngb)
+    for s in range(counts.shape[0]):
+        r, f, a = counts[s]
+        law = row_law(table, s)
+        assert law.sum() == pytest.approx(1.0, abs=1e-12)
+        expected = np.zeros_like(law)
+        for (rr, aa), w in brute_force_law(r, f, a, P).items():
+            expected[sid[rr, aa]] += w
+        np.testing.assert_allclose(law, expected, atol=1e-9)
+
+
+def test_md_from_counts_by_hand():
+    assert md_from_counts(0.0, 5.0, 3) == 1.0
+    assert md_from_counts(1.0, 2.0, 3) == pytest.approx(2 / 3)
+    assert md_from_counts(1.0, 1.0, 3) == pytest.approx(1 / 3)
+    assert md_from_counts(3.0, 5.0, 3) == 0.0
+    assert md_from_counts(0.0, 0.0, 3) == 0.0
+
+
+@pytest.mark.parametrize("n_robots", [4, 10, 40])
+def test_counts_non_negative_and_sum_to_n_ngb(n_robots):
+    res = simulate(SCEN, n_robots, 3, 7, p=P, record_counts=True)
+    counts = res.metadata["counts"]
+    assert counts.shape == (3, SCEN.n_steps + 1, n_robots, 3)
+    assert counts.min() >= 0
+    assert (counts.sum(axis=-1) == res.metadata["n_ngb"]).all()
+    md = res.metrics["md"].to_numpy().reshape(3, -1)
+    expected = np.minimum(counts[..., 1], np.maximum(0, 3 - counts[..., 0])).mean(axis=-1) / 3
+    np.testing.assert_allclose(md, expected)
+    assert res.metrics["mc"].isna().all()
+
+
+def test_seeded_and_independent_runs():
+    a = simulate(SCEN, 10, 2, 1, p=P).metrics
+    b = simulate(SCEN, 10, 2, 1, p=P).metrics
+    c = simulate(SCEN, 10, 2, 2, p=P).metrics
+    pd.testing.assert_frame_equal(a, b)
+    assert not np.allclose(a["md"], c["md"])
+    assert not np.allclose(a[a.run == 0]["md"].to_numpy(), a[a.run == 1]["md"].to_numpy())
+
+
+def test_probability_checks():
+    with pytest.raises(ValueError):
+        check_probabilities([0.1, 0.7, 0.5, 0.1])  # F outflows add to more than 1
+    with pytest.raises(ValueError):
+        check_probabilities([-0.1, 0.1, 0.1, 0.1])
+    with pytest.raises(ValueError):
+        check_probabilities([0.1, 0.1, 0.1])
+
+
+def test_sources_and_options():
+    table = pd.DataFrame(
+        [
+            {
+                "traj": "eight",
+                "n": 4,
+                "source": s,
+                "target": t,
+                "count": 0,
+                "total": 0,
+                "p": {("R", "F"): np.nan, ("F", "R"): 0.0, ("F", "A"): 0.01, ("A", "F"): 0.02}.get(
+                    (s, t), 0.5
+                ),
+                "speed": 0.2,
+            }
+            for s in "RFA"
+            for t in "RFA"
+        ]
+    )
+    rec = chain_probabilities(SCEN, 4, "recorded", transitions=table)
+    np.testing.assert_allclose(rec, [0.5, 0.0, 0.01, 0.02])  # unvisited zone R: outflow 0.5
+    geo = chain_probabilities(SCEN, 4, "geometric", gamma=[1.0, 1.0, 1.0, 1.0], speed=0.1)
+    assert geo[1] == pytest.approx(((0.46) ** 2 - 0.45**2) / (0.75**2 - 0.45**2))
+    half = chain_probabilities(SCEN, 4, "geometric", gamma=[0.5] * 4, speed=0.1)
+    np.testing.assert_allclose(half, geo / 2)
+    with pytest.raises(ValueError, match="transitions"):
+        chain_probabilities(SCEN, 4, "recorded")
+    with pytest.raises(ValueError, match="speed"):
+        chain_probabilities(SCEN, 4, "geometric", gamma=[0.5] * 4)
+    with pytest.raises(ValueError, match="source"):
+        chain_probabilities(SCEN, 4, "other")
+
+
+def test_cli_simulate_and_bench(tmp_path, capsys):
+    from flockpipe.cli import main
+
+    out = tmp_path / "m.parquet"
+    assert (
+        main(
+            [
+                "simulate",
+                "mmc-recorded",
+                "--n",
+                "10",
+                "--runs",
+                "2",
+                "--steps",
+                "50",
+                "--option",
+                "p=[0.2,0.1,0.05,0.03]",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    assert (
+        main(
+            [
+                "bench",
+                "mmc-geometric",
+                "--n",
+                "4",
+                "--steps",
+                "50",
+                "--repeat",
+                "1",
+                "--option",
+                "gamma=[0.5,0.5,0.5,0.5]",
+                "--option",
+                "speed=0.2",
+            ]
+        )
+        == 0
+    )
+    assert "speedup" in capsys.readouterr().out

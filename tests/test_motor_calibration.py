@@ -1,0 +1,87 @@
+"""uM-A calibration from sub-uM logs (Section 3.2): motor coefficient and sensor sigmas."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from flockpipe.calibration.motor import KIND, apply_motor_calibration, fit_motor_calibration
+from flockpipe.io import read_table, write_table
+from flockpipe.models import submicro
+
+
+def _synthetic_log(gain, sig_r, sig_b, runs=3, steps=50):
+    rng = np.random.default_rng(0)
+    rows = []
+    for run in range(runs):
+        for step in range(steps):
+            c = rng.uniform(-0.02, 0.04, size=8)
+            d = gain * c
+            er = rng.normal(0, sig_r, size=30)
+            eb = rng.normal(0, sig_b, size=30)
+            rows.append(
+                {
+                    "run": run,
+                    "step": step,
+                    "motor_n": 8.0,
+                    "motor_c": c.sum(),
+                    "motor_d": d.sum(),
+                    "motor_cd": (c * d).sum(),
+                    "motor_cc": (c * c).sum(),
+                    "motor_dd": (d * d).sum(),
+                    "sensor_n": 30.0,
+                    "range_e": er.sum(),
+                    "range_e2": (er**2).sum(),
+                    "bearing_e": eb.sum(),
+                    "bearing_e2": (eb**2).sum(),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def test_fit_recovers_known_gain_and_sigmas(tmp_path):
+    log = _synthetic_log(0.7, 0.08, 0.1)
+    table = fit_motor_calibration(log, k_start=10)
+    fit = dict(zip(table.parameter, table.value, strict=True))
+    assert fit["motor_gain"] == pytest.approx(0.7, rel=1e-12)
+    assert fit["range_noise"] == pytest.approx(0.08, rel=0.05)
+    assert fit["bearing_noise"] == pytest.approx(0.1, rel=0.05)
+    assert (table.n_samples == [3 * 40 * 8, 3 * 40 * 30, 3 * 40 * 30]).all()
+    assert table.stderr.iloc[0] == pytest.approx(0.0, abs=1e-12) and table.stderr.iloc[1] > 0
+    write_table(table, tmp_path / "motor.parquet", KIND)
+    back = read_table(tmp_path / "motor.parquet", KIND)
+    pd.testing.assert_frame_equal(back, table)
+
+
+def test_fit_refuses_an_empty_log():
+    with pytest.raises(ValueError, match="no sub-uM log rows"):
+        fit_motor_calibration(_synthetic_log(1.0, 0.1, 0.1, steps=5), k_start=10)
+
+
+def test_apply_sets_gain_and_aggregated_sigmas(scenario):
+    table = pd.DataFrame(
+        {
+            "parameter": ["motor_gain", "range_noise", "bearing_noise"],
+            "value": [0.9, 0.07, 0.12],
+            "stderr": [0.0] * 3,
+            "n_samples": [1] * 3,
+        }
+    )
+    scen = apply_motor_calibration(scenario, table)
+    assert scen.motor_gain == 0.9
+    assert scen.sensing.range_noise == 0.07 and scen.sensing.bearing_noise == 0.12
+    assert scen.sensing.board_range_noise == scenario.sensing.board_range_noise
+    with pytest.raises(ValueError, match="lacks"):
+        apply_motor_calibration(scenario, table.iloc[:2])
+
+
+@pytest.mark.parametrize("mode", ["full", "kin"])
+def test_calibration_from_a_submicro_run(scenario, mode):
+    res = submicro.simulate(scenario.with_(n_steps=300), 6, 2, seed=1, mode=mode, record_traj=False)
+    table = fit_motor_calibration(res.log, k_start=100)
+    fit = dict(zip(table.parameter, table.value, strict=True))
+    assert 0.0 < fit["motor_gain"] <= 1.2
+    # the board's effective error: its noise, plus the staleness of held readings (small)
+    board = scenario.sensing
+    assert fit["range_noise"] == pytest.approx(board.board_range_noise, rel=0.3)
+    assert fit["bearing_noise"] == pytest.approx(board.board_bearing_noise, rel=0.3)
+    assert fit["range_noise"] >= 0.95 * board.board_range_noise

@@ -1,0 +1,98 @@
+"""The cell list (neighbours.py) finds what all pairs find; uM-A gives the same numbers on both."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from flockpipe.metrics import metrics_of_positions
+from flockpipe.models.absolute import run_arrays, simulate, use_cell_list
+from flockpipe.neighbours import neighbours_of
+from flockpipe.rng import kernel_states
+from flockpipe.scenario import Scenario
+
+R_W = 1.5
+
+
+def brute_force(xy: np.ndarray, r_w: float, kmax: int):
+    d = np.linalg.norm(xy[:, None, :] - xy[None, :, :], axis=-1)
+    np.fill_diagonal(d, np.inf)
+    return [(np.flatnonzero(row <= r_w), np.sort(row)[:kmax]) for row in d]
+
+
+def assert_same(xy: np.ndarray, kmax: int) -> None:
+    expected = brute_force(xy, R_W, kmax)
+    for cells in (False, True):
+        got = neighbours_of(xy[:, 0], xy[:, 1], R_W, kmax, cells=cells)
+        for (e_idx, e_knn), (g_idx, g_knn) in zip(expected, got, strict=True):
+            np.testing.assert_array_equal(g_idx, e_idx)
+            np.testing.assert_allclose(g_knn, e_knn, rtol=1e-12)
+
+
+def test_hand_computed_line():
+    # robots at x = 0, 1, 2.5, 10 on a line: within 1.5 m: 0-1, 1-2.5 (exactly 1.5 m counts)
+    xy = np.array([[0.0, 0.0], [1.0, 0.0], [2.5, 0.0], [10.0, 0.0]])
+    got = neighbours_of(xy[:, 0], xy[:, 1], R_W, 2, cells=True)
+    assert [g[0].tolist() for g in got] == [[1], [0, 2], [1], []]
+    np.testing.assert_allclose(got[3][1], [7.5, 9.0])  # kNN of the isolated robot: far rings
+    np.testing.assert_allclose(got[0][1], [1.0, 2.5])
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    n=st.integers(2, 120),
+    spread=st.floats(0.5, 40.0),
+    kmax=st.integers(1, 19),
+    seed=st.integers(0, 2**31),
+)
+def test_cell_list_equals_all_pairs(n, spread, kmax, seed):
+    rng = np.random.default_rng(seed)
+    xy = rng.uniform(-spread, spread, size=(n, 2))
+    assert_same(xy, min(kmax, n - 1))
+
+
+def test_clustered_flock_with_outliers():
+    rng = np.random.default_rng(3)
+    core = rng.normal(0.0, 1.0, size=(300, 2))
+    far = np.array([[50.0, 50.0], [-80.0, 3.0], [51.0, 50.0]])
+    assert_same(np.vstack([core, far]), 10)
+
+
+def test_many_cells_grow_cell_side():
+    # a few robots spread over a huge box: the cell side grows beyond R_w, results unchanged
+    xy = np.array([[0.0, 0.0], [1000.0, 0.0], [0.0, 1000.0], [1000.5, 0.3], [0.2, 0.1]])
+    assert_same(xy, 2)
+
+
+@pytest.mark.parametrize("kinematics", [True, False])
+def test_mma_cells_bit_identical_to_all_pairs(kinematics):
+    scen = Scenario().with_(n_steps=60, ks=(1, 3, 5))
+    a = simulate(scen, 60, 2, 11, kinematics=kinematics, neighbours="all")
+    b = simulate(scen, 60, 2, 11, kinematics=kinematics, neighbours="cells")
+    assert a.metrics.equals(b.metrics)
+    assert a.traj.equals(b.traj)
+
+
+def test_mma_metrics_match_positions():
+    """The per-step metrics of the fused kernel equal metrics_of_positions of the recorded poses."""
+    scen = Scenario().with_(n_steps=20, ks=(3, 5))
+    n = 30
+    poses0 = np.random.default_rng(0).uniform(-3, 3, size=(1, n, 3))
+    mc, md, poses = run_arrays(
+        scen, poses0, kernel_states(1, "t", n_runs=1), True, True, neighbours="cells"
+    )
+    for step in (0, 7, 20):
+        emc, emd = metrics_of_positions(poses[0, step, :, :2], (3, 5), 0.6, scen.eps)
+        np.testing.assert_allclose(mc[0, step], emc, rtol=1e-12)
+        np.testing.assert_allclose(md[0, step], emd, rtol=1e-12)
+
+
+def test_neighbour_mode_choice():
+    assert not use_cell_list(100)
+    assert use_cell_list(10_000)
+    assert use_cell_list(4, "cells")
+    assert not use_cell_list(10_000, "all")
+    with pytest.raises(ValueError):
+        use_cell_list(10, "kdtree")

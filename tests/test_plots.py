@@ -1,0 +1,112 @@
+"""Every figure function renders from a small synthetic artifact set, and the image is not blank."""
+
+import matplotlib.image as mpimg
+import numpy as np
+import pytest
+from PIL import Image
+from synthetic_runs import per_run_table
+
+from flockpipe import plots, stats
+
+MODELS = ["submicro", "submicro-kin", "mma", "mma-nokin", "mmr-gmm", "mmc-recorded", "meanfield"]
+
+
+@pytest.fixture(scope="module")
+def per_run():
+    shifts = {m: 0.01 * i for i, m in enumerate(MODELS)}
+    return per_run_table(shifts, ns=(4, 10, 20), sens_n=20, sens_ks=(3, 5, 10, 19), n_runs=4)
+
+
+@pytest.fixture(scope="module")
+def run0():
+    """One short run of 12 robots, shape (steps + 1, N, 3)."""
+    rng = np.random.default_rng(1)
+    traj = np.zeros((41, 12, 3))
+    traj[0, :, :2] = rng.uniform(-1.5, 1.5, (12, 2))
+    traj[0, :, 2] = rng.uniform(-np.pi, np.pi, 12)
+    traj[1:] = rng.normal(0, 0.02, (40, 12, 3))
+    return np.cumsum(traj, axis=0)
+
+
+REFERENCE = np.stack(
+    [2 * np.sin(np.linspace(0, 2 * np.pi, 100)), np.sin(np.linspace(0, 4 * np.pi, 100))], axis=1
+)
+
+
+def assert_not_blank(path):
+    img = mpimg.imread(path)[..., :3]
+    assert img.shape[0] > 100 and img.shape[1] > 100
+    non_white = (img < 0.95).any(axis=-1).mean()
+    assert non_white > 0.02, f"{path} is (nearly) blank"
+    assert img.std() > 0.05
+
+
+def render(fig, tmp_path, name):
+    paths = plots.save(fig, tmp_path / name)
+    assert [p.suffix for p in paths] == [".png", ".svg"]
+    assert all(p.stat().st_size > 0 for p in paths)
+    assert_not_blank(paths[0])
+
+
+def test_select_runs(per_run):
+    sub = plots.select_runs(per_run, "eight", k=None, n=20)
+    assert set(sub["n"]) == {20} and set(sub["k"]) == {3, 5, 10, 19}
+    assert set(plots.select_runs(per_run, "eight", k=3)["k"]) == {3}
+
+
+@pytest.mark.parametrize("metric", ["mc", "md"])
+def test_models_figure_versus_n(per_run, tmp_path, metric):
+    fig = plots.models_figure(plots.select_runs(per_run), metric, MODELS, title="Figure 14")
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    if metric == "mc":  # uM-C and the mean field have no M_c and are left out
+        assert "µM-C (recorded)" not in labels and "mean field" not in labels
+    assert "µM-A" in labels
+    render(fig, tmp_path, f"fig14{metric}")
+
+
+def test_models_figure_versus_k(per_run, tmp_path):
+    data = plots.select_runs(per_run, k=None, n=20)
+    fig = plots.models_figure(data, "md", MODELS, x="k")
+    ax = fig.axes[0]
+    assert list(ax.get_xticks()) == [3, 5, 10, 19]
+    assert ax.get_xlabel().startswith("neighbours k")
+    render(fig, tmp_path, "fig15")
+
+
+def test_figure_potential(tmp_path):
+    fig = plots.figure_potential(0.6, 0.15, 0.14)
+    assert len(fig.axes) == 2
+    render(fig, tmp_path, "fig1")
+
+
+def test_snapshot_figure(run0, tmp_path):
+    fig = plots.snapshot_figure(run0, REFERENCE, 0.0704, step=40, title="snapshot")
+    ax = fig.axes[0]
+    assert ax.get_aspect() == 1.0 and ax.get_xlabel() == "x [m]"
+    render(fig, tmp_path, "fig3")
+
+
+def test_save_animation_writes_a_small_gif(run0, tmp_path):
+    path = plots.save_animation(run0, REFERENCE, 0.0704, tmp_path / "anim.gif", dt=0.05, frames=5)
+    with Image.open(path) as im:
+        assert im.format == "GIF" and im.n_frames == 5
+        frame = np.asarray(im.convert("RGB"), dtype=float) / 255
+    assert frame.std() > 0.05
+    assert path.stat().st_size < 500_000
+    assert not list(tmp_path.glob(".*.tmp.gif"))
+
+
+def test_figure_kinematics(per_run, tmp_path):
+    data = plots.select_runs(per_run)
+    fig = plots.figure_kinematics(data, stats.kinematics_test(per_run))
+    texts = [t.get_text() for t in fig.axes[0].texts]
+    assert sum(t.startswith("p=") for t in texts) == 3  # one p-value per N
+    render(fig, tmp_path, "fig5")
+
+
+def test_figure_zones(tmp_path):
+    fig = plots.figure_zones(0.6, 0.15, 1.5, 0.14, V=0.3, T=0.05)
+    ax = fig.axes[0]
+    assert ax.get_xlim()[1] == pytest.approx(1.5 * 1.05)
+    assert "3.0 cm" in fig.axes[1].get_title(loc="left")  # 2 V T = 2 * 0.3 * 0.05 m
+    render(fig, tmp_path, "fig6")

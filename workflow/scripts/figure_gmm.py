@@ -1,0 +1,13 @@
+"""Figure 10: the selected GMM of one N and trajectory over its neighbour PDF."""
+
+from flockpipe import plots
+from flockpipe.io import read_table
+from flockpipe.jobs import job
+
+sm = snakemake  # noqa: F821
+with job(sm.log[0]):
+    p = sm.params
+    fig = plots.figure_gmm(
+        read_table(sm.input.gmm, "gmm"), read_table(sm.input.pdf, "pdf"), p.traj, p.n, p.radius
+    )
+    plots.save(fig, sm.output.png[: -len(".png")])

@@ -1,0 +1,12 @@
+"""Figure 9A/B: body-frame neighbour PDF of one N and trajectory."""
+
+from flockpipe import plots
+from flockpipe.io import read_table
+from flockpipe.jobs import job
+
+sm = snakemake  # noqa: F821
+with job(sm.log[0]):
+    p = sm.params
+    pdf = read_table(sm.input[0], "pdf")
+    fig = plots.figure_neighbour_pdf(pdf, sm.wildcards.traj, p.n, p.radius, title=p.title)
+    plots.save(fig, sm.output.png[: -len(".png")])

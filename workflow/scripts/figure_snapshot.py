@@ -1,0 +1,32 @@
+"""Figures 2 and 3: top-down snapshot of one run of a flock on the figure eight, and its GIF."""
+
+import numpy as np
+
+from flockpipe import plots
+from flockpipe.io import read_table
+from flockpipe.jobs import job
+from flockpipe.models.base import traj_array
+from flockpipe.plots import MODEL_LABELS
+from flockpipe.scenario import Scenario
+
+sm = snakemake  # noqa: F821
+with job(sm.log[0]) as log:
+    scen = Scenario.from_config(sm.config, traj="eight")
+    traj = read_table(sm.input.traj, "traj")
+    run0 = traj_array(traj[traj["run"] == traj["run"].min()])[0]
+    reference = scen.trajectory.position(np.linspace(0.0, scen.trajectory.period, 400))
+    step = run0.shape[0] - 1
+    label = MODEL_LABELS.get(sm.params.model, sm.params.model)
+    title = f"{label}: N = {sm.params.n}, run 0, t = {step * scen.dt:.0f} s"
+    fig = plots.snapshot_figure(run0, reference, scen.robot.body_radius, step, title=title)
+    plots.save(fig, sm.output.png[: -len(".png")])
+    plots.save_animation(
+        run0,
+        reference,
+        scen.robot.body_radius,
+        sm.output.gif,
+        scen.dt,
+        frames=sm.params.frames,
+        fps=sm.params.fps,
+    )
+    log.info("snapshot of %s at step %d, GIF of %d frames", sm.params.model, step, sm.params.frames)

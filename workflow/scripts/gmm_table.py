@@ -1,0 +1,11 @@
+"""Every fitted GMM (all N, trajectories and K) as one calibration table."""
+
+import pandas as pd
+
+from flockpipe.io import read_table, write_table
+from flockpipe.jobs import job
+
+sm = snakemake  # noqa: F821
+with job(sm.log[0]):
+    table = pd.concat([read_table(f, "gmm") for f in sm.input], ignore_index=True)
+    write_table(table, sm.output[0], "gmm")

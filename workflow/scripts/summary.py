@@ -1,0 +1,39 @@
+"""Write results/summary.md from the statistics, the speed-ups and the calibration tables."""
+
+from pathlib import Path
+
+import pandas as pd
+
+import flockpipe.speedups  # noqa: F401  (registers the speedups table kind)
+import flockpipe.stats  # noqa: F401  (registers the comparison table kind)
+from flockpipe.io import read_table
+from flockpipe.jobs import job
+from flockpipe.summary import Inputs, build_summary
+
+sm = snakemake  # noqa: F821
+
+
+def any_table(path):
+    return pd.read_csv(path) if path.endswith(".csv") else pd.read_parquet(path)
+
+
+with job(sm.log[0]):
+    p = sm.params
+    inp = Inputs(
+        errors=read_table(sm.input.errors, "comparison"),
+        kinematics=read_table(sm.input.kinematics, "comparison"),
+        speedups=read_table(sm.input.speedups, "speedups"),
+        sensitivity=read_table(sm.input.sensitivity, "comparison"),
+        models=list(p.models),
+        alpha=p.alpha,
+        tol=dict(p.tol),
+        traj=p.traj,
+        k=p.k,
+        extra_tables={
+            name: any_table(path) for name, path in zip(p.table_names, sm.input.tables, strict=True)
+        },
+    )
+    text = build_summary(inp)
+    tmp = Path(sm.output[0] + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(sm.output[0])
