@@ -18,7 +18,10 @@ set -u
 log() { echo "setup_slurm: $*"; }
 fail() { echo "setup_slurm: ERROR: $*" >&2; exit 1; }
 
-[ "$(id -u)" -eq 0 ] || fail "must run as root (installs packages and starts daemons)"
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null && sudo -n true 2>/dev/null; then exec sudo -n bash "$0" "$@"; fi
+  fail "must run as root or with password-less sudo (installs packages and starts daemons)"
+fi
 
 if ! command -v slurmctld >/dev/null || ! command -v slurmd >/dev/null || ! command -v munged >/dev/null; then
   log "installing slurm-wlm and munge"

@@ -176,8 +176,9 @@ def section_models(cfg: dict, ns: list[int], repeat: int, budget_s: float, seed:
                 }
             )
     df = pd.DataFrame(rows)
-    if "n" in df:
-        df["n"] = df["n"].astype("Int64")
+    for col in ("n", "timed_steps", "repeat"):
+        if col in df:
+            df[col] = df[col].astype("Int64")
     return df
 
 
@@ -224,10 +225,10 @@ def section_limit(scen: Scenario, ns: list[int], repeat: int, seed: int):
                 "limit_s": lim,
                 "mma_s": t["wall_s"],
                 "ratio": t["wall_s"] / lim,
-                "robot_steps_per_s_limit": n * scen.n_steps / lim,
+                "limit_robot_steps_per_s": n * scen.n_steps / lim,
             }
         )
-    return pd.DataFrame(rows)
+    return pd.DataFrame(rows).astype({"n": int})
 
 
 def section_scaling(scen: Scenario, ns: list[int], steps: int, full_n: int, seed: int):
@@ -461,6 +462,7 @@ def write_report(
     stages,
     prof,
     mma_ref,
+    mma_cpu,
     wall_total: float,
     load_end,
 ) -> None:
@@ -468,6 +470,7 @@ def write_report(
     ver = ", ".join(f"{k} {x}" for k, x in v.items())
     m100 = mma_ref.get(100)
     m4 = mma_ref.get(4)
+    c100 = mma_cpu.get(100)
     out = [
         "# BENCHMARKS",
         "",
@@ -505,22 +508,23 @@ def write_report(
     ]
     mesa_py = mesa_speed.iloc[0]
     ratio = mesa_py["wall_s"] / m100 if m100 else float("nan")
+    ratio_cpu = mesa_py["cpu_s"] / c100 if c100 else float("nan")
     lim100 = lim[lim["n"] == 100]
     lratio = float(lim100["ratio"].iloc[0]) if not lim100.empty else float("nan")
     targets = [
         (
             "uM-A N = 100 >= 2,000x real time",
-            g(120.0 / m100) + "x" if m100 else "",
+            f"{g(120.0 / m100)}x (CPU seconds: {g(120.0 / c100)}x)" if m100 else "",
             verdict(bool(m100) and 120.0 / m100 >= TARGETS["mma100"]),
         ),
         (
             "uM-A N = 4 >= 20,000x real time",
-            g(120.0 / m4) + "x" if m4 else "",
+            f"{g(120.0 / m4)}x (CPU seconds: {g(120.0 / mma_cpu[4])}x)" if m4 else "",
             verdict(bool(m4) and 120.0 / m4 >= TARGETS["mma4"]),
         ),
         (
             "uM-A >= 300x faster than Mesa at N = 100",
-            f"{g(ratio)}x",
+            f"{g(ratio)}x (CPU seconds: {g(ratio_cpu)}x)",
             verdict(ratio >= TARGETS["mesa_ratio"]),
         ),
         ("uM-A N = 100 <= 2x the limit kernel", f"{g(lratio)}x", verdict(lratio <= 2.0)),
@@ -552,8 +556,20 @@ def write_report(
         "Speed at N = 100 (one run of 2400 steps, extrapolated from the steps timed):",
         "",
         md_table(
-            mesa_speed.assign(mma_s=m100, ratio=mesa_speed["wall_s"] / m100),
-            {"wall_s": g, "cpu_s": g, "mma_s": g, "ratio": lambda x: f"{g(x)}x"},
+            mesa_speed.assign(
+                mma_s=m100,
+                ratio=mesa_speed["wall_s"] / m100,
+                mma_cpu_s=c100,
+                ratio_cpu=mesa_speed["cpu_s"] / c100,
+            ),
+            {
+                "wall_s": g,
+                "cpu_s": g,
+                "mma_s": g,
+                "mma_cpu_s": g,
+                "ratio": lambda x: f"{g(x)}x",
+                "ratio_cpu": lambda x: f"{g(x)}x",
+            },
         ),
         "",
         "## The limit",
@@ -565,7 +581,10 @@ def write_report(
         "the body-frame rotation, atan2/hypot/cos of the wheel conversion and the arc (sin, cos), "
         "and the k nearest for M_c, M_d. The stage profile below shows which of these costs what.",
         "",
-        md_table(lim, {"limit_s": g, "mma_s": g, "ratio": lambda x: f"{g(x)}x"}),
+        md_table(
+            lim,
+            {"limit_s": g, "mma_s": g, "ratio": lambda x: f"{g(x)}x", "limit_robot_steps_per_s": g},
+        ),
         "",
         "## Flocks of 10,000",
         "",
@@ -630,11 +649,9 @@ def main(argv: list[str] | None = None) -> int:
     models = section_models(
         cfg, [4, 100] if args.quick else ns, args.repeat, 10.0 if args.quick else 20.0, args.seed
     )
-    mma = (
-        models[models["model"] == "mma"].set_index("n")["wall_s"].to_dict()
-        if "wall_s" in models
-        else {}
-    )
+    sel = models[models["model"] == "mma"].set_index("n") if "wall_s" in models else None
+    mma = {} if sel is None else sel["wall_s"].to_dict()
+    mma_cpu = {} if sel is None else sel["cpu_s"].to_dict()
     print("2. Mesa peer", flush=True)
     check, mesa_speed = section_mesa(
         scen, args.mesa_n, 6 if args.quick else 20, 240 if args.quick else 2400, args.seed
@@ -664,6 +681,7 @@ def main(argv: list[str] | None = None) -> int:
         stages,
         prof,
         mma,
+        mma_cpu,
         time.perf_counter() - t_start,
         os.getloadavg(),
     )

@@ -60,13 +60,14 @@ def small_config(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
 
 
 def make_workdir(path: Path, config: dict[str, Any] | None = None) -> Path:
-    """Copy the workflow into ``path`` and write ``config`` (default: small_config()) as run.yaml."""
+    """Copy the workflow into ``path``; write ``config`` (default: small_config()) as run.yaml."""
     path.mkdir(parents=True, exist_ok=True)
     for part in WORKFLOW_PARTS:
         src = ROOT / part
         if src.is_dir():
-            shutil.copytree(src, path / part, dirs_exist_ok=True,
-                            ignore=shutil.ignore_patterns("__pycache__"))
+            shutil.copytree(
+                src, path / part, dirs_exist_ok=True, ignore=shutil.ignore_patterns("__pycache__")
+            )
         elif src.exists():
             shutil.copy2(src, path / part)
     write_config(path, small_config() if config is None else config)
@@ -84,13 +85,23 @@ def snakemake_cmd(*args: str, configfile: str = "config/run.yaml") -> list[str]:
     return [sys.executable, "-m", "snakemake", "--configfile", configfile, "--nocolor", *args]
 
 
-def run_snakemake(workdir: Path, *args: str, timeout: float = 300,
-                  configfile: str = "config/run.yaml",
-                  check: bool = True) -> subprocess.CompletedProcess:
+def run_snakemake(
+    workdir: Path,
+    *args: str,
+    timeout: float = 300,
+    configfile: str = "config/run.yaml",
+    check: bool = True,
+) -> subprocess.CompletedProcess:
     """Run snakemake in ``workdir``; with ``check`` a failure raises with its output."""
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-    proc = subprocess.run(snakemake_cmd(*args, configfile=configfile), cwd=workdir, env=env,
-                          capture_output=True, text=True, timeout=timeout)
+    proc = subprocess.run(
+        snakemake_cmd(*args, configfile=configfile),
+        cwd=workdir,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
     if check and proc.returncode != 0:
         raise AssertionError(
             f"snakemake {' '.join(args)} failed ({proc.returncode}):\n"

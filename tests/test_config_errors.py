@@ -22,7 +22,10 @@ INVALID = {
     # wrong types
     "seed is a string": ({"seed": "2023a"}, "['seed']"),
     "n_steps is a string": ({"experiment": {"n_steps": "many"}}, "['experiment']['n_steps']"),
-    "n_robots holds a float": ({"experiment": {"n_robots": [4, 10.5]}}, "['experiment']['n_robots'][1]"),
+    "n_robots holds a float": (
+        {"experiment": {"n_robots": [4, 10.5]}},
+        "['experiment']['n_robots'][1]",
+    ),
     "D is a string": ({"controller": {"D": "0.6"}}, "['controller']['D']"),
     "calibrate is not a boolean": ({"mma": {"calibrate": "yes"}}, "['mma']['calibrate']"),
     "experiment is a number": ({"experiment": 5}, "['experiment']"),
@@ -32,19 +35,30 @@ INVALID = {
     "N = 1": ({"experiment": {"n_robots": [1, 10]}}, "['experiment']['n_robots'][0]"),
     "no flock size": ({"experiment": {"n_robots": []}}, "['experiment']['n_robots']"),
     "repeated flock size": ({"experiment": {"n_robots": [4, 4]}}, "['experiment']['n_robots']"),
-    "zero repetitions": ({"experiment": {"repetitions": {"mma": 0}}},
-                         "['experiment']['repetitions']['mma']"),
+    "zero repetitions": (
+        {"experiment": {"repetitions": {"mma": 0}}},
+        "['experiment']['repetitions']['mma']",
+    ),
     "negative sensing range": ({"sensing": {"range": -1.5}}, "['sensing']['range']"),
-    "control period above 1 s": ({"sensing": {"control_period": 2.0}}, "['sensing']['control_period']"),
-    "loss probability above 1": ({"sensing": {"board": {"loss_probability": 1.5}}},
-                                 "['sensing']['board']['loss_probability']"),
+    "control period above 1 s": (
+        {"sensing": {"control_period": 2.0}},
+        "['sensing']['control_period']",
+    ),
+    "loss probability above 1": (
+        {"sensing": {"board": {"loss_probability": 1.5}}},
+        "['sensing']['board']['loss_probability']",
+    ),
     "negative migration gain": ({"controller": {"k_mig": -1.0}}, "['controller']['k_mig']"),
     "gamma0 too short": ({"mmc": {"sysid": {"gamma0": [0.5, 0.5]}}}, "['mmc']['sysid']['gamma0']"),
-    "gamma0 above 1": ({"mmc": {"sysid": {"gamma0": [0.5, 0.5, 0.5, 1.5]}}},
-                       "['mmc']['sysid']['gamma0'][3]"),
+    "gamma0 above 1": (
+        {"mmc": {"sysid": {"gamma0": [0.5, 0.5, 0.5, 1.5]}}},
+        "['mmc']['sysid']['gamma0'][3]",
+    ),
     # unknown names (trajectory, sub-uM mode, uM-C init) and unknown or missing keys
-    "unknown trajectory": ({"trajectory": {"kinds": ["static", "circle"]}},
-                           "['trajectory']['kinds'][1]"),
+    "unknown trajectory": (
+        {"trajectory": {"kinds": ["static", "circle"]}},
+        "['trajectory']['kinds'][1]",
+    ),
     "unknown sub-uM mode": ({"submicro": {"modes": ["full", "fast"]}}, "['submicro']['modes'][1]"),
     "unknown uM-C init": ({"mmc": {"init": "random"}}, "['mmc']['init']"),
     "unknown top-level key": ({"robots": 4}, "'robots' was unexpected"),
@@ -53,13 +67,19 @@ INVALID = {
     # cross-key constraints (flockpipe.configcheck)
     "k >= N": ({"metrics": {"k": [4]}}, "metrics.k = 4 needs N > k"),
     "k >= N of uM-C": ({"mmc": {"n_robots": [3, 10]}}, "mmc.n_robots contains N = 3"),
-    "sensitivity k >= its N": ({"metrics": {"sensitivity": {"k": [3, 10]}}},
-                               "metrics.sensitivity.k = 10 must be <"),
-    "sensitivity N not simulated": ({"metrics": {"sensitivity": {"n_robots": 20}}},
-                                    "metrics.sensitivity.n_robots = 20 is not in experiment.n_robots"),
+    "sensitivity k >= its N": (
+        {"metrics": {"sensitivity": {"k": [3, 10]}}},
+        "metrics.sensitivity.k = 10 must be <",
+    ),
+    "sensitivity N not simulated": (
+        {"metrics": {"sensitivity": {"n_robots": 20}}},
+        "metrics.sensitivity.n_robots = 20 is not in experiment.n_robots",
+    ),
     "k_start >= n_steps": ({"experiment": {"k_start": 200}}, "experiment.k_start = 200 must be <"),
-    "period not a multiple of timestep": ({"submicro": {"physics_timestep": 0.003}},
-                                          "sensing.control_period = 0.05 must be a multiple"),
+    "period not a multiple of timestep": (
+        {"submicro": {"physics_timestep": 0.003}},
+        "sensing.control_period = 0.05 must be a multiple",
+    ),
     "z_min above D": ({"controller": {"z_min": 0.8}}, "controller.z_min must not exceed"),
     "ideal range beyond sensing range": ({"controller": {"D": 1.45}}, "controller.D + metrics.eps"),
 }
@@ -77,18 +97,30 @@ def apply(config: dict, change: dict) -> dict:
     return out
 
 
-def dry_run(workdir: Path, configfile: Path, targets=(), allowed_rules=None,
-            snakefile: Path = ROOT / "Snakefile") -> str:
+def dry_run(
+    workdir: Path,
+    configfile: Path,
+    targets=(),
+    allowed_rules=None,
+    snakefile: Path = ROOT / "Snakefile",
+) -> str:
     """Build the DAG of the workflow as ``snakemake -n`` does; the error text, or '' on success."""
     from snakemake.api import SnakemakeApi
-    from snakemake.settings.types import (ConfigSettings, DAGSettings, OutputSettings,
-                                          ResourceSettings)
+    from snakemake.settings.types import (
+        ConfigSettings,
+        DAGSettings,
+        OutputSettings,
+        ResourceSettings,
+    )
 
     try:
         with SnakemakeApi(OutputSettings(quiet={"all"})) as api:
-            wf = api.workflow(resource_settings=ResourceSettings(cores=1),
-                              config_settings=ConfigSettings(configfiles=[configfile]),
-                              snakefile=snakefile, workdir=workdir)
+            wf = api.workflow(
+                resource_settings=ResourceSettings(cores=1),
+                config_settings=ConfigSettings(configfiles=[configfile]),
+                snakefile=snakefile,
+                workdir=workdir,
+            )
             dag = wf.dag(DAGSettings(targets=set(targets), allowed_rules=allowed_rules))
             dag.execute_workflow(executor="dryrun")
     except Exception as exc:  # noqa: BLE001 - the message is what is tested
@@ -130,13 +162,19 @@ def test_missing_calibration_file_stops_before_any_job(workdir):
     """uM-A with mma.calibrate = true needs results/calibration/motor.parquet; when the rule that
     makes it may not run, Snakemake names the missing file before running anything."""
     path = write_config(workdir, small_config({"mma": {"calibrate": True}}), "calibrate.yaml")
-    message = dry_run(workdir, path, targets=["results/sim/mma/static/N4.metrics.parquet"],
-                      allowed_rules={"simulate_mma", "warm_kernels"})
+    message = dry_run(
+        workdir,
+        path,
+        targets=["results/sim/mma/static/N4.metrics.parquet"],
+        allowed_rules={"simulate_mma", "warm_kernels"},
+    )
     assert "MissingInputException" in message and "results/calibration/motor.parquet" in message
 
 
-@pytest.mark.parametrize("target", ["results/sim/mmx/static/N4.metrics.parquet",
-                                    "results/sim/mma/circle/N4.metrics.parquet"])
+@pytest.mark.parametrize(
+    "target",
+    ["results/sim/mmx/static/N4.metrics.parquet", "results/sim/mma/circle/N4.metrics.parquet"],
+)
 def test_unknown_model_or_trajectory_target(workdir, target):
     message = dry_run(workdir, write_config(workdir, small_config(), "valid.yaml"), [target])
     assert "MissingRuleException" in message and target in message
@@ -148,8 +186,15 @@ def test_snakemake_command_exits_nonzero(case, tmp_path):
     (tmp_path / "config").mkdir()
     change, expected = INVALID[case]
     write_config(tmp_path, apply(small_config(), change), "bad.yaml")
-    proc = run_snakemake(tmp_path, "-s", str(ROOT / "Snakefile"), "-j1",
-                         configfile="config/bad.yaml", check=False, timeout=120)
+    proc = run_snakemake(
+        tmp_path,
+        "-s",
+        str(ROOT / "Snakefile"),
+        "-j1",
+        configfile="config/bad.yaml",
+        check=False,
+        timeout=120,
+    )
     assert proc.returncode != 0
     assert expected in proc.stdout + proc.stderr
     assert "Job stats" not in proc.stdout + proc.stderr

@@ -20,8 +20,13 @@ import pandas as pd
 import pytest
 
 from flockpipe.control import action, flocking_vector
-from flockpipe.metrics import (flock_split, metrics_of_positions, sensing_components,
-                               summary_over_runs, time_mean)
+from flockpipe.metrics import (
+    flock_split,
+    metrics_of_positions,
+    sensing_components,
+    summary_over_runs,
+    time_mean,
+)
 from flockpipe.models.absolute import run_arrays, simulate
 from flockpipe.models.base import metrics_frame, traj_frame
 from flockpipe.rng import kernel_states
@@ -44,9 +49,17 @@ def run(scenario, poses, ks=(1,), kinematics=True):
 
 # --- N = 1 ----------------------------------------------------------------------------------------
 
+
 def test_one_robot_has_no_metric_and_moves_by_migration_only(scenario):
     static = simulate(scen(scenario, 20), 1, 2, 5)
-    assert static.metrics.empty and list(static.metrics.columns) == ["run", "step", "t", "k", "mc", "md"]
+    assert static.metrics.empty and list(static.metrics.columns) == [
+        "run",
+        "step",
+        "t",
+        "k",
+        "mc",
+        "md",
+    ]
     xy = static.traj[["x", "y"]].to_numpy().reshape(2, 21, 2)
     assert np.all(xy == xy[:, :1])  # F = 0 and M = 0: it stays where it was placed
     eight = simulate(scen(scenario, 20, kind="eight"), 1, 1, 5)
@@ -60,6 +73,7 @@ def test_metric_of_one_robot_is_an_error_naming_k():
 
 
 # --- N = 2 ----------------------------------------------------------------------------------------
+
 
 def test_two_robots_at_D_are_an_equilibrium(scenario):
     D = scenario.controller.D
@@ -84,6 +98,7 @@ def test_two_robots_with_k_3_is_an_error_naming_k(scenario):
 
 # --- robots on top of each other ------------------------------------------------------------------
 
+
 def test_stacked_neighbour_has_no_bearing_but_is_counted():
     D, z_min = 0.6, 0.14
     fx, fy = flocking_vector(np.array([0.0, 1.0]), np.array([0.0, 0.0]), 2, D, z_min)
@@ -95,8 +110,10 @@ def test_stacked_neighbour_has_no_bearing_but_is_counted():
 
 def test_stacked_robots_give_finite_defined_metrics(scenario):
     D = scenario.controller.D
-    mc, md, traj = run(scen(scenario, 10, **{"range_noise": 0.08, "bearing_noise": 0.1}),
-                       [[0.3, 0.2, 0.0], [0.3, 0.2, 1.0]])
+    mc, md, traj = run(
+        scen(scenario, 10, **{"range_noise": 0.08, "bearing_noise": 0.1}),
+        [[0.3, 0.2, 0.0], [0.3, 0.2, 1.0]],
+    )
     assert np.isfinite(traj).all() and np.isfinite(mc).all() and np.isfinite(md).all()
     assert np.all(traj[:, :, :2] == traj[0, 0, :2])  # no bearing to act on: they stay
     assert np.all(mc == -D) and np.all(md == 0.0)
@@ -107,6 +124,7 @@ def test_stacked_robots_give_finite_defined_metrics(scenario):
 
 
 # --- neighbours exactly at the sensing range and at the ideal-range bounds ------------------------
+
 
 def test_neighbour_exactly_at_sensing_range_is_sensed(scenario):
     s = scen(scenario, 1)
@@ -123,8 +141,12 @@ def test_neighbour_exactly_at_sensing_range_is_sensed(scenario):
 
 def test_ideal_range_is_closed(scenario):
     D, eps = 0.6, 0.15
-    for z, inside in [(D + eps, 1.0), (D - eps, 1.0), (math.nextafter(D + eps, 9.0), 0.0),
-                      (math.nextafter(D - eps, 0.0), 0.0)]:
+    for z, inside in [
+        (D + eps, 1.0),
+        (D - eps, 1.0),
+        (math.nextafter(D + eps, 9.0), 0.0),
+        (math.nextafter(D - eps, 0.0), 0.0),
+    ]:
         mc, md = metrics_of_positions(np.array([[0.0, 0.0], [z, 0.0]]), [1], D, eps)
         assert md[0] == inside and mc[0] == pytest.approx(z - D)
 
@@ -136,6 +158,7 @@ def test_controller_at_z_min_and_below_is_finite():
 
 
 # --- a flock that breaks apart --------------------------------------------------------------------
+
 
 def _two_groups(D, gap):
     return [[0.0, 0.0, 0.0], [D, 0.0, math.pi], [gap, 0.0, 0.0], [gap + D, 0.0, math.pi]]

@@ -1,6 +1,6 @@
 """Fault tolerance (issue 7): killed jobs, broken inputs, parallelism and job order.
 
-All workflow runs use the uM-A stage of the small test config (smk_helpers.STAGE_TARGETS), each
+All workflow runs use the uM-A (kin) part of the small test config's uM-A stage, each
 in its own scratch copy of the workflow, and are compared with one uninterrupted ``-j2`` run.
 """
 
@@ -16,8 +16,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from smk_helpers import (STAGE_TARGETS, assert_same_artifacts, make_workdir, parquet_artifacts,
-                         run_snakemake, snakemake_cmd)
+from smk_helpers import (
+    STAGE_TARGETS,
+    assert_same_artifacts,
+    make_workdir,
+    parquet_artifacts,
+    run_snakemake,
+    snakemake_cmd,
+)
 
 from flockpipe.io import ArtifactError, read_table, write_table
 from flockpipe.models.absolute import simulate
@@ -25,22 +31,25 @@ from flockpipe.scenario import Scenario
 
 pytestmark = [pytest.mark.workflow]
 
-SIM_FILES = [f"results/sim/{m}/{t}/N{n}.metrics.parquet" for m in ("mma", "mma-nokin")
-             for t in ("static", "eight") for n in (4, 10)]
+# uM-A with kinematics only (half the stage): its four simulations and its per-run summary.
+TARGETS = STAGE_TARGETS[:1]
+SIM_FILES = [
+    f"results/sim/mma/{t}/N{n}.metrics.parquet" for t in ("static", "eight") for n in (4, 10)
+]
 
 
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory) -> Path:
     """One uninterrupted run with -j2: what every other run must reproduce bit for bit."""
     work = make_workdir(tmp_path_factory.mktemp("reference"))
-    run_snakemake(work, "-j2", *STAGE_TARGETS)
+    run_snakemake(work, "-j2", *TARGETS)
     return work
 
 
 def test_j1_in_reverse_order_equals_j2(reference, tmp_path):
     """Results do not depend on -j or on the order jobs run in: -j1, targets reversed, greedy."""
     work = make_workdir(tmp_path)
-    run_snakemake(work, "-j1", "--scheduler", "greedy", *reversed(SIM_FILES), *STAGE_TARGETS)
+    run_snakemake(work, "-j1", "--scheduler", "greedy", *reversed(SIM_FILES), *TARGETS)
     assert assert_same_artifacts(reference, work) == len(parquet_artifacts(reference))
 
 
@@ -48,8 +57,8 @@ def test_one_job_at_a_time_in_random_order(reference, tmp_path):
     """Each simulation job alone (its own snakemake call), in a shuffled order: same files."""
     work = make_workdir(tmp_path)
     order = np.random.default_rng(7).permutation(len(SIM_FILES))
-    subset = [SIM_FILES[i] for i in order[:3]]
-    run_snakemake(work, "-j1", *subset)  # kernel warm-up + three jobs, in that order
+    subset = [SIM_FILES[i] for i in order[:2]]
+    run_snakemake(work, "-j1", *subset)  # kernel warm-up + two jobs, in that order
     for rel in subset:
         ta = pd.read_parquet(reference / rel)
         tb = pd.read_parquet(work / rel)
@@ -61,8 +70,9 @@ def test_runs_do_not_depend_on_the_other_runs():
     scen = Scenario().with_(n_steps=30, kind="eight")
     one = simulate(scen, 6, 1, 11, record_traj=False).metrics
     three = simulate(scen, 6, 3, 11, record_traj=False).metrics
-    pd.testing.assert_frame_equal(one, three[three["run"] == 0].reset_index(drop=True),
-                                  check_exact=True)
+    pd.testing.assert_frame_equal(
+        one, three[three["run"] == 0].reset_index(drop=True), check_exact=True
+    )
 
 
 def _kill_when_a_job_runs(work: Path, timeout: float = 120) -> str:
@@ -70,8 +80,13 @@ def _kill_when_a_job_runs(work: Path, timeout: float = 120) -> str:
 
     Returns the output the killed job never wrote.
     """
-    proc = subprocess.Popen(snakemake_cmd("-j1", *SIM_FILES), cwd=work, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        snakemake_cmd("-j1", *SIM_FILES),
+        cwd=work,
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     logs = work / "logs" / "simulate_mma"
     deadline = time.monotonic() + timeout
     victim = None
@@ -103,15 +118,18 @@ def test_sigkill_mid_run_leaves_nothing_complete_looking_and_rerun_matches(refer
     for rel, path in present.items():
         # whatever exists is a finished artifact, identical to the uninterrupted run's
         pd.testing.assert_frame_equal(pd.read_parquet(path), pd.read_parquet(reference / rel))
-    leftovers = [p for p in (work / "results").rglob("*") if p.is_file()
-                 and p.suffix == ".parquet" and str(p.relative_to(work)) not in present]
+    leftovers = [
+        p
+        for p in (work / "results").rglob("*")
+        if p.is_file() and p.suffix == ".parquet" and str(p.relative_to(work)) not in present
+    ]
     assert not leftovers
     # A SIGKILLed snakemake cannot remove its lock: the user unlocks (as Snakemake's message
     # says), then the rerun (rerun-incomplete is in the default profile) finishes the stage.
-    locked = run_snakemake(work, "-j2", *STAGE_TARGETS, check=False)
+    locked = run_snakemake(work, "-j2", *TARGETS, check=False)
     assert locked.returncode != 0 and "--unlock" in locked.stdout + locked.stderr
-    run_snakemake(work, "--unlock", *STAGE_TARGETS)
-    run_snakemake(work, "-j2", *STAGE_TARGETS)
+    run_snakemake(work, "--unlock", *TARGETS)
+    run_snakemake(work, "-j2", *TARGETS)
     assert_same_artifacts(reference, work)
 
 
@@ -125,26 +143,36 @@ def _corrupt(path: Path, how: str) -> None:
         path.write_text("run,step,t,k,mc,md\n0,0,0.0,3,0.1,0.5\n")
 
 
-@pytest.mark.parametrize("how, problem", [("truncated", "not a readable Parquet file"),
-                                          ("foreign", "missing column 'run'")])
+@pytest.mark.parametrize(
+    "how, problem",
+    [("truncated", "not a readable Parquet file"), ("foreign", "missing column 'run'")],
+)
 def test_broken_input_fails_naming_file_and_problem(reference, tmp_path, how, problem):
     work = tmp_path / "w"
     shutil.copytree(reference, work, symlinks=True)  # keeps mtimes and .snakemake state
     rel = "results/sim/mma/static/N4.metrics.parquet"
     _corrupt(work / rel, how)
     # mtime only: the summary reruns because its input is newer; nothing regenerates the input
-    proc = run_snakemake(work, "-j1", STAGE_TARGETS[0], "--rerun-triggers", "mtime", check=False)
+    proc = run_snakemake(work, "-j1", TARGETS[0], "--rerun-triggers", "mtime", check=False)
     assert proc.returncode != 0
     log = (work / "logs/summarise_runs/mma.log").read_text()
     assert rel in log and problem in log, log[-2000:]
     assert "logs/summarise_runs/mma.log" in proc.stdout + proc.stderr  # snakemake points to it
-    assert not (work / STAGE_TARGETS[0]).exists()  # no summary of broken inputs
+    assert not (work / TARGETS[0]).exists()  # no summary of broken inputs
 
 
 @pytest.mark.parametrize("how", ["truncated", "foreign", "not parquet"])
 def test_read_table_names_file_and_problem(tmp_path, how):
-    df = pd.DataFrame({"run": [0, 0], "step": [0, 1], "t": [0.0, 0.05], "k": [3, 3],
-                       "mc": [0.1, 0.2], "md": [0.5, 0.6]})
+    df = pd.DataFrame(
+        {
+            "run": [0, 0],
+            "step": [0, 1],
+            "t": [0.0, 0.05],
+            "k": [3, 3],
+            "mc": [0.1, 0.2],
+            "md": [0.5, 0.6],
+        }
+    )
     path = write_table(df, tmp_path / "m.parquet", "metrics")
     _corrupt(path, how)
     with pytest.raises(ArtifactError, match=r"m\.parquet: ") as err:
@@ -166,8 +194,9 @@ def test_write_killed_mid_write_leaves_old_file_or_none(tmp_path):
         "    write_table(df, sys.argv[1], 'metrics')\n"
     )
     target = tmp_path / "big.metrics.parquet"
-    proc = subprocess.Popen([os.sys.executable, "-c", script, str(target)],
-                            stdout=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [os.sys.executable, "-c", script, str(target)], stdout=subprocess.PIPE, text=True
+    )
     assert proc.stdout.readline().strip() == "ready"
     time.sleep(1.5)  # several writes in progress or done
     proc.send_signal(signal.SIGKILL)

@@ -85,3 +85,14 @@ def test_calibration_from_a_submicro_run(scenario, mode):
     assert fit["range_noise"] == pytest.approx(board.board_range_noise, rel=0.3)
     assert fit["bearing_noise"] == pytest.approx(board.board_bearing_noise, rel=0.3)
     assert fit["range_noise"] >= 0.95 * board.board_range_noise
+
+
+@pytest.mark.workflow
+def test_dag_runs_submicro_then_calibration_then_mma(tmp_path):
+    from smk_helpers import make_workdir, run_snakemake, small_config
+
+    work = make_workdir(tmp_path / "wf", small_config({"mma": {"calibrate": True}}))
+    out = run_snakemake(work, "-n", "results/sim/mma/eight/N4.metrics.parquet")
+    jobs = out.stdout + out.stderr
+    for rule in ("simulate_submicro", "calibrate_motor", "simulate_mma"):
+        assert rule in jobs

@@ -96,3 +96,9 @@ def test_neighbour_mode_choice():
     assert not use_cell_list(10_000, "all")
     with pytest.raises(ValueError):
         use_cell_list(10, "kdtree")
+
+
+def test_crowd_beyond_rank_sort():
+    # 150 robots inside R_w of each other: neighbour lists longer than the rank-sort limit
+    xy = np.random.default_rng(5).uniform(0.0, 1.0, size=(150, 2))
+    assert_same(xy, 19)

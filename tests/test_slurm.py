@@ -33,8 +33,9 @@ SETUP = ROOT / ".ci" / "setup_slurm.sh"
 
 def _slurm_up() -> tuple[bool, str]:
     try:
-        out = subprocess.run(["sinfo", "-h", "-o", "%T"], capture_output=True, text=True,
-                             timeout=20)
+        out = subprocess.run(
+            ["sinfo", "-h", "-o", "%T"], capture_output=True, text=True, timeout=20
+        )
     except (OSError, subprocess.TimeoutExpired) as exc:
         return False, f"sinfo failed: {exc}"
     states = out.stdout.split()
@@ -46,7 +47,9 @@ def _slurm_up() -> tuple[bool, str]:
 def _require_slurm() -> None:
     """Skip with a visible reason unless a SLURM cluster and the executor plugin are usable."""
     if importlib.util.find_spec("snakemake_executor_plugin_slurm") is None:
-        pytest.skip("snakemake-executor-plugin-slurm is not installed (pip install flockpipe[slurm])")
+        pytest.skip(
+            "snakemake-executor-plugin-slurm is not installed (pip install flockpipe[slurm])"
+        )
     if shutil.which("sbatch") is None and not (os.geteuid() == 0 and SETUP.exists()):
         pytest.skip("SLURM is not installed (run .ci/setup_slurm.sh as root)")
     up, why = _slurm_up() if shutil.which("sinfo") else (False, "sinfo not found")
@@ -60,8 +63,9 @@ def _require_slurm() -> None:
 
 
 def _scontrol_job(job_id: str) -> dict[str, str]:
-    out = subprocess.run(["scontrol", "-o", "show", "job", job_id], capture_output=True,
-                         text=True, timeout=20)
+    out = subprocess.run(
+        ["scontrol", "-o", "show", "job", job_id], capture_output=True, text=True, timeout=20
+    )
     assert out.returncode == 0, f"scontrol show job {job_id}: {out.stderr}"
     return dict(re.findall(r"(\w+)=(\S*)", out.stdout))
 
@@ -76,10 +80,16 @@ def test_slurm_run_matches_local_run(tmp_path):
     cluster = make_workdir(tmp_path / "slurm")
     t0 = time.perf_counter()
     proc = run_snakemake(
-        cluster, "--workflow-profile", "profiles/slurm", "-j4",
-        "--slurm-status-command", "squeue",  # no accounting: see the module docstring
-        "--slurm-init-seconds-before-status-checks", "2",  # short jobs: poll early
-        *STAGE_TARGETS, timeout=420,
+        cluster,
+        "--workflow-profile",
+        "profiles/slurm",
+        "-j4",
+        "--slurm-status-command",
+        "squeue",  # no accounting: see the module docstring
+        "--slurm-init-seconds-before-status-checks",
+        "2",  # short jobs: poll early
+        *STAGE_TARGETS,
+        timeout=420,
     )
     t_slurm = time.perf_counter() - t0
     print(f"test config, uM-A stage: local -j2 {t_local:.1f} s, through SLURM {t_slurm:.1f} s")

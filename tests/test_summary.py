@@ -143,3 +143,31 @@ def test_table3_markdown_puts_the_paper_beside_ours():
         }
     )
     assert "| 4 | x 240 (paper x 200) |" in summary.table3_markdown(df)
+
+
+def test_sensitivity_claim_needs_urm_to_degrade_most_with_k():
+    per_run = per_run_table({"submicro": 0.0, "mma": 0.01, "mmr-gmm": 0.3}, **SMALL)
+    is_mmr = per_run["model"] == "mmr-gmm"
+    models = ["submicro", "mma", "mmr-gmm"]
+
+    def inputs_with_mmr_trend(slope):
+        runs = per_run.copy()
+        for metric in ("mc", "md"):
+            runs.loc[is_mmr, metric] += slope * runs.loc[is_mmr, "k"]
+        errors = stats.model_errors(runs)
+        return summary.Inputs(
+            errors=errors,
+            kinematics=errors.iloc[:0],
+            speedups=speedups({}),
+            sensitivity=stats.sensitivity(errors, 20, [3, 5, 19]),
+            models=models,
+        )
+
+    grows, shrinks = inputs_with_mmr_trend(0.01), inputs_with_mmr_trend(-0.01)
+    assert status_of(summary.conclusions(grows), "k in the metric") == summary.REPRODUCED
+    assert status_of(summary.conclusions(shrinks), "k in the metric") == summary.NOT_REPRODUCED
+
+
+def test_pipes_inside_cells_are_escaped():
+    text = summary.markdown_table(pd.DataFrame({"criterion": ["|a - b| < 1"]}))
+    assert text.splitlines()[2] == "| \\|a - b\\| < 1 |"

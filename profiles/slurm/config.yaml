@@ -8,6 +8,10 @@
 executor: slurm
 # At most this many SLURM jobs queued or running at once.
 jobs: 50
+# What `workflow.cores` is in the rules: a rule that takes a whole machine (measure_speedups, the
+# Table 3 timings) asks SLURM for this many CPUs. Without it that rule cannot even be parsed
+# ("Workflow requires a total number of cores to be defined").
+cores: 8
 # Jobs run on other nodes: wait this long for their outputs to appear on the shared filesystem.
 latency-wait: 60
 printshellcmds: true

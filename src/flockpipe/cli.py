@@ -68,8 +68,8 @@ def _check_options(model: str, sim: Any, options: dict[str, Any]) -> None:
     if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
         return
     fixed = set(getattr(sim, "keywords", {}) or {})
-    known = [n for n, p in list(params.items())[4:] if n not in fixed
-             and p.kind in (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)]
+    named = (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
+    known = [n for n, p in list(params.items())[4:] if n not in fixed and p.kind in named]
     unknown = sorted(set(options) - set(known))
     if unknown:
         raise ValueError(f"model {model!r} has no option {', '.join(map(repr, unknown))}; "
@@ -201,7 +201,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command; bad arguments exit 2 with the subcommand's usage, bad files name the file."""
+    """Run the command: bad arguments exit 2 with the subcommand's usage; bad files are named."""
     from flockpipe.io import ArtifactError
 
     parser = build_parser()

@@ -21,6 +21,8 @@ from flockpipe.metrics import knn_insert
 # Cell side h = R_w times this factor: a robot of a cell two rings away is then strictly farther
 # than R_w, even at the boundary (a robot at exactly R_w is a neighbour).
 _CELL_MARGIN = 1.0 + 1e-9
+# Neighbour lists longer than this are sorted by quicksort instead of by rank.
+RANK_SORT_MAX = 64
 
 
 @nb.njit(cache=True)
@@ -99,8 +101,11 @@ def _rank_sort(src, dst, m):
     """dst[:m] = src[:m] in ascending order, for distinct values: each goes to its rank.
 
     O(m^2) but branch-free and vectorised, faster than insertion sort for the ~20 neighbours
-    of a robot gathered from nine cells.
+    of a robot gathered from nine cells; crowds of more than RANK_SORT_MAX use quicksort.
     """
+    if m > RANK_SORT_MAX:
+        dst[:m] = np.sort(src[:m])
+        return
     for p in range(m):
         v = src[p]
         r = 0
@@ -118,13 +123,13 @@ def _knn_of_neighbours(nd2, m, knn, kmax):
     return filled
 
 
-@nb.njit
+@nb.njit(cache=True)
 def scratch(n):
     """Work arrays of :func:`gather` and :func:`gather_all` for a flock of n robots."""
     return np.empty(n), np.empty(n), np.empty(n, np.int64)
 
 
-@nb.njit
+@nb.njit(cache=True)
 def gather(x, y, i, grid, range2, kmax, knn, nbr, work):
     """Neighbours of robot i within R_w, sorted by index, into nbr, and the sorted squared
     distances of its kmax nearest robots into knn (``grid`` from :func:`build_grid`, ``work``
@@ -175,7 +180,7 @@ def gather(x, y, i, grid, range2, kmax, knn, nbr, work):
     return m, filled
 
 
-@nb.njit
+@nb.njit(cache=True)
 def gather_all(x, y, i, ident, range2, kmax, knn, nbr, work):
     """All-pairs version of :func:`gather`: one pass over every robot in index order.
 

@@ -306,7 +306,7 @@ def fig07_mmc_recorded(per_run: pd.DataFrame) -> plt.Figure:
 
 
 def fig08_mmc_geometric(per_run: pd.DataFrame) -> plt.Figure:
-    """Figure 8: uM-C with geometric probabilities and fitted Gamma (Table 2) vs uM-A, M_d over N."""
+    """Figure 8: uM-C with geometric probabilities and fitted Gamma (Table 2) vs uM-A on M_d."""
     return comparison_figure(per_run, "md", ["mma", "mmc-geometric"],
                              "µM-C, geometric probabilities + system identification")
 

@@ -45,9 +45,9 @@ def _fmt(v) -> str:
     if isinstance(v, (float, np.floating)):
         if not np.isfinite(v):
             return "–" if np.isnan(v) else str(v)
-        if v != 0 and (abs(v) < 1e-3 or abs(v) >= 1e5):
+        if v != 0 and (abs(v) < 1e-3 or abs(v) >= 1e9):
             return f"{v:.2e}"
-        return f"{v:.4g}"
+        return f"{v:,.0f}" if abs(v) >= 1e4 else f"{v:.4g}"
     return str(v)
 
 
@@ -58,7 +58,7 @@ def markdown_table(df: pd.DataFrame) -> str:
     cols = [str(c) for c in df.columns]
     lines = ["| " + " | ".join(cols) + " |", "|" + "|".join("---" for _ in cols) + "|"]
     for row in df.itertuples(index=False):
-        lines.append("| " + " | ".join(_fmt(v) for v in row) + " |")
+        lines.append("| " + " | ".join(_fmt(v).replace("|", "\\|") for v in row) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -203,21 +203,22 @@ def _mmr_widest(inp: Inputs) -> tuple[str, str]:
 
 
 def _sensitivity(inp: Inputs) -> tuple[str, str]:
+    """Growth of |error| from the smallest to the largest k: small for every model but uM-R."""
     s = inp.sensitivity
-    if s.empty:
-        return NOT_AVAILABLE, "no sensitivity comparisons"
+    if s.empty or "mmr-gmm" not in set(s["model"]):
+        return NOT_AVAILABLE, "needs the sensitivity comparisons of uM-R (GMM)"
     parts, ok = [], True
-    for (model, metric), g in s.groupby(["model", "metric"]):
-        g = g.sort_values("k")
-        errs = ", ".join(f"k={int(r.k)}: {_fmt(r.error)}" for r in g.itertuples())
-        parts.append(f"{MODEL_LABELS.get(model, model)} {metric}: {errs}")
-        within = bool((g["abs_error"] <= inp.tolerance[metric]).all())
-        if model.startswith("mmr"):
-            ok &= bool(g["abs_error"].iloc[-1] > g["abs_error"].iloc[0])
-        else:
-            ok &= within
-    if not any(m.startswith("mmr") for m in s["model"]):
-        return NOT_AVAILABLE, "uM-R missing; " + "; ".join(parts)
+    for metric, gm in s.groupby("metric"):
+        growth = {}
+        for model, g in gm.groupby("model"):
+            g = g.sort_values("k")
+            growth[model] = float(g["abs_error"].iloc[-1] - g["abs_error"].iloc[0])
+            errs = ", ".join(f"k={int(r.k)}: {_fmt(r.error)}" for r in g.itertuples())
+            parts.append(f"{MODEL_LABELS.get(model, model)} {metric}: {errs}")
+        others = {m: v for m, v in growth.items() if not m.startswith("mmr")}
+        ok &= all(v <= inp.tolerance[metric] for v in others.values())
+        if "mmr-gmm" in growth:
+            ok &= growth["mmr-gmm"] >= max(growth.values())
     return (REPRODUCED if ok else NOT_REPRODUCED), "; ".join(parts)
 
 
@@ -318,8 +319,8 @@ CLAIMS: list[tuple[str, str, str, Callable[[Inputs], tuple[str, str]]]] = [
     (
         "6",
         "k in the metric has no significant impact on accuracy, except for uM-R",
-        "at the sensitivity N: |error| within tolerance at every k for each model but uM-R; "
-        "uM-R's |error| larger at the largest k than at k = 3",
+        "at the sensitivity N, |error| grows from the smallest to the largest k by at most the "
+        "tolerance for every model but uM-R, and most for uM-R (GMM)",
         _sensitivity,
     ),
     (

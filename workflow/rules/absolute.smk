@@ -32,7 +32,14 @@ rule simulate_mma:
 
 rule summarise_runs:
     input:
-        lambda wc: [sim_metrics(wc.model, t, n) for t in TRAJS for n in N_ROBOTS],
+        metrics=lambda wc: [
+            sim_metrics(wc.model, t, n) for t in TRAJS for n in N_ROBOTS
+        ],
+        traj=lambda wc: (
+            [sim_traj(wc.model, t, n) for t in TRAJS for n in N_ROBOTS]
+            if wc.model in SPATIAL_MODELS
+            else []
+        ),
     output:
         "results/summary/{model}.runs.parquet",
     log:
@@ -41,6 +48,7 @@ rule summarise_runs:
         CONDA_ENV
     params:
         k_start=config["experiment"]["k_start"],
+        sensing_range=config["sensing"]["range"],
     script:
         "../scripts/summarise_runs.py"
 

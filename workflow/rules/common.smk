@@ -34,6 +34,8 @@ N_ROBOTS = lookup(dpath="experiment/n_robots", within=config)
 TRAJS = lookup(dpath="trajectory/kinds", within=config)
 REPS = lookup(dpath="experiment/repetitions", within=config)
 SEED = config["seed"]
+# Models with trajectories (their summaries flag flocks that broke apart).
+SPATIAL_MODELS = ["mma", "mma-nokin", "submicro", "submicro-kin"]
 
 
 def metric_ks(n):
@@ -61,14 +63,15 @@ def motor_calibration(wildcards):
 
 rule warm_kernels:
     """Compile every model's numba kernels once into the on-disk cache before the simulations,
-    so parallel jobs only read the cache instead of compiling (and writing) it concurrently."""
+    so parallel jobs only read the cache instead of compiling (and writing) it concurrently.
+    It runs once per results directory: numba itself invalidates a cache entry whose source
+    changed, and its cache writes are atomic (temporary file, then rename), so after a code
+    change the worst case is that two jobs compile the same kernel."""
     output:
         touch("results/.kernels/warm.ok"),
-    params:
-        code=code_fingerprint("."),
-    conda:
-        CONDA_ENV
     log:
         "logs/warm_kernels/warm.log",
+    conda:
+        CONDA_ENV
     script:
         "../scripts/warm_kernels.py"

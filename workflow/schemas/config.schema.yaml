@@ -232,7 +232,7 @@ properties:
         properties:
           n_init: {type: integer, minimum: 1, default: 4, description: "k-means initialisations per K (paper: 4)."}
           max_iter: {type: integer, minimum: 1, default: 100, description: "EM iterations per initialisation (paper: 100)."}
-          subsample: {type: integer, minimum: 100, default: 8000, description: "Seeded uniform subsample (without replacement) of the pooled body-frame neighbour positions that every GMM of one N is fitted on. 8000 keeps >= 80 points per component at K = N = 100 and fits K = 23..100 at N = 100 in about 3 CPU minutes (20000 took about 7 min wall on a shared 2-core machine)."}
+          subsample: {type: integer, minimum: 100, default: 8000, description: "Seeded uniform subsample (without replacement) of the pooled body-frame neighbour positions that every GMM of one N is fitted on. 8000 keeps >= 80 points per component at K = N = 100 and fits K = 23..100 at N = 100 in about 2.5 CPU minutes (fit_gmm benchmark: 140-145 s CPU; 10000 points took about 200 s CPU, 20000 would need more than 5 min)."}
           silhouette_sample: {type: integer, minimum: 100, default: 2000, description: "Seeded sample of the fit subsample on which the silhouette score of each K is computed (its cost grows with the square of this size)."}
       lattice:
         type: object

@@ -1,6 +1,7 @@
 """Figure 9A/B: body-frame neighbour PDF of one N and trajectory."""
 
 from flockpipe import plots
+from flockpipe.calibration import neighbourhood  # noqa: F401  (registers the pdf, gmm kinds)
 from flockpipe.io import read_table
 from flockpipe.jobs import job
 

@@ -2,6 +2,7 @@
 
 import pandas as pd
 
+from flockpipe.calibration import neighbourhood  # noqa: F401  (registers the gmm table kind)
 from flockpipe.io import read_table, write_table
 from flockpipe.jobs import job
 

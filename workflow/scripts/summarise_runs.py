@@ -1,17 +1,26 @@
-"""Per-run eq. 5 means of one model over every N and trajectory, as one table."""
+"""Per-run eq. 5 means of one model over every N and trajectory, as one table.
+
+For spatial models each run is also flagged when its flock broke apart (metrics.flock_split):
+columns components, split_fraction and split.
+"""
 
 import pandas as pd
 
 from flockpipe.io import read_metadata, read_table, write_table
 from flockpipe.jobs import job
-from flockpipe.metrics import time_mean
+from flockpipe.metrics import flock_split, time_mean
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0]):
+    trajs = list(sm.input.traj)
     frames = []
-    for path in sm.input:
+    for i, path in enumerate(sm.input.metrics):
         meta = read_metadata(path)
         per_run = time_mean(read_table(path, "metrics"), sm.params.k_start)
+        if trajs:
+            split = flock_split(read_table(trajs[i], "traj"), sm.params.sensing_range,
+                                sm.params.k_start)
+            per_run = per_run.merge(split, on="run", how="left")
         per_run.insert(0, "model", sm.wildcards.model)
         per_run.insert(1, "traj", meta["traj"])
         per_run.insert(2, "n", int(meta["n"]))

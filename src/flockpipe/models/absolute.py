@@ -4,7 +4,9 @@ Each robot senses every neighbour within R_w through the aggregated sensor, runs
 controller and moves with differential-drive kinematics (``kinematics=True``) or holonomically
 (``False``). Friction, slip and collisions are neglected (Section 3.1); the whole motor chain is
 one linear coefficient ``motor_gain`` (Section 3.2), calibrated against sub-uM. Runs are batched
-in one numba kernel (parallel over runs when numba has more than one thread).
+in one numba kernel (parallel over runs when numba has more than one thread). Neighbours come
+from one pass over all robots or, for large flocks, from a cell list (``neighbours.py``), with
+bit-identical results: the cost of a step grows as O(N) instead of O(N^2).
 """
 
 from __future__ import annotations

@@ -9,8 +9,10 @@ fill R first, then F, so M_d,k = min(N_F, max(0, k - N_R)) / k.
 
 Sampling: the count vector takes S = (N_ngb + 1)(N_ngb + 2) / 2 values, so the exact one-step law
 of eq. 7 (the convolution of the four binomials) is tabulated once per run set, and a step of a
-chain is one draw from Walker's alias table of its row: one 64-bit random number per chain-step
-instead of N_ngb Bernoulli trials, with the same distribution (terms below 1e-15 are dropped).
+chain is one draw from Walker's alias table of its row: 32 random bits per chain-step instead of
+N_ngb Bernoulli trials, with the same distribution up to terms below 1e-15 (dropped) and the
+32-bit resolution of the draw (slot from the high word of bits * row length, acceptance from the
+low word: an error below row length / 2^32, about 3e-8, per slot).
 """
 
 from __future__ import annotations
@@ -85,8 +87,9 @@ def state_tables(n_ngb):
 
 @nb.njit(cache=True)
 def _transition_row(r, f, a, b_rf, b_fr, b_fa, b_af, grid, xbuf, ybuf):
-    """grid[r', a'] = P(next counts = (r', ., a') | (r, f, a)) under eq. 7 (F-R first, then F-A)."""
-    grid[:, :] = 0.0
+    """grid[r', a'] = P(next counts = (r', ., a') | (r, f, a)) under eq. 7 (F-R first, then F-A);
+    only r' <= r + f, a' <= a + f are reachable (and written)."""
+    grid[: r + f + 1, : a + f + 1] = 0.0
     for b in range(f + 1):  # b neighbours F -> R
         wb = b_fr[f, b]
         if wb < _TINY:
@@ -124,7 +127,7 @@ def new_table(p, n_ngb):
     pmfs[1] = _binomial_pmfs(p[1], n_ngb)  # F -> R
     pmfs[2] = _binomial_pmfs(p[2] / (1.0 - p[1]) if p[1] < 1.0 else 0.0, n_ngb)  # F -> A | not R
     pmfs[3] = _binomial_pmfs(p[3], n_ngb)  # A -> F
-    rows = np.empty((n_states, 2), dtype=np.int64)
+    rows = np.empty((n_states + 1, 2), dtype=np.int64)  # last row: (next free slot, unused)
     rows[:, 0] = 0
     rows[:, 1] = -1
     scratch = np.empty((n_ngb + 3) * (n_ngb + 1) + 6 * n_states)
@@ -160,8 +163,9 @@ def build_row(s, pmfs, sid, counts, rows, packed, scratch):
     cols = work[n_states : 2 * n_states].view(np.int64)
     m = 0
     total = 0.0
-    for rr in range(n_ngb + 1):
-        for aa in range(n_ngb + 1 - rr):
+    r, f, a = counts[s, 0], counts[s, 1], counts[s, 2]
+    for rr in range(r + f + 1):
+        for aa in range(min(a + f, n_ngb - rr) + 1):
             w = grid[rr, aa]
             if w > _DROP:
                 cols[m] = sid[rr, aa]
@@ -195,14 +199,12 @@ def build_row(s, pmfs, sid, counts, rows, packed, scratch):
             nl -= 1
             small[ns] = g
             ns += 1
-    off = 0
-    for t in range(n_states):  # rows are packed back to back: the next free slot follows them
-        if rows[t, 1] > 0:
-            off = max(off, rows[t, 0] + rows[t, 1])
+    off = rows[n_states, 0]  # rows are packed back to back in the order they are built
     for j in range(m):
         packed[off + j] = (thresh[j] << _S32) | (np.uint64(cols[j]) << _S16) | np.uint64(alias[j])
     rows[s, 0] = off
     rows[s, 1] = m
+    rows[n_states, 0] = off + m
 
 
 @nb.njit(cache=True)
@@ -258,14 +260,19 @@ def run_chains(n_chains, n_steps, fractions, table, md_table, state, md_out, sta
             states_out[k, :] = cur
         if k == n_steps:
             break
-        for c in range(n_chains):  # one alias draw: slot from the high 32 bits, accept from the low
+        u = np.uint64(0)
+        for c in range(n_chains):  # one alias draw from 32 random bits; one 64-bit draw per pair
             s = cur[c]
             if rows[s, 1] < 0:
                 build_row(s, pmfs, sid, counts, rows, packed, scratch)
-            u = next_u64(state)
-            off = rows[s, 0]
-            e = packed[off + np.int64(((u >> _S32) * np.uint64(rows[s, 1])) >> _S32)]
-            keep = (u & _U32) < (e >> _S32)
+            if c & 1 == 0:
+                u = next_u64(state)
+                v = u & _U32
+            else:
+                v = u >> _S32
+            prod = v * np.uint64(rows[s, 1])  # slot: high word; uniform fraction: low word
+            e = packed[rows[s, 0] + np.int64(prod >> _S32)]
+            keep = (prod & _U32) < (e >> _S32)
             cur[c] = np.int64((e >> _S16) & _U16) if keep else np.int64(e & _U16)
 
 
@@ -366,6 +373,12 @@ def chain_start(scenario: Scenario, n_robots: int, init: str) -> tuple[int, np.n
     return n_ngb, initial_fractions(*scenario_radii(scenario), mode=init)
 
 
+@functools.lru_cache(maxsize=32)
+def _param_hash(scenario: Scenario) -> str:
+    """Scenario.param_hash, once per (immutable, hashable) scenario."""
+    return scenario.param_hash()
+
+
 def run_metadata(
     model: str,
     scenario: Scenario,
@@ -384,7 +397,7 @@ def run_metadata(
         "traj": scenario.trajectory.kind,
         "seed": seed,
         "runs": runs,
-        "param_hash": scenario.param_hash(),
+        "param_hash": _param_hash(scenario),
         "p": np.asarray(p).tolist(),
         "n_ngb": n_ngb,
         "init": init,
