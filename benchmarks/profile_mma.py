@@ -19,6 +19,7 @@ import numpy as np
 from flockpipe.control import target_vector, wheel_speeds
 from flockpipe.kinematics import diff_drive_step
 from flockpipe.metrics import accumulate_knn
+from flockpipe.models.absolute import kernel_params
 from flockpipe.neighbours import build_grid, gather, gather_all, scratch
 from flockpipe.rng import kernel_states
 from flockpipe.scenario import Scenario
@@ -28,25 +29,8 @@ STAGES = ("neighbours", "metrics", "noise", "controller")
 
 
 @nb.njit(cache=True)
-def _replay(
-    poses,
-    level,
-    use_cells,
-    ks,
-    state,
-    range2,
-    sig_r,
-    sig_b,
-    D,
-    eps,
-    z_min,
-    k_u,
-    k_w,
-    k_mig,
-    axle,
-    v_max,
-    dt,
-):
+def _replay(poses, level, use_cells, ks, state, range2, eps, prm):
+    D, z_min, k_u, k_w, k_mig, axle, v_max, _, dt, sig_r, sig_b = prm
     n = poses.shape[2]
     nbr = np.empty(n, np.int64)
     work = scratch(n)
@@ -97,35 +81,17 @@ def _replay(
 
 def stage_times(scenario: Scenario, poses: np.ndarray, use_cells: bool, repeat: int = 3):
     """Best seconds of each cumulative stage on recorded poses (S+1, N, 3) of one run."""
-    c, r, se = scenario.controller, scenario.robot, scenario.sensing
     frames = np.ascontiguousarray(poses.transpose(0, 2, 1))
     ks = np.asarray(scenario.ks, dtype=np.int64)
+    fixed = (scenario.sensing.range**2, scenario.eps, kernel_params(scenario))
     out = {}
     for level, name in enumerate(STAGES):
-        args = (
-            frames,
-            level,
-            use_cells,
-            ks,
-            kernel_states(1, "profile", n_runs=1)[0].copy(),
-            se.range**2,
-            se.range_noise,
-            se.bearing_noise,
-            c.D,
-            scenario.eps,
-            c.z_min,
-            c.k_u,
-            c.k_w,
-            c.k_mig,
-            r.axle_length,
-            r.max_wheel_speed,
-            scenario.dt,
-        )
-        _replay(args[0][:2], *args[1:])
+        state = kernel_states(1, "profile", n_runs=1)[0].copy()
+        _replay(frames[:2], level, use_cells, ks, state, *fixed)
         best = math.inf
         for _ in range(repeat):
             t0 = time.perf_counter()
-            _replay(*args)
+            _replay(frames, level, use_cells, ks, state, *fixed)
             best = min(best, time.perf_counter() - t0)
         out[name] = best
     return out

@@ -270,12 +270,17 @@ def section_scaling(scen: Scenario, ns: list[int], steps: int, full_n: int, seed
 
 
 def crossover(scal: pd.DataFrame) -> str:
-    piv = scal.pivot(index="n", columns="neighbours", values="robot_steps_per_s").dropna()
-    wins = piv[piv["cells"] > piv["all"]]
-    if wins.empty:
+    rate = scal.assign(rate=scal["n"] * scal["steps"] / scal["cpu_s"])
+    piv = rate.pivot(index="n", columns="neighbours", values="rate").dropna()
+    win = (piv["cells"] > piv["all"]).sort_index()
+    # the smallest N from which the cell list wins at every larger N measured
+    beyond = win[::-1].cummin()[::-1]
+    if not beyond.any():
         return "the cell list did not overtake all pairs at the N measured"
     return (
-        f"the cell list is faster from N = {int(wins.index.min())} on among the N measured "
+        f"the cell list is faster (CPU seconds) from N = {int(beyond[beyond].index.min())} on "
+        "among the N "
+        "measured "
         f'(uM-A switches at N >= {absolute.CELL_LIST_MIN_N}, `neighbours="auto"`)'
     )
 

@@ -45,7 +45,8 @@ def test_fit_recovers_known_gain_and_sigmas(tmp_path):
     assert fit["motor_gain"] == pytest.approx(0.7, rel=1e-12)
     assert fit["range_noise"] == pytest.approx(0.08, rel=0.05)
     assert fit["bearing_noise"] == pytest.approx(0.1, rel=0.05)
-    assert (table.n_samples == [3 * 40 * 8, 3 * 40 * 30, 3 * 40 * 30]).all()
+    assert (table.n_samples == [3 * 40 * 8, 3 * 40 * 30, 3 * 40 * 30, 3 * 40 * 8]).all()
+    assert fit["distance_ratio"] == pytest.approx(0.7, rel=1e-12)
     assert table.stderr.iloc[0] == pytest.approx(0.0, abs=1e-12) and table.stderr.iloc[1] > 0
     write_table(table, tmp_path / "motor.parquet", KIND)
     back = read_table(tmp_path / "motor.parquet", KIND)

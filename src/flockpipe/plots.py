@@ -121,6 +121,9 @@ def models_figure(per_run: pd.DataFrame, metric: str, models: Sequence[str],
     present = [m for m in models if per_run.loc[per_run["model"] == m, metric].notna().any()]
     fig, ax = plt.subplots(figsize=(6.5, 3.6))
     xs = np.sort(per_run[x].unique()).astype(float)
+    palette = plt.get_cmap("tab10").colors
+    colours = {m: palette[i % len(palette)] for i, m in enumerate(MODEL_LABELS)}
+    ax.set_prop_cycle(color=[colours.get(m, "k") for m in present])  # one colour per model
     offset = 0.03
     if x != "n" and xs.size > 1:
         offset = 0.6 * np.diff(xs).min() / (np.ptp(xs) * max(1, len(present) - 1))

@@ -48,13 +48,46 @@ rule model_statistics:
 
 
 rule measure_speedups:
-    """Table 3: one run of every model at every N, one thread, JIT excluded, nothing else running
-    (the rule takes every core Snakemake has, so the scheduler runs it alone)."""
+    """Table 3: one run of one model at every N, one thread, JIT excluded, nothing else running
+    (the rule takes every core Snakemake has, so the scheduler runs it alone). One job a model,
+    so a change to one model re-times only that model."""
     input:
-        lambda wc: sorted(
-            {p for call in SPEEDUP_CALLS.values() for p in call["inputs"].values()}
+        calibration=lambda wc: sorted(
+            {
+                p
+                for call in SPEEDUP_CALLS[wc.model].values()
+                for p in call["inputs"].values()
+            }
         ),
         kernels=ancient(rules.warm_kernels.output),
+    output:
+        "results/speedups/{model}.parquet",
+    log:
+        "logs/measure_speedups/{model}.log",
+    benchmark:
+        "benchmarks/measure_speedups/{model}.tsv"
+    wildcard_constraints:
+        model="|".join(AVAILABLE_MODELS) or "none",
+    conda:
+        CONDA_ENV
+    threads: workflow.cores
+    resources:
+        mem_mb=4000,
+        runtime=20,
+    params:
+        calls=lambda wc: SPEEDUP_CALLS[wc.model],
+        repeat=ANALYSIS["speedup_repeat"],
+        min_time=ANALYSIS["speedup_min_time"],
+        max_steps=ANALYSIS["speedup_max_steps"],
+        code=code_fingerprint(*CODE_CORE, "models", "speedups.py"),
+    script:
+        "../scripts/measure_speedups.py"
+
+
+rule table3:
+    """Table 3 from every model's speed-ups, with the paper's values beside ours."""
+    input:
+        [f"results/speedups/{m}.parquet" for m in AVAILABLE_MODELS],
     output:
         speedups="results/speedups.parquet",
         csv=report(
@@ -64,23 +97,13 @@ rule measure_speedups:
         ),
         md="results/tables/table3_speedups.md",
     log:
-        "logs/measure_speedups/speedups.log",
-    benchmark:
-        "benchmarks/measure_speedups/speedups.tsv"
+        "logs/table3/table3.log",
     conda:
         CONDA_ENV
-    threads: workflow.cores
-    resources:
-        mem_mb=4000,
-        runtime=30,
     params:
-        calls=SPEEDUP_CALLS,
-        repeat=ANALYSIS["speedup_repeat"],
-        min_time=ANALYSIS["speedup_min_time"],
-        max_steps=ANALYSIS["speedup_max_steps"],
-        code=code_fingerprint(*CODE_CORE, "models", "speedups.py"),
+        code=code_fingerprint("speedups.py", "summary.py"),
     script:
-        "../scripts/measure_speedups.py"
+        "../scripts/table3.py"
 
 
 ALL_TARGETS.extend(

@@ -33,7 +33,7 @@ def _resolved(value, wildcards):
     if callable(value):
         try:
             return value(wildcards)
-        except Exception:
+        except (TypeError, KeyError, AttributeError):  # needs more than the wildcards
             return {}
     return value or {}
 
@@ -58,7 +58,7 @@ def sim_call(model, n):
     return {"options": options, "inputs": inputs}
 
 
-SPEEDUP_CALLS = {f"{m}/{n}": sim_call(m, n) for m in AVAILABLE_MODELS for n in N_ROBOTS}
+SPEEDUP_CALLS = {m: {n: sim_call(m, n) for n in N_ROBOTS} for m in AVAILABLE_MODELS}
 
 
 def paper_number(fig):

@@ -12,6 +12,10 @@ loss and held readings together). Both are fitted from the per-period sub-uM log
   faster than the acceleration-limited wheels follow (sensor noise through K_w), g is well below
   the steady-state gain of ~1: a single coefficient cannot represent that low-pass, and least
   squares picks the value that best reproduces the per-period displacements;
+* ``distance_ratio`` (reported, not applied): ``sum(d) / sum(c)``, the ratio of realised to
+  commanded wheel travel; it is not a usable gain either (about 1.35-1.4 here: the rate limit
+  clips the command spikes asymmetrically), which is why the issue note discusses modelling the
+  rate-limited ramp in uM-A instead;
 * ``range_noise``: RMS of the multiplicative range error ``z_used / z_true - 1``;
 * ``bearing_noise``: RMS of the bearing error ``b_used - b_true`` [rad].
 
@@ -30,6 +34,8 @@ from flockpipe.scenario import Scenario
 
 KIND = "motor"
 PARAMETERS = ("motor_gain", "range_noise", "bearing_noise")
+# reported beside the applied parameters, for the record (not applied): sum(d) / sum(c)
+REPORTED = (*PARAMETERS, "distance_ratio")
 register_schema(
     KIND,
     {
@@ -40,7 +46,7 @@ register_schema(
     },
 )
 
-_SUMS = ("motor_n", "motor_cd", "motor_cc", "sensor_n", "range_e2", "bearing_e2")
+_SUMS = ("motor_n", "motor_c", "motor_d", "motor_cd", "motor_cc", "sensor_n", "range_e2", "bearing_e2")
 
 
 def _estimates(sums: pd.DataFrame) -> pd.DataFrame:
@@ -48,6 +54,7 @@ def _estimates(sums: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(
         {
             "motor_gain": sums["motor_cd"] / sums["motor_cc"],
+            "distance_ratio": sums["motor_d"] / sums["motor_c"],
             "range_noise": np.sqrt(sums["range_e2"] / sums["sensor_n"]),
             "bearing_noise": np.sqrt(sums["bearing_e2"] / sums["sensor_n"]),
         }
@@ -72,15 +79,16 @@ def fit_motor_calibration(
     stderr = per_run.std(ddof=1) / np.sqrt(n_runs) if n_runs > 1 else per_run.std() * np.nan
     counts = {
         "motor_gain": kept["motor_n"].sum(),
+        "distance_ratio": kept["motor_n"].sum(),
         "range_noise": kept["sensor_n"].sum(),
         "bearing_noise": kept["sensor_n"].sum(),
     }
     return pd.DataFrame(
         {
-            "parameter": list(PARAMETERS),
-            "value": [float(total[p]) for p in PARAMETERS],
-            "stderr": [float(stderr[p]) for p in PARAMETERS],
-            "n_samples": np.array([counts[p] for p in PARAMETERS], dtype=np.int64),
+            "parameter": list(REPORTED),
+            "value": [float(total[p]) for p in REPORTED],
+            "stderr": [float(stderr[p]) for p in REPORTED],
+            "n_samples": np.array([counts[p] for p in REPORTED], dtype=np.int64),
         }
     )
 

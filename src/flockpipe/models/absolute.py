@@ -29,8 +29,8 @@ MODEL_NAMES = {True: "mma", False: "mma-nokin"}
 
 
 # Flocks of at least this many robots use the cell list (neighbours.py) by default: below it the
-# all-pairs pass is cheaper over a whole run (N = 200: all pairs 20 % faster, N = 400: the cell
-# list 15 % faster; benchmarks/run.py, section "Flocks of 10,000").
+# all-pairs pass is cheaper over a whole run (CPU seconds of 2400 steps: N = 200 all pairs 10 %
+# faster, N = 300 equal, N = 500 the cell list 10 % faster; benchmarks/run.py, "Flocks of 10,000").
 CELL_LIST_MIN_N = 300
 NEIGHBOUR_MODES = ("auto", "all", "cells")
 
@@ -173,6 +173,24 @@ def use_cell_list(n_robots: int, neighbours: str = "auto") -> bool:
     return neighbours == "cells" or (neighbours == "auto" and n_robots >= CELL_LIST_MIN_N)
 
 
+def kernel_params(scenario: Scenario) -> tuple[float, ...]:
+    """The scenario's numbers in the order :func:`_robot_update` unpacks them."""
+    c, r, se = scenario.controller, scenario.robot, scenario.sensing
+    return (
+        c.D,
+        c.z_min,
+        c.k_u,
+        c.k_w,
+        c.k_mig,
+        r.axle_length,
+        r.max_wheel_speed,
+        scenario.motor_gain,
+        scenario.dt,
+        se.range_noise,
+        se.bearing_noise,
+    )
+
+
 def run_arrays(
     scenario: Scenario,
     poses0: np.ndarray,
@@ -198,22 +216,8 @@ def run_arrays(
     md = np.full((n_runs, steps + 1, karr.size), np.nan)
     shape = (n_runs, steps + 1 if record_traj else 1, n_rob, 3)
     poses = np.empty(shape)
-    c, r, se = s.controller, s.robot, s.sensing
     traj = (s.trajectory.code, s.trajectory.amplitude, s.trajectory.period)
-    # the scenario's numbers in the order _robot_update unpacks them
-    prm = (
-        c.D,
-        c.z_min,
-        c.k_u,
-        c.k_w,
-        c.k_mig,
-        r.axle_length,
-        r.max_wheel_speed,
-        s.motor_gain,
-        s.dt,
-        se.range_noise,
-        se.bearing_noise,
-    )
+    prm = kernel_params(s)
     _run_batch(
         poses0,
         states.copy(),
@@ -221,7 +225,7 @@ def run_arrays(
         kinematics,
         traj,
         prm,
-        se.range**2,
+        s.sensing.range**2,
         karr,
         s.eps,
         mc,

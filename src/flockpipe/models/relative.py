@@ -30,6 +30,7 @@ from flockpipe.scenario import Scenario
 from flockpipe.sensing import aggregated_reading
 
 MODEL_NAMES = {"gmm": "mmr-gmm", "lattice": "mmr-lattice"}
+TableSource = pd.DataFrame | str | os.PathLike
 MAX_PLACEMENT_TRIES = 10_000
 
 
@@ -219,7 +220,7 @@ def _param_hash(scenario: Scenario) -> str:
     return scenario.param_hash()
 
 
-def _table(source, kind: str) -> pd.DataFrame:
+def _table(source: TableSource, kind: str) -> pd.DataFrame:
     """A calibration table given as a DataFrame or a Parquet path (read once per file version)."""
     if isinstance(source, pd.DataFrame):
         return source
@@ -227,7 +228,9 @@ def _table(source, kind: str) -> pd.DataFrame:
     return _cached_table(path, os.path.getmtime(path), kind)
 
 
-def mixture(gmm, n_robots: int, traj: str):
+def mixture(
+    gmm: TableSource, n_robots: int, traj: str
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Kept GMM of N and traj, from a table or Parquet path (parsed once): weights, means and
     Cholesky factors of the covariances."""
     if isinstance(gmm, pd.DataFrame):
@@ -242,7 +245,9 @@ def _solved_spacing(n_robots: int, D: float, R_w: float, d0: float) -> tuple[flo
     return d, n_ngb
 
 
-def lattice_geometry(scenario: Scenario, n_robots: int, lattice=None, d0: float = 0.5):
+def lattice_geometry(
+    scenario: Scenario, n_robots: int, lattice: TableSource | None = None, d0: float = 0.5
+) -> tuple[float, int]:
     """(d, N_ngb) of the lattice for N: from a lattice table, or solved on the fly (eqs. 18-21)."""
     if lattice is None:
         return _solved_spacing(n_robots, scenario.controller.D, scenario.sensing.range, d0)
@@ -262,8 +267,8 @@ def simulate(
     n_runs: int,
     seed: int,
     neighbourhood: str = "gmm",
-    gmm=None,
-    lattice=None,
+    gmm: TableSource | None = None,
+    lattice: TableSource | None = None,
     lattice_noise: float = 0.2,
     d0: float = 0.5,
     record_traj: bool = False,
