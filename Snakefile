@@ -15,6 +15,7 @@ validate(config, "workflow/schemas/config.schema.yaml")
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/kernels.smk"
 include: "workflow/rules/submicro.smk"
 include: "workflow/rules/absolute.smk"
 include: "workflow/rules/canonical.smk"

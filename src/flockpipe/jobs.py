@@ -59,6 +59,16 @@ def code_fingerprint(*modules: str) -> str:
     return h.hexdigest()[:16]
 
 
+# Options that let each model run without calibration artifacts (only to compile its kernels).
+WARM_OPTIONS: dict[str, dict] = {
+    "mmc-recorded": {"p": [0.1, 0.1, 0.1, 0.1]},
+    "mmc-geometric": {"p": [0.1, 0.1, 0.1, 0.1]},
+    "meanfield": {"p": [0.1, 0.1, 0.1, 0.1]},
+}
+# Models whose kernels need an artifact even to compile; they compile in their first job.
+NOT_WARMED = ("mmr-gmm",)
+
+
 def warm_kernels(names: list[str]) -> None:
     """Compile the numba kernels of the named models once, filling the shared on-disk cache."""
     from flockpipe.registry import model_function
@@ -66,5 +76,7 @@ def warm_kernels(names: list[str]) -> None:
 
     scen = Scenario().with_(n_steps=2)
     for name in names:
-        model_function(name)(scen, 4, 1, 0, record_traj=False)
+        if name in NOT_WARMED:
+            continue
+        model_function(name)(scen, 4, 1, 0, record_traj=False, **WARM_OPTIONS.get(name, {}))
         print(f"warm: {name}", file=sys.stderr)

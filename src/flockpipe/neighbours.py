@@ -116,11 +116,20 @@ def _rank_sort(src, dst, m):
 
 @nb.njit(inline="always")
 def _knn_of_neighbours(nd2, m, knn, kmax):
-    """The kmax nearest from the neighbours within R_w, which hold them whenever m >= kmax."""
-    filled = 0
+    """The kmax nearest from the neighbours within R_w, which hold them whenever m >= kmax.
+
+    Branch-free insertion: each distance is carried through the sorted buffer by min / max
+    (the order of arrival is random, so a branching insertion mispredicts often).
+    """
+    for p in range(kmax):
+        knn[p] = np.inf
     for q in range(m):
-        filled = knn_insert(knn, filled, kmax, nd2[q])
-    return filled
+        d = nd2[q]
+        for p in range(kmax):
+            b = knn[p]
+            knn[p] = min(b, d)
+            d = max(b, d)
+    return min(m, kmax)
 
 
 @nb.njit(cache=True)

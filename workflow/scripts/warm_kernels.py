@@ -12,4 +12,4 @@ with job(sm.log[0]):
             available.append(name)
         except NotImplementedError:
             print(f"skip {name}: not implemented")
-    warm_kernels([m for m in available if m.startswith(("mma", "submicro"))])
+    warm_kernels(available)
