@@ -126,6 +126,7 @@ def test_turning_follows_the_arc():
 
 
 def test_controller_step_drives_towards_far_neighbour():
-    vl, vr = controller_step(np.array([1.0]), np.array([0.0]), 1, 0.0, 0.0, 0.0,
-                             D, ZMIN, 0.6, 2.0, 2.0, AXLE, VMAX)
+    vl, vr = controller_step(
+        np.array([1.0]), np.array([0.0]), 1, 0.0, 0.0, 0.0, D, ZMIN, 0.6, 2.0, 2.0, AXLE, VMAX
+    )
     assert vl > 0 and vr > 0 and vl == pytest.approx(vr)

@@ -82,8 +82,16 @@ def test_k_must_be_below_n():
 
 def test_time_mean_drops_transient():
     steps = np.arange(10)
-    df = pd.DataFrame({"run": 0, "step": steps, "t": steps * 0.05, "k": 3,
-                       "mc": np.where(steps < 4, 100.0, 1.0), "md": 0.5})
+    df = pd.DataFrame(
+        {
+            "run": 0,
+            "step": steps,
+            "t": steps * 0.05,
+            "k": 3,
+            "mc": np.where(steps < 4, 100.0, 1.0),
+            "md": 0.5,
+        }
+    )
     per_run = time_mean(df, 4)
     assert per_run["mc"].iloc[0] == 1.0
     summ = summary_over_runs(per_run)

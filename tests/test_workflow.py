@@ -28,6 +28,13 @@ def test_lint_is_clean():
     assert "Congratulations" in out.stdout + out.stderr
 
 
+def test_ruff_check():
+    if shutil.which("ruff") is None:
+        pytest.skip("ruff not installed")
+    run(["ruff", "check", "src", "tests", "workflow", "benchmarks"])
+    run(["ruff", "format", "--check", "src", "tests", "workflow/scripts", "benchmarks"])
+
+
 def test_snakefmt_check():
     if shutil.which("snakefmt") is None:
         pytest.skip("snakefmt not installed")
@@ -35,7 +42,9 @@ def test_snakefmt_check():
 
 
 def test_dry_run_of_the_full_paper_dag(tmp_path):
-    out = run([*SNAKEMAKE, "-n", "all", "--directory", str(tmp_path), "-s", str(ROOT / "Snakefile")])
+    out = run(
+        [*SNAKEMAKE, "-n", "all", "--directory", str(tmp_path), "-s", str(ROOT / "Snakefile")]
+    )
     text = out.stdout + out.stderr
     assert "simulate_mma" in text
     # every N and trajectory of the paper config is in the DAG
@@ -47,8 +56,19 @@ def test_dry_run_of_the_full_paper_dag(tmp_path):
 @pytest.fixture(scope="module")
 def small_run(tmp_path_factory):
     work = tmp_path_factory.mktemp("wf")
-    run([*SNAKEMAKE, "-j2", "all", "--configfile", str(ROOT / "config" / "test.yaml"),
-         "--directory", str(work), "-s", str(ROOT / "Snakefile")])
+    run(
+        [
+            *SNAKEMAKE,
+            "-j2",
+            "all",
+            "--configfile",
+            str(ROOT / "config" / "test.yaml"),
+            "--directory",
+            str(work),
+            "-s",
+            str(ROOT / "Snakefile"),
+        ]
+    )
     return work
 
 
@@ -64,11 +84,25 @@ def test_small_real_run_writes_valid_artifacts(small_run):
         assert df["md"].between(0, 1).all()
     summary = read_table(small_run / "results/summary/mma.runs.parquet", "summary")
     assert set(summary["n"]) == set(cfg["experiment"]["n_robots"])
+    assert "split" in summary.columns  # broken flocks are flagged per run
+    report = (small_run / "results/summary.md").read_text()
+    assert "## Conclusions" in report
 
 
 def test_second_run_has_nothing_to_do(small_run):
-    out = run([*SNAKEMAKE, "-j2", "all", "--configfile", str(ROOT / "config" / "test.yaml"),
-               "--directory", str(small_run), "-s", str(ROOT / "Snakefile")])
+    out = run(
+        [
+            *SNAKEMAKE,
+            "-j2",
+            "all",
+            "--configfile",
+            str(ROOT / "config" / "test.yaml"),
+            "--directory",
+            str(small_run),
+            "-s",
+            str(ROOT / "Snakefile"),
+        ]
+    )
     assert "Nothing to be done" in out.stdout + out.stderr
 
 
@@ -84,8 +118,20 @@ def test_second_run_has_nothing_to_do(small_run):
 def test_bad_config_stops_before_any_job(tmp_path, patch, key):
     cfg = tmp_path / "bad.yaml"
     cfg.write_text(yaml.safe_dump(patch))
-    out = run([*SNAKEMAKE, "-n", "all", "--configfile", str(cfg), "--directory", str(tmp_path),
-               "-s", str(ROOT / "Snakefile")], check=False)
+    out = run(
+        [
+            *SNAKEMAKE,
+            "-n",
+            "all",
+            "--configfile",
+            str(cfg),
+            "--directory",
+            str(tmp_path),
+            "-s",
+            str(ROOT / "Snakefile"),
+        ],
+        check=False,
+    )
     assert out.returncode != 0
     assert key in out.stdout + out.stderr
     assert not (tmp_path / "results").exists()
@@ -99,6 +145,8 @@ def test_missing_key_is_named(tmp_path):
     shutil.copy(ROOT / "Snakefile", snake / "Snakefile")
     (snake / "config").mkdir()
     (snake / "config" / "config.yaml").write_text(yaml.safe_dump(full))
-    out = run([*SNAKEMAKE, "-n", "all", "-s", str(snake / "Snakefile"), "--directory", str(snake)],
-              check=False)
+    out = run(
+        [*SNAKEMAKE, "-n", "all", "-s", str(snake / "Snakefile"), "--directory", str(snake)],
+        check=False,
+    )
     assert out.returncode != 0 and "k_mig" in out.stdout + out.stderr

@@ -1,8 +1,8 @@
 """The ``flockpipe`` command: simulate one model, inspect an artifact, benchmark a model.
 
-    flockpipe simulate MODEL --n N --runs R --seed S --traj {static,eight} --out FILE
-    flockpipe inspect FILE
-    flockpipe bench MODEL --n N
+flockpipe simulate MODEL --n N --runs R --seed S --traj {static,eight} --out FILE
+flockpipe inspect FILE
+flockpipe bench MODEL --n N
 """
 
 from __future__ import annotations
@@ -72,8 +72,10 @@ def _check_options(model: str, sim: Any, options: dict[str, Any]) -> None:
     known = [n for n, p in list(params.items())[4:] if n not in fixed and p.kind in named]
     unknown = sorted(set(options) - set(known))
     if unknown:
-        raise ValueError(f"model {model!r} has no option {', '.join(map(repr, unknown))}; "
-                         f"its options are {known}")
+        raise ValueError(
+            f"model {model!r} has no option {', '.join(map(repr, unknown))}; "
+            f"its options are {known}"
+        )
 
 
 def _parse_assignment(text: str) -> tuple[str, Any]:
@@ -95,13 +97,23 @@ def _add_model_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--n", type=_count, required=True, help="number of robots N")
     p.add_argument("--traj", choices=TRAJECTORIES, default="eight", help="reference trajectory")
     p.add_argument("--seed", type=_seed, default=2023, help="root seed (>= 0)")
-    p.add_argument("--config", help="config YAML (default: the paper's values built into flockpipe)")
+    p.add_argument(
+        "--config", help="config YAML (default: the paper's values built into flockpipe)"
+    )
     p.add_argument("--k", type=_count, nargs="+", help="metric neighbour counts k (default 3)")
     p.add_argument("--steps", type=_count, help="control steps per run (default 2400)")
-    p.add_argument("--set", action="append", metavar="KEY=VALUE",
-                   help="override a scenario parameter, e.g. --set k_u=0.4 (repeatable)")
-    p.add_argument("--option", action="append", metavar="KEY=VALUE",
-                   help="model option, e.g. --option transitions=results/calibration/transitions.parquet")
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a scenario parameter, e.g. --set k_u=0.4 (repeatable)",
+    )
+    p.add_argument(
+        "--option",
+        action="append",
+        metavar="KEY=VALUE",
+        help="model option, e.g. --option transitions=results/calibration/transitions.parquet",
+    )
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
@@ -147,7 +159,9 @@ def cmd_inspect(args: argparse.Namespace) -> int:
     if "mc" in names and "md" in names and "step" in names:
         from flockpipe.metrics import summary_over_runs, time_mean
 
-        df = pf.read(columns=[c for c in ("run", "step", "k", "mc", "md") if c in names]).to_pandas()
+        df = pf.read(
+            columns=[c for c in ("run", "step", "k", "mc", "md") if c in names]
+        ).to_pandas()
         k_start = int(meta.get("k_start", 400)) if df["step"].max() > 400 else 0
         summ = summary_over_runs(time_mean(df, k_start))
         print(f"eq. 5 means over steps >= {k_start} (mean and std over runs):")
@@ -181,8 +195,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="flockpipe", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog="flockpipe", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("simulate", help="run one model and write its metrics as Parquet")
     _add_model_args(p)
@@ -190,10 +205,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="metrics Parquet file to write")
     p.add_argument("--traj-out", help="trajectory Parquet file to write (spatial models)")
     p.set_defaults(func=cmd_simulate, subparser=p)
-    p = sub.add_parser("inspect", help="print schema, metadata, rows and a metric summary of a Parquet file")
+    p = sub.add_parser(
+        "inspect", help="print schema, metadata, rows and a metric summary of a Parquet file"
+    )
     p.add_argument("file")
     p.set_defaults(func=cmd_inspect, subparser=p)
-    p = sub.add_parser("bench", help="time one run after warm-up on one thread; last line 'speedup: X'")
+    p = sub.add_parser(
+        "bench", help="time one run after warm-up on one thread; last line 'speedup: X'"
+    )
     _add_model_args(p)
     p.add_argument("--repeat", type=_count, default=3, help="timed runs (the best is reported)")
     p.set_defaults(func=cmd_bench, subparser=p)

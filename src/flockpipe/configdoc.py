@@ -1,7 +1,7 @@
 """Write config/README.md from the config schema, so every key is documented exactly once.
 
-    python -m flockpipe.configdoc            # rewrite config/README.md
-    python -m flockpipe.configdoc --check    # exit 1 if it is out of date
+python -m flockpipe.configdoc            # rewrite config/README.md
+python -m flockpipe.configdoc --check    # exit 1 if it is out of date
 """
 
 from __future__ import annotations
@@ -58,8 +58,12 @@ def _rows(node: dict[str, Any], config: Any, prefix: str = "") -> list[str]:
         if kind == "array":
             kind = f"list of {spec.get('items', {}).get('type', '')}"
         bounds = []
-        for word, sym in (("minimum", ">="), ("exclusiveMinimum", ">"), ("maximum", "<="),
-                          ("exclusiveMaximum", "<")):
+        for word, sym in (
+            ("minimum", ">="),
+            ("exclusiveMinimum", ">"),
+            ("maximum", "<="),
+            ("exclusiveMaximum", "<"),
+        ):
             if word in spec:
                 bounds.append(f"{sym} {spec[word]}")
         enum = spec.get("enum") or spec.get("items", {}).get("enum")

@@ -95,7 +95,7 @@ def wheel_speeds(xx, xy, k_u, k_w, axle, v_max):
 
 @nb.njit(inline="always")
 def holonomic_velocity(xx, xy, k_u, v_max):
-    """Velocity K_u X of a holonomic point robot, its norm capped at v_max (uM-A without kinematics)."""
+    """Velocity K_u X of a holonomic point robot, norm capped at v_max (uM-A without kinematics)."""
     vx = k_u * xx
     vy = k_u * xy
     speed = math.hypot(vx, vy)

@@ -76,8 +76,11 @@ def write_table(df: pd.DataFrame, path: str | os.PathLike, kind: str, **metadata
     if missing:
         raise ArtifactError(f"{path}: cannot write {kind} table, missing columns {missing}")
     extra = [c for c in df.columns if c not in schema.names]
-    full = pa.schema(list(schema) + [pa.field(c, pa.from_numpy_dtype(df[c].dtype)) for c in extra]
-                     if extra else list(schema))
+    full = pa.schema(
+        list(schema) + [pa.field(c, pa.from_numpy_dtype(df[c].dtype)) for c in extra]
+        if extra
+        else list(schema)
+    )
     table = pa.Table.from_pandas(df[list(full.names)], schema=full, preserve_index=False)
     meta = {"flockpipe_version": __version__, "kind": kind, **metadata}
     table = table.replace_schema_metadata({META_KEY: json.dumps(meta, default=str).encode()})
@@ -103,7 +106,9 @@ def read_metadata(path: str | os.PathLike) -> dict[str, Any]:
     return json.loads(raw) if raw else {}
 
 
-def read_table(path: str | os.PathLike, kind: str, columns: list[str] | None = None) -> pd.DataFrame:
+def read_table(
+    path: str | os.PathLike, kind: str, columns: list[str] | None = None
+) -> pd.DataFrame:
     """Read a ``kind`` table, checking that it is ours and has every schema column and type."""
     path = Path(path)
     if not path.exists():
@@ -112,7 +117,9 @@ def read_table(path: str | os.PathLike, kind: str, columns: list[str] | None = N
     try:
         pf = pq.ParquetFile(path)
     except (OSError, pa.ArrowInvalid) as exc:
-        raise ArtifactError(f"{path}: not a readable Parquet file (truncated or foreign: {exc})") from exc
+        raise ArtifactError(
+            f"{path}: not a readable Parquet file (truncated or foreign: {exc})"
+        ) from exc
     meta = read_metadata(path)
     if meta.get("kind") not in (None, kind):
         raise ArtifactError(f"{path}: is a {meta.get('kind')!r} table, expected {kind!r}")

@@ -29,7 +29,7 @@ def knn_insert(out, filled, kmax, d):
 
 @nb.njit
 def nearest_distances(d2row, self_index, kmax, out):
-    """Sorted distances of the kmax nearest entries of a row of squared distances, skipping self_index.
+    """Sorted distances of the kmax nearest entries of a row of squared distances (not self_index).
 
     Insertion into a sorted buffer of length kmax (:func:`knn_insert`): O(N kmax) worst case,
     O(N) typical. Returns the number filled (kmax unless the row has fewer others).
@@ -201,6 +201,12 @@ def flock_split(traj: pd.DataFrame, sensing_range: float, k_start: int = 0) -> p
     for r, run in enumerate(np.sort(traj["run"].unique())):
         comp = np.empty(poses.shape[1], np.int64)
         _components_per_step(np.ascontiguousarray(poses[r, :, :, :2]), sensing_range**2, comp)
-        rows.append((int(run), int(comp[-1]), float(np.mean(comp[keep] > 1)) if keep.any()
-                     else 0.0, bool(comp[-1] > 1)))
+        rows.append(
+            (
+                int(run),
+                int(comp[-1]),
+                float(np.mean(comp[keep] > 1)) if keep.any() else 0.0,
+                bool(comp[-1] > 1),
+            )
+        )
     return pd.DataFrame(rows, columns=["run", "components", "split_fraction", "split"])

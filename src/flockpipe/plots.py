@@ -70,8 +70,14 @@ def metric_vs_n(
         shift = (i - (len(models) - 1) / 2) * offset
         xv = agg[x].to_numpy(dtype=float)
         xv = xv * np.exp(shift) if log_x else xv + shift * max(1.0, np.ptp(xs_all))
-        ax.errorbar(xv, agg["mean"], yerr=agg["std"].fillna(0.0), fmt="o", capsize=3,
-                    label=MODEL_LABELS.get(model, model))
+        ax.errorbar(
+            xv,
+            agg["mean"],
+            yerr=agg["std"].fillna(0.0),
+            fmt="o",
+            capsize=3,
+            label=MODEL_LABELS.get(model, model),
+        )
     if log_x:
         ax.set_xscale("log")
         ax.set_xticks(xs_all)
@@ -82,8 +88,13 @@ def metric_vs_n(
     ax.legend()
 
 
-def comparison_figure(per_run: pd.DataFrame, metric: str, models: Sequence[str],
-                      title: str | None = None, x: str = "n") -> plt.Figure:
+def comparison_figure(
+    per_run: pd.DataFrame,
+    metric: str,
+    models: Sequence[str],
+    title: str | None = None,
+    x: str = "n",
+) -> plt.Figure:
     """One panel of models side by side on one metric (Figures 4, 5, 7, 8, 11, 13, 14, 15)."""
     fig, ax = plt.subplots(figsize=(5.0, 3.6))
     metric_vs_n(ax, per_run, metric, models, x=x)
@@ -100,8 +111,9 @@ from matplotlib.patches import Circle, Wedge  # noqa: E402
 ZONE_COLOURS = {"R": "#d62728", "F": "#2ca02c", "A": "#1f77b4"}
 
 
-def select_runs(per_run: pd.DataFrame, traj: str = "eight", k: int | None = 3,
-                n: int | None = None) -> pd.DataFrame:
+def select_runs(
+    per_run: pd.DataFrame, traj: str = "eight", k: int | None = 3, n: int | None = None
+) -> pd.DataFrame:
     """Rows of a per-run table (eq. 5 means) for one trajectory, and optionally one k and one N."""
     keep = per_run["traj"] == traj
     if k is not None:
@@ -111,8 +123,13 @@ def select_runs(per_run: pd.DataFrame, traj: str = "eight", k: int | None = 3,
     return per_run[keep]
 
 
-def models_figure(per_run: pd.DataFrame, metric: str, models: Sequence[str],
-                  title: str | None = None, x: str = "n") -> plt.Figure:
+def models_figure(
+    per_run: pd.DataFrame,
+    metric: str,
+    models: Sequence[str],
+    title: str | None = None,
+    x: str = "n",
+) -> plt.Figure:
     """Models side by side on one metric versus N or k (Figures 4, 14, 15).
 
     Models without values for the metric (M_c of uM-C) are left out; the horizontal offset of
@@ -143,11 +160,18 @@ def figure_potential(D: float, eps: float, z_min: float, z_max: float = 2.0) -> 
 
     z = np.linspace(z_min, z_max, 600)
     fig, axes = plt.subplots(1, 2, figsize=(8.0, 3.2))
-    curves = ((potential.py_func(z, D), r"potential $\psi(z)$ [m]", (0.0, 3.0)),
-              (action_np(z, D, z_min), r"action $u(z)$ [-]", (-3.0, 1.2)))
+    curves = (
+        (potential.py_func(z, D), r"potential $\psi(z)$ [m]", (0.0, 3.0)),
+        (action_np(z, D, z_min), r"action $u(z)$ [-]", (-3.0, 1.2)),
+    )
     for ax, (y, label, ylim), tag in zip(axes, curves, "AB", strict=True):
-        ax.axvspan(D - eps, D + eps, color=ZONE_COLOURS["F"], alpha=0.2,
-                   label=r"ideal range $[\mathcal{D}-\epsilon, \mathcal{D}+\epsilon]$")
+        ax.axvspan(
+            D - eps,
+            D + eps,
+            color=ZONE_COLOURS["F"],
+            alpha=0.2,
+            label=r"ideal range $[\mathcal{D}-\epsilon, \mathcal{D}+\epsilon]$",
+        )
         ax.axvline(D, color="k", lw=0.8, ls="--", label=rf"$\mathcal{{D}}$ = {D} m")
         ax.plot(z, y, color="k")
         ax.set_ylim(*ylim)
@@ -161,13 +185,26 @@ def figure_potential(D: float, eps: float, z_min: float, z_max: float = 2.0) -> 
     return fig
 
 
-def _robot_artists(ax: plt.Axes, poses: np.ndarray, body_radius: float, colour: str = "tab:red",
-                   markers: bool = True):
+def _robot_artists(
+    ax: plt.Axes,
+    poses: np.ndarray,
+    body_radius: float,
+    colour: str = "tab:red",
+    markers: bool = True,
+):
     """Robot outlines to scale (circles of the body radius) and heading segments, for one step."""
     d = 2.0 * body_radius
-    bodies = EllipseCollection(np.full(len(poses), d), np.full(len(poses), d), np.zeros(len(poses)),
-                               units="xy", offsets=poses[:, :2], offset_transform=ax.transData,
-                               facecolors="none", edgecolors=colour, linewidths=1.0)
+    bodies = EllipseCollection(
+        np.full(len(poses), d),
+        np.full(len(poses), d),
+        np.zeros(len(poses)),
+        units="xy",
+        offsets=poses[:, :2],
+        offset_transform=ax.transData,
+        facecolors="none",
+        edgecolors=colour,
+        linewidths=1.0,
+    )
     ax.add_collection(bodies)
     heads = LineCollection(_heading_segments(poses, body_radius), colors=colour, linewidths=1.0)
     ax.add_collection(heads)
@@ -182,8 +219,14 @@ def _heading_segments(poses: np.ndarray, body_radius: float) -> np.ndarray:
 
 
 def _arena(ax: plt.Axes, reference: np.ndarray, extent: np.ndarray, margin: float = 0.5) -> None:
-    ax.plot(reference[:, 0], reference[:, 1], color="grey", lw=1.0, ls="--",
-            label="reference trajectory")
+    ax.plot(
+        reference[:, 0],
+        reference[:, 1],
+        color="grey",
+        lw=1.0,
+        ls="--",
+        label="reference trajectory",
+    )
     lo = np.minimum(extent.min(axis=0), reference.min(axis=0)) - margin
     hi = np.maximum(extent.max(axis=0), reference.max(axis=0)) + margin
     ax.set_xlim(lo[0], hi[0])
@@ -193,8 +236,14 @@ def _arena(ax: plt.Axes, reference: np.ndarray, extent: np.ndarray, margin: floa
     ax.set_ylabel("y [m]")
 
 
-def snapshot_figure(traj: np.ndarray, reference: np.ndarray, body_radius: float, step: int,
-                    title: str | None = None, trail_steps: int = 100) -> plt.Figure:
+def snapshot_figure(
+    traj: np.ndarray,
+    reference: np.ndarray,
+    body_radius: float,
+    step: int,
+    title: str | None = None,
+    trail_steps: int = 100,
+) -> plt.Figure:
     """Figures 2 and 3: top-down view of one run's flock at ``step``, robots to scale.
 
     ``traj`` is one run, shape (steps + 1, N, 3); ``reference`` the reference trajectory (M, 2).
@@ -202,7 +251,7 @@ def snapshot_figure(traj: np.ndarray, reference: np.ndarray, body_radius: float,
     """
     fig, ax = plt.subplots(figsize=(6.0, 4.2))
     start = max(0, step - trail_steps)
-    trails = np.transpose(traj[start:step + 1, :, :2], (1, 0, 2))
+    trails = np.transpose(traj[start : step + 1, :, :2], (1, 0, 2))
     ax.add_collection(LineCollection(trails, colors="tab:blue", linewidths=0.5, alpha=0.5))
     centroid = traj[: step + 1, :, :2].mean(axis=1)
     ax.plot(centroid[:, 0], centroid[:, 1], color="tab:orange", lw=1.0, label="flock centroid")
@@ -215,8 +264,16 @@ def snapshot_figure(traj: np.ndarray, reference: np.ndarray, body_radius: float,
     return fig
 
 
-def save_animation(traj: np.ndarray, reference: np.ndarray, body_radius: float, path: str | Path,
-                   dt: float, frames: int = 60, fps: int = 10, dpi: int = 60) -> Path:
+def save_animation(
+    traj: np.ndarray,
+    reference: np.ndarray,
+    body_radius: float,
+    path: str | Path,
+    dt: float,
+    frames: int = 60,
+    fps: int = 10,
+    dpi: int = 60,
+) -> Path:
     """Animated GIF of one run (steps + 1, N, 3): ``frames`` evenly spaced steps, to scale."""
     from matplotlib.animation import FuncAnimation, PillowWriter
 
@@ -244,13 +301,21 @@ def save_animation(traj: np.ndarray, reference: np.ndarray, body_radius: float, 
 
 def figure_kinematics(per_run: pd.DataFrame, tests: pd.DataFrame, metric: str = "mc") -> plt.Figure:
     """Figure 5: uM-A with vs without kinematics on one metric, Mann-Whitney p above each N."""
-    fig = models_figure(per_run, metric, ["mma", "mma-nokin"],
-                        title="µM-A with vs without kinematics")
+    fig = models_figure(
+        per_run, metric, ["mma", "mma-nokin"], title="µM-A with vs without kinematics"
+    )
     ax = fig.axes[0]
     rows = tests[tests["metric"] == metric]
     for r in rows.itertuples():
-        ax.annotate(f"p={r.p:.2g}", (r.n, 1.0), xycoords=("data", "axes fraction"),
-                    xytext=(0, -10), textcoords="offset points", ha="center", fontsize=7)
+        ax.annotate(
+            f"p={r.p:.2g}",
+            (r.n, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(0, -10),
+            textcoords="offset points",
+            ha="center",
+            fontsize=7,
+        )
     lo, hi = ax.get_ylim()
     ax.set_ylim(lo, hi + 0.12 * (hi - lo))
     return fig
@@ -266,17 +331,43 @@ def figure_zones(D: float, eps: float, R_S: float, R_p: float, V: float, T: floa
 
     R_R, R_A, R_S = zone_radii(D, eps, R_S)
     w = 2.0 * V * T
-    fig, (ax, axr) = plt.subplots(1, 2, figsize=(9.0, 4.2),
-                                  gridspec_kw={"width_ratios": [1.0, 1.3]})
+    fig, (ax, axr) = plt.subplots(
+        1, 2, figsize=(9.0, 4.2), gridspec_kw={"width_ratios": [1.0, 1.3]}
+    )
     zones = (("R", R_p, R_R), ("F", R_R, R_A), ("A", R_A, R_S))
     for name, r0, r1 in zones:
-        ax.add_patch(Wedge((0, 0), r1, 0, 360, width=r1 - r0, color=ZONE_COLOURS[name], alpha=0.3,
-                           label=f"zone {name}: {r0:.2f}-{r1:.2f} m"))
-    transitions = (("R-F", R_R - w, R_R), ("F-R", R_R, R_R + w), ("F-A", R_A - w, R_A),
-                   ("A-F", R_A, R_A + w))
+        ax.add_patch(
+            Wedge(
+                (0, 0),
+                r1,
+                0,
+                360,
+                width=r1 - r0,
+                color=ZONE_COLOURS[name],
+                alpha=0.3,
+                label=f"zone {name}: {r0:.2f}-{r1:.2f} m",
+            )
+        )
+    transitions = (
+        ("R-F", R_R - w, R_R),
+        ("F-R", R_R, R_R + w),
+        ("F-A", R_A - w, R_A),
+        ("A-F", R_A, R_A + w),
+    )
     for name, r0, r1 in transitions:
-        ax.add_patch(Wedge((0, 0), r1, 0, 360, width=r1 - r0, facecolor="k", alpha=0.6, lw=0.0,
-                           label="transition zones (width 2VT)" if name == "R-F" else None))
+        ax.add_patch(
+            Wedge(
+                (0, 0),
+                r1,
+                0,
+                360,
+                width=r1 - r0,
+                facecolor="k",
+                alpha=0.6,
+                lw=0.0,
+                label="transition zones (width 2VT)" if name == "R-F" else None,
+            )
+        )
     ax.add_patch(Circle((0, 0), R_p / 2, color="k", label=f"robot (diameter {R_p} m)"))
     ax.set_xlim(-R_S * 1.05, R_S * 1.05)
     ax.set_ylim(-R_S * 1.05, R_S * 1.05)
@@ -296,26 +387,33 @@ def figure_zones(D: float, eps: float, R_S: float, R_p: float, V: float, T: floa
     axr.set_ylim(0.0, 1.0)
     axr.set_yticks([])
     axr.set_xlabel("distance z from the robot [m]")
-    axr.set_title(f"(B) radii; transition width 2VT = {w * 100:.1f} cm (V = {V:.2f} m/s)",
-                  loc="left", fontsize=9)
+    axr.set_title(
+        f"(B) radii; transition width 2VT = {w * 100:.1f} cm (V = {V:.2f} m/s)",
+        loc="left",
+        fontsize=9,
+    )
     fig.tight_layout()
     return fig
 
 
 def fig07_mmc_recorded(per_run: pd.DataFrame) -> plt.Figure:
     """Figure 7: uM-C with recorded transition probabilities (Table 1) vs uM-A, M_d over N."""
-    return comparison_figure(per_run, "md", ["mma", "mmc-recorded"],
-                             "µM-C, recorded probabilities")
+    return comparison_figure(per_run, "md", ["mma", "mmc-recorded"], "µM-C, recorded probabilities")
 
 
 def fig08_mmc_geometric(per_run: pd.DataFrame) -> plt.Figure:
     """Figure 8: uM-C with geometric probabilities and fitted Gamma (Table 2) vs uM-A on M_d."""
-    return comparison_figure(per_run, "md", ["mma", "mmc-geometric"],
-                             "µM-C, geometric probabilities + system identification")
+    return comparison_figure(
+        per_run,
+        "md",
+        ["mma", "mmc-geometric"],
+        "µM-C, geometric probabilities + system identification",
+    )
 
 
-def meanfield_figure(per_run: pd.DataFrame, curves: pd.DataFrame, n_robots: int,
-                     k_start: int) -> plt.Figure:
+def meanfield_figure(
+    per_run: pd.DataFrame, curves: pd.DataFrame, n_robots: int, k_start: int
+) -> plt.Figure:
     """Mean-field uM-C vs the stochastic uM-C (and uM-A): M_d over N (A), M_d[k] at one N (B).
 
     ``curves`` has columns model, step, md (mean over runs per step) for N = ``n_robots``.
@@ -337,8 +435,9 @@ def meanfield_figure(per_run: pd.DataFrame, curves: pd.DataFrame, n_robots: int,
 # ---- issue 5: figures 9A/B, 10 (uM-R neighbourhood; 11A/B and 13 use models_figure) -----------
 
 
-def _pdf_panel(ax: plt.Axes, pdf: pd.DataFrame, traj: str, n: int, radius: float,
-               cmap: str = "viridis") -> plt.cm.ScalarMappable:
+def _pdf_panel(
+    ax: plt.Axes, pdf: pd.DataFrame, traj: str, n: int, radius: float, cmap: str = "viridis"
+) -> plt.cm.ScalarMappable:
     """Body-frame neighbour density of one N and trajectory, robot at the origin heading +x."""
     sub = pdf[(pdf["traj"] == traj) & (pdf["n"] == n)]
     if sub.empty:
@@ -347,11 +446,20 @@ def _pdf_panel(ax: plt.Axes, pdf: pd.DataFrame, traj: str, n: int, radius: float
     ys = np.sort(sub["y"].unique())
     grid = sub.pivot(index="y", columns="x", values="density").reindex(index=ys, columns=xs)
     half = 0.5 * (xs[1] - xs[0]) if xs.size > 1 else 0.5
-    mesh = ax.imshow(grid.to_numpy(), origin="lower", cmap=cmap, aspect="equal",
-                     extent=(xs[0] - half, xs[-1] + half, ys[0] - half, ys[-1] + half))
+    mesh = ax.imshow(
+        grid.to_numpy(),
+        origin="lower",
+        cmap=cmap,
+        aspect="equal",
+        extent=(xs[0] - half, xs[-1] + half, ys[0] - half, ys[-1] + half),
+    )
     ax.add_patch(Circle((0, 0), radius, fill=False, ls="--", lw=0.8, color="0.5"))
-    ax.annotate("", xy=(0.25, 0), xytext=(0, 0),
-                arrowprops={"arrowstyle": "->", "color": "tab:red", "lw": 1.5})
+    ax.annotate(
+        "",
+        xy=(0.25, 0),
+        xytext=(0, 0),
+        arrowprops={"arrowstyle": "->", "color": "tab:red", "lw": 1.5},
+    )
     ax.plot(0, 0, "o", color="tab:red", ms=4)
     ax.set_xlim(-radius, radius)
     ax.set_ylim(-radius, radius)
@@ -361,8 +469,9 @@ def _pdf_panel(ax: plt.Axes, pdf: pd.DataFrame, traj: str, n: int, radius: float
     return mesh
 
 
-def figure_neighbour_pdf(pdf: pd.DataFrame, traj: str, n: int, radius: float,
-                         title: str | None = None) -> plt.Figure:
+def figure_neighbour_pdf(
+    pdf: pd.DataFrame, traj: str, n: int, radius: float, title: str | None = None
+) -> plt.Figure:
     """Figure 9A/B: PDF of the neighbours' positions in the body frame (Section 5.2.1)."""
     fig, ax = plt.subplots(figsize=(4.6, 4.0))
     mesh = _pdf_panel(ax, pdf, traj, n, radius)
@@ -373,8 +482,9 @@ def figure_neighbour_pdf(pdf: pd.DataFrame, traj: str, n: int, radius: float,
     return fig
 
 
-def figure_gmm(gmm: pd.DataFrame, pdf: pd.DataFrame, traj: str, n: int, radius: float,
-               title: str = "Figure 10") -> plt.Figure:
+def figure_gmm(
+    gmm: pd.DataFrame, pdf: pd.DataFrame, traj: str, n: int, radius: float, title: str = "Figure 10"
+) -> plt.Figure:
     """Figure 10: the selected GMM's components (1 and 2 sigma ellipses, weights) over the PDF."""
     sel = gmm[(gmm["traj"] == traj) & (gmm["n"] == n) & gmm["selected"]]
     if sel.empty:
@@ -387,14 +497,30 @@ def figure_gmm(gmm: pd.DataFrame, pdf: pd.DataFrame, traj: str, n: int, radius: 
         widths.append(2 * np.sqrt(vals[1]))
         heights.append(2 * np.sqrt(vals[0]))
         angles.append(np.degrees(np.arctan2(vecs[1, 1], vecs[0, 1])))
-        ax.annotate(f"{row.weight:.2f}", (row.mean_x, row.mean_y), xytext=(4, 4),
-                    textcoords="offset points", fontsize=7, color="tab:blue")
+        ax.annotate(
+            f"{row.weight:.2f}",
+            (row.mean_x, row.mean_y),
+            xytext=(4, 4),
+            textcoords="offset points",
+            fontsize=7,
+            color="tab:blue",
+        )
     offsets = sel[["mean_x", "mean_y"]].to_numpy()
     for scale, alpha in ((1.0, 0.9), (2.0, 0.5)):
-        ax.add_collection(EllipseCollection(
-            scale * np.array(widths), scale * np.array(heights), angles, units="xy",
-            offsets=offsets, offset_transform=ax.transData, facecolors="none",
-            edgecolors="tab:blue", alpha=alpha, linewidths=1.0))
+        ax.add_collection(
+            EllipseCollection(
+                scale * np.array(widths),
+                scale * np.array(heights),
+                angles,
+                units="xy",
+                offsets=offsets,
+                offset_transform=ax.transData,
+                facecolors="none",
+                edgecolors="tab:blue",
+                alpha=alpha,
+                linewidths=1.0,
+            )
+        )
     ax.plot(offsets[:, 0], offsets[:, 1], "x", color="tab:blue", ms=5)
     k = int(sel["n_components"].iloc[0])
     score = float(sel["silhouette"].iloc[0])

@@ -38,6 +38,8 @@ def model_function(name: str) -> Callable[..., Result]:
         module = importlib.import_module(module_name)
     except ModuleNotFoundError as exc:
         if exc.name == module_name:
-            raise NotImplementedError(f"model {name!r} is not implemented yet ({module_name})") from exc
+            raise NotImplementedError(
+                f"model {name!r} is not implemented yet ({module_name})"
+            ) from exc
         raise
     return partial(getattr(module, func_name), **fixed)

@@ -57,7 +57,7 @@ def _rotl(x, k):
     return (x << _U64(k)) | (x >> _U64(64 - k))
 
 
-@nb.njit
+@nb.njit(inline="always")
 def next_u64(s):
     """Next 64-bit output of xoshiro256** with state ``s`` (uint64[4], updated in place)."""
     result = _rotl(s[1] * _U64(5), 7) * _U64(9)
@@ -106,7 +106,7 @@ _KN, _WN, _FN = _ziggurat_tables()
 _R_TAIL = 3.442620
 
 
-@nb.njit
+@nb.njit(inline="always")
 def normal(s):
     """Standard normal draw (ziggurat; layer from the low 7 bits, value from the high 32)."""
     while True:

@@ -157,19 +157,30 @@ class Scenario:
         A number replaces a number only (an int field stays int); anything else is a ValueError
         naming the parameter, raised here rather than deep inside a numba kernel.
         """
-        top = {k: _typed(k, getattr(self, k), v) for k, v in changes.items()
-               if k in self.__dataclass_fields__}
+        top = {
+            k: _typed(k, getattr(self, k), v)
+            for k, v in changes.items()
+            if k in self.__dataclass_fields__
+        }
         for sub in ("robot", "sensing", "controller", "trajectory"):
             obj = getattr(self, sub)
             fields = obj.__dataclass_fields__
-            subchanges = {k: _typed(k, getattr(obj, k), v) for k, v in changes.items()
-                          if k in fields and k not in top}
+            subchanges = {
+                k: _typed(k, getattr(obj, k), v)
+                for k, v in changes.items()
+                if k in fields and k not in top
+            }
             if subchanges:
                 top[sub] = replace(getattr(self, sub), **subchanges)
-        unknown = set(changes) - set(top) - {
-            k for sub in ("robot", "sensing", "controller", "trajectory")
-            for k in getattr(self, sub).__dataclass_fields__
-        }
+        unknown = (
+            set(changes)
+            - set(top)
+            - {
+                k
+                for sub in ("robot", "sensing", "controller", "trajectory")
+                for k in getattr(self, sub).__dataclass_fields__
+            }
+        )
         if unknown:
             raise ValueError(f"unknown scenario parameters: {sorted(unknown)}")
         return replace(self, **top)
@@ -194,13 +205,19 @@ def _typed(name: str, old: Any, new: Any) -> Any:
             raise ValueError(f"scenario parameter {name!r} must be true or false, got {new!r}")
         return bool(new)
     if isinstance(old, int):
-        if isinstance(new, (bool, np.bool_)) or not isinstance(new, numbers.Real) \
-                or float(new) != int(new):
+        if (
+            isinstance(new, (bool, np.bool_))
+            or not isinstance(new, numbers.Real)
+            or float(new) != int(new)
+        ):
             raise ValueError(f"scenario parameter {name!r} must be an integer, got {new!r}")
         return int(new)
     if isinstance(old, float):
-        if isinstance(new, (bool, np.bool_)) or not isinstance(new, numbers.Real) \
-                or not math.isfinite(new):
+        if (
+            isinstance(new, (bool, np.bool_))
+            or not isinstance(new, numbers.Real)
+            or not math.isfinite(new)
+        ):
             raise ValueError(f"scenario parameter {name!r} must be a finite number, got {new!r}")
         return float(new)
     if isinstance(old, str) and not isinstance(new, str):
@@ -228,7 +245,9 @@ def initial_positions(rng: np.random.Generator, n_robots: int, min_distance: flo
     return pts
 
 
-def initial_poses(seed: int, model: str, traj: str, n_robots: int, n_runs: int, min_distance: float):
+def initial_poses(
+    seed: int, model: str, traj: str, n_robots: int, n_runs: int, min_distance: float
+):
     """Initial (x, y, theta) for every run, each run from its own seeded stream; shape (R, N, 3)."""
     from flockpipe.rng import generator
 

@@ -20,7 +20,7 @@ from flockpipe.rng import normal, uniform
 
 @nb.njit(inline="always")
 def noisy_offset(dx, dy, sigma_range, sigma_bearing, s):
-    """Offset (dx, dy) seen through range noise z' = z (1 + sigma_r n1) and bearing noise b' = b + sigma_b n2."""
+    """Offset (dx, dy) seen with range noise z' = z (1 + s_r n1), bearing b' = b + s_b n2."""
     scale = 1.0 + sigma_range * normal(s)
     if scale < 0.0:
         scale = 0.0
@@ -55,8 +55,24 @@ def board_reading(dx, dy, sigma_range, sigma_bearing, s):
 
 
 @nb.njit
-def board_readings(x, y, th, i, range2, sigma_range, sigma_bearing, p_loss, max_missed,
-                   held_x, held_y, missed, s, rx, ry, idx):
+def board_readings(
+    x,
+    y,
+    th,
+    i,
+    range2,
+    sigma_range,
+    sigma_bearing,
+    p_loss,
+    max_missed,
+    held_x,
+    held_y,
+    missed,
+    s,
+    rx,
+    ry,
+    idx,
+):
     """Readings robot i uses this period (body frame), after loss, hold and expiry.
 
     ``held_x, held_y, missed`` are robot i's rows of the board state (length N), updated in place.

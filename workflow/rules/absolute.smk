@@ -25,7 +25,7 @@ rule simulate_mma:
     params:
         runs=REPS["mma"],
         ks=lambda wc: metric_ks(wc.n),
-        code=code_fingerprint(*CODE_CORE, "models/absolute.py"),
+        code=code_fingerprint(*CODE_CORE, "models/absolute.py", "neighbours.py"),
     script:
         "../scripts/simulate_model.py"
 

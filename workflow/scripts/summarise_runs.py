@@ -18,8 +18,9 @@ with job(sm.log[0]):
         meta = read_metadata(path)
         per_run = time_mean(read_table(path, "metrics"), sm.params.k_start)
         if trajs:
-            split = flock_split(read_table(trajs[i], "traj"), sm.params.sensing_range,
-                                sm.params.k_start)
+            split = flock_split(
+                read_table(trajs[i], "traj"), sm.params.sensing_range, sm.params.k_start
+            )
             per_run = per_run.merge(split, on="run", how="left")
         per_run.insert(0, "model", sm.wildcards.model)
         per_run.insert(1, "traj", meta["traj"])

@@ -46,7 +46,16 @@ register_schema(
     },
 )
 
-_SUMS = ("motor_n", "motor_c", "motor_d", "motor_cd", "motor_cc", "sensor_n", "range_e2", "bearing_e2")
+_SUMS = (
+    "motor_n",
+    "motor_c",
+    "motor_d",
+    "motor_cd",
+    "motor_cc",
+    "sensor_n",
+    "range_e2",
+    "bearing_e2",
+)
 
 
 def _estimates(sums: pd.DataFrame) -> pd.DataFrame:

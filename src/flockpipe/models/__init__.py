@@ -1,1 +1,1 @@
-"""The models, one module each, all with ``simulate(scenario, n_robots, n_runs, seed, ...) -> Result``."""
+"""The models, one module each: ``simulate(scenario, n_robots, n_runs, seed, ...) -> Result``."""

@@ -2,20 +2,35 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
+LAZY_FIELDS = ("metrics", "traj")
+
 
 @dataclass
 class Result:
-    """Per-step metrics (columns run, step, t, k, mc, md), trajectories for spatial models, metadata."""
+    """Per-step metrics (run, step, t, k, mc, md), trajectories of spatial models, metadata.
 
-    metrics: pd.DataFrame
-    traj: pd.DataFrame | None = None
+    ``metrics`` and ``traj`` may be given as zero-argument callables (e.g.
+    ``functools.partial(metrics_frame, mc, md, ks, dt)``): the table is built on first access, so
+    a caller that only times the simulation (``flockpipe bench``) does not time the DataFrame.
+    """
+
+    metrics: pd.DataFrame | Callable[[], pd.DataFrame]
+    traj: pd.DataFrame | Callable[[], pd.DataFrame] | None = None
     metadata: dict[str, Any] = field(default_factory=dict)
+
+    def __getattribute__(self, name: str) -> Any:
+        value = object.__getattribute__(self, name)
+        if name in LAZY_FIELDS and callable(value):
+            value = value()
+            object.__setattr__(self, name, value)
+        return value
 
 
 def metrics_frame(mc: np.ndarray, md: np.ndarray, ks, dt: float) -> pd.DataFrame:
@@ -53,7 +68,7 @@ def traj_frame(poses: np.ndarray) -> pd.DataFrame:
 
 
 def traj_array(traj: pd.DataFrame) -> np.ndarray:
-    """Inverse of :func:`traj_frame`: (runs, steps + 1, N, 3) float64, rows sorted by run, step, robot."""
+    """Inverse of :func:`traj_frame`: array (runs, steps + 1, N, 3), sorted by run, step, robot."""
     t = traj.sort_values(["run", "step", "robot"])
     n_runs = t["run"].nunique()
     n_t = t["step"].nunique()

@@ -20,6 +20,7 @@ from __future__ import annotations
 import copy
 import functools
 import os
+from functools import partial
 from typing import Any
 
 import numba as nb
@@ -440,4 +441,4 @@ def simulate(
     meta = run_metadata(model, scenario, n_robots, seed, n_runs, p, n_ngb, init)
     if record_counts:
         meta["counts"] = table[2][rec]
-    return Result(metrics=metrics_frame(None, md, karr, scenario.dt), metadata=meta)
+    return Result(metrics=partial(metrics_frame, None, md, karr, scenario.dt), metadata=meta)

@@ -13,6 +13,7 @@ applies min(N_F, max(0, k - N_R)) / k to the expected counts (the deterministic 
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Any
 
 import numba as nb
@@ -177,4 +178,4 @@ def simulate(
         source=source,
         counts=counts,
     )
-    return Result(metrics=metrics_frame(None, out[None], karr, scenario.dt), metadata=meta)
+    return Result(metrics=partial(metrics_frame, None, out[None], karr, scenario.dt), metadata=meta)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 import os
-from functools import lru_cache
+from functools import lru_cache, partial
 
 import numba as nb
 import numpy as np
@@ -321,7 +321,7 @@ def simulate(
     karr = check_ks(scenario.ks if ks is None else ks, n_ngb + 1)
     mc, md, poses = run_arrays(scenario, neighbours, states, record_traj, karr)
     return Result(
-        metrics=metrics_frame(mc, md, karr, scenario.dt),
-        traj=traj_frame(poses) if record_traj else None,
+        metrics=partial(metrics_frame, mc, md, karr, scenario.dt),
+        traj=partial(traj_frame, poses) if record_traj else None,
         metadata=meta,
     )

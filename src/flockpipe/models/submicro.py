@@ -24,6 +24,7 @@ import math
 import multiprocessing
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
+from functools import partial
 from typing import NamedTuple
 
 import numba as nb
@@ -544,8 +545,8 @@ def simulate(
         **asdict(physics),
     }
     return SubmicroResult(
-        metrics=metrics_frame(mc, md, karr, scenario.dt),
-        traj=traj_frame(np.stack([o[2] for o in outs])) if record_traj else None,
+        metrics=partial(metrics_frame, mc, md, karr, scenario.dt),
+        traj=partial(traj_frame, np.stack([o[2] for o in outs])) if record_traj else None,
         metadata=meta,
         log=log_frame(logs),
     )
