@@ -73,6 +73,9 @@ submicro:
 mma:
   motor_gain: 1.0
   calibrate: true
+  motor_protocol: open_loop
+  motor_hold: 2.0
+  motor_levels: 40
 
 mmc:
   n_robots: [4, 8, 10, 20, 40, 100]

@@ -45,7 +45,7 @@ def test_fit_recovers_known_gain_and_sigmas(tmp_path):
     assert fit["motor_gain"] == pytest.approx(0.7, rel=1e-12)
     assert fit["range_noise"] == pytest.approx(0.08, rel=0.05)
     assert fit["bearing_noise"] == pytest.approx(0.1, rel=0.05)
-    assert (table.n_samples == [3 * 40 * 8, 3 * 40 * 30, 3 * 40 * 30, 3 * 40 * 8]).all()
+    assert (table.n_samples == [3 * 40 * 8, 3 * 40 * 30, 3 * 40 * 30, 3 * 40 * 8, 3 * 40 * 8]).all()
     assert fit["distance_ratio"] == pytest.approx(0.7, rel=1e-12)
     assert table.stderr.iloc[0] == pytest.approx(0.0, abs=1e-12) and table.stderr.iloc[1] > 0
     write_table(table, tmp_path / "motor.parquet", KIND)
@@ -97,3 +97,32 @@ def test_dag_runs_submicro_then_calibration_then_mma(tmp_path):
     jobs = out.stdout + out.stderr
     for rule in ("simulate_submicro", "calibrate_motor", "simulate_mma"):
         assert rule in jobs
+
+
+def test_open_loop_experiment_gain(scenario):
+    """Open-loop protocol: steady motion passes the command (gain ~1), ramps lower it."""
+    from flockpipe.calibration.motor import fit_open_loop_gain, step_commands
+
+    dt = scenario.dt
+    cmd = step_commands(0.81, 6, 2.0, dt, seed=1)
+    assert cmd.shape == (6 * 40, 2)
+    assert np.all(cmd[:40:, 0] == cmd[:40, 1])  # the first level drives straight
+    assert np.all(np.abs(cmd) <= 0.81)
+    # an ideal chain (poses integrated from the commands themselves) has gain exactly 1
+    from flockpipe.kinematics import diff_drive_step
+
+    poses = [(0.0, 0.0, 0.0)]
+    for vl, vr in cmd:
+        poses.append(diff_drive_step(*poses[-1], vl, vr, scenario.robot.axle_length, dt))
+    gain, _, n = fit_open_loop_gain(cmd, np.array(poses), scenario.robot.axle_length, dt)
+    assert gain == pytest.approx(1.0, abs=1e-9) and n == cmd.size
+    # the sub-uM motors (acceleration-limited ramps) pass less, more so for short holds
+    short = step_commands(0.81, 20, 0.5, dt, seed=2)
+    long = step_commands(0.81, 20, 2.0, dt, seed=2)
+    g_short = fit_open_loop_gain(
+        short, submicro.open_loop(scenario, short, mode="kin"), scenario.robot.axle_length, dt
+    )[0]
+    g_long = fit_open_loop_gain(
+        long, submicro.open_loop(scenario, long, mode="kin"), scenario.robot.axle_length, dt
+    )[0]
+    assert 0.0 < g_short < g_long < 1.0

@@ -57,7 +57,11 @@ rule calibrate_motor:
         runtime=5,
     params:
         k_start=config["experiment"]["k_start"],
-        code=code_fingerprint("calibration/motor.py"),
+        protocol=config["mma"]["motor_protocol"],
+        hold=config["mma"]["motor_hold"],
+        levels=config["mma"]["motor_levels"],
+        physics={k: config["submicro"][k] for k in SUBMICRO_PHYSICS},
+        code=code_fingerprint(*CODE_CORE, "calibration/motor.py", "models/submicro.py"),
     script:
         "../scripts/calibrate_motor.py"
 

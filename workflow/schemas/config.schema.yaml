@@ -165,10 +165,21 @@ properties:
   mma:
     type: object
     additionalProperties: false
-    required: [motor_gain, calibrate]
+    required: [motor_gain, calibrate, motor_protocol, motor_hold, motor_levels]
     properties:
       motor_gain: {type: number, exclusiveMinimum: 0, maximum: 2, default: 1.0, description: "Uncalibrated linear motor-command-to-displacement coefficient of uM-A."}
       calibrate: {type: boolean, default: true, description: "Use results/calibration/motor.parquet (fitted from sub-uM) for the coefficient and sensor sigmas."}
+      motor_protocol:
+        type: string
+        enum: [open_loop, closed_loop]
+        default: open_loop
+        description: >-
+          How calibrate_motor fits the coefficient: open_loop = a dedicated sub-uM experiment, one
+          robot driven by piecewise-constant wheel commands (steady motion plus ramps); closed_loop =
+          the per-period slope over the flock runs, which measures how much command jitter the
+          rate-limited wheels pass (about 0.2) rather than how far robots go (see calibration/motor.py).
+      motor_hold: {type: number, exclusiveMinimum: 0, default: 2.0, description: "Open-loop experiment: seconds each wheel command is held (longer = more steady motion, less ramp)."}
+      motor_levels: {type: integer, minimum: 1, default: 40, description: "Open-loop experiment: number of command levels (half straight, half turning)."}
 
   mmc:
     type: object

@@ -6,12 +6,19 @@ omnidirectional sensor gets the noise level actually realised by the sub-uM boar
 loss and held readings together). Both are fitted from the per-period sub-uM log
 (:data:`flockpipe.models.submicro.LOG_COLUMNS`):
 
-* ``motor_gain``: least squares through the origin per control period,
-  ``g = sum(c d) / sum(c^2)``, with c = v T the wheel displacement commanded at period k and d the
-  one realised between k and k + 1, over both wheels of every robot. When the commands jitter
-  faster than the acceleration-limited wheels follow (sensor noise through K_w), g is well below
-  the steady-state gain of ~1: a single coefficient cannot represent that low-pass, and least
-  squares picks the value that best reproduces the per-period displacements;
+* ``motor_gain``, protocol ``open_loop`` (default): the paper's "dedicated" calibration
+  experiment. One sub-uM robot receives piecewise-constant wheel commands (:func:`step_commands`:
+  straight and turning levels over the whole speed range, each held ``hold`` seconds) through
+  the same motors (acceleration-limited ramp, servos, wheel-floor contact) as in the flock; g is
+  the least-squares slope through the origin of the realised on the commanded wheel displacement
+  per control period, ramps included (:func:`fit_open_loop_gain`);
+* ``motor_gain``, protocol ``closed_loop``: the same slope, ``g = sum(c d) / sum(c^2)``, over the
+  flock runs' own per-period log, with c = v T the wheel displacement commanded at period k and
+  d the one realised between k and k + 1, over both wheels of every robot. It is always reported
+  (as ``motor_gain_closed_loop``). In the flock the commands jitter faster than the
+  acceleration-limited wheels follow (sensor noise through K_w), so this slope measures how much
+  of that jitter the wheels pass (about 0.2), not how far a commanded robot goes: applied, it
+  makes uM-A robots move at a fifth of their commanded speed (issue 3 note);
 * ``distance_ratio`` (reported, not applied): ``sum(d) / sum(c)``, the ratio of realised to
   commanded wheel travel; it is not a usable gain either (about 1.35-1.4 here: the rate limit
   clips the command spikes asymmetrically), which is why the issue note discusses modelling the
@@ -34,8 +41,9 @@ from flockpipe.scenario import Scenario
 
 KIND = "motor"
 PARAMETERS = ("motor_gain", "range_noise", "bearing_noise")
-# reported beside the applied parameters, for the record (not applied): sum(d) / sum(c)
-REPORTED = (*PARAMETERS, "distance_ratio")
+# reported beside the applied parameters, for the record (not applied)
+REPORTED = (*PARAMETERS, "motor_gain_closed_loop", "distance_ratio")
+PROTOCOLS = ("open_loop", "closed_loop")
 register_schema(
     KIND,
     {
@@ -63,6 +71,7 @@ def _estimates(sums: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(
         {
             "motor_gain": sums["motor_cd"] / sums["motor_cc"],
+            "motor_gain_closed_loop": sums["motor_cd"] / sums["motor_cc"],
             "distance_ratio": sums["motor_d"] / sums["motor_c"],
             "range_noise": np.sqrt(sums["range_e2"] / sums["sensor_n"]),
             "bearing_noise": np.sqrt(sums["bearing_e2"] / sums["sensor_n"]),
@@ -71,13 +80,18 @@ def _estimates(sums: pd.DataFrame) -> pd.DataFrame:
 
 
 def fit_motor_calibration(
-    log: pd.DataFrame, k_start: int = 0, run_columns: tuple[str, ...] = ("run",)
+    log: pd.DataFrame,
+    k_start: int = 0,
+    run_columns: tuple[str, ...] = ("run",),
+    open_loop: tuple[float, float, int] | None = None,
 ) -> pd.DataFrame:
     """Fit the uM-A motor coefficient and sensor sigmas from sub-uM per-period logs.
 
     ``log`` has the columns of the ``submicro_log`` table (several artifacts may be concatenated;
     ``run_columns`` then names the columns that together identify one independent run, e.g.
-    ``("n", "traj", "run")``). Returns the ``motor`` table: parameter, value, stderr, n_samples.
+    ``("n", "traj", "run")``). ``open_loop`` = (gain, stderr, samples) from
+    :func:`fit_open_loop_gain` replaces the closed-loop ``motor_gain`` (protocol ``open_loop``).
+    Returns the ``motor`` table: parameter, value, stderr, n_samples.
     """
     kept = log[log["step"] >= k_start]
     if kept.empty or kept["motor_cc"].sum() <= 0.0 or kept["sensor_n"].sum() <= 0:
@@ -89,17 +103,62 @@ def fit_motor_calibration(
     counts = {
         "motor_gain": kept["motor_n"].sum(),
         "distance_ratio": kept["motor_n"].sum(),
+        "motor_gain_closed_loop": kept["motor_n"].sum(),
         "range_noise": kept["sensor_n"].sum(),
         "bearing_noise": kept["sensor_n"].sum(),
     }
+    values = {p: float(total[p]) for p in REPORTED}
+    errors = {p: float(stderr[p]) for p in REPORTED}
+    if open_loop is not None:
+        values["motor_gain"], errors["motor_gain"], counts["motor_gain"] = open_loop
     return pd.DataFrame(
         {
             "parameter": list(REPORTED),
-            "value": [float(total[p]) for p in REPORTED],
-            "stderr": [float(stderr[p]) for p in REPORTED],
+            "value": [values[p] for p in REPORTED],
+            "stderr": [errors[p] for p in REPORTED],
             "n_samples": np.array([counts[p] for p in REPORTED], dtype=np.int64),
         }
     )
+
+
+def step_commands(v_max: float, levels: int, hold: float, dt: float, seed: int) -> np.ndarray:
+    """Wheel commands (S, 2) [m/s] of the open-loop experiment: ``levels`` piecewise-constant
+    (v_l, v_r) pairs, half straight (v_l = v_r) and half turning, uniform in [-v_max, v_max],
+    each held for ``hold`` seconds (seeded)."""
+    if levels < 1 or hold < dt:
+        raise ValueError(f"need levels >= 1 and hold >= the control period, got {levels}, {hold}")
+    rng = np.random.default_rng(seed)
+    pairs = rng.uniform(-v_max, v_max, size=(levels, 2))
+    pairs[::2, 1] = pairs[::2, 0]
+    return np.repeat(pairs, int(round(hold / dt)), axis=0)
+
+
+def fit_open_loop_gain(commands: np.ndarray, poses: np.ndarray, axle: float, dt: float):
+    """Least-squares slope of realised on commanded wheel displacement per control period.
+
+    ``poses`` (S + 1, 3) of a robot driven by ``commands`` (S, 2); the realised wheel travel of a
+    period follows from the pose change: d_l,r = s -+ dtheta L / 2, with s the arc length of the
+    period (chord along the mid-period heading, times (dtheta/2) / sin(dtheta/2)).
+    Returns (gain, stderr over the command levels, samples).
+    """
+    dxy = np.diff(poses[:, :2], axis=0)
+    dth = np.angle(np.exp(1j * np.diff(poses[:, 2])))
+    mid = poses[:-1, 2] + dth / 2
+    half = dth / 2
+    arc = np.where(np.abs(half) > 1e-12, half / np.sin(np.where(half == 0, 1.0, half)), 1.0)
+    ds = (dxy[:, 0] * np.cos(mid) + dxy[:, 1] * np.sin(mid)) * arc  # chord -> arc length
+    d = np.stack([ds - dth * axle / 2, ds + dth * axle / 2], axis=1)
+    c = commands * dt
+    gain = float((c * d).sum() / (c * c).sum())
+    change = np.r_[True, np.any(np.diff(commands, axis=0) != 0, axis=1)]
+    level = np.cumsum(change) - 1
+    per = [
+        (c[level == i] * d[level == i]).sum() / (c[level == i] ** 2).sum()
+        for i in range(level.max() + 1)
+        if (c[level == i] ** 2).sum() > 0
+    ]
+    stderr = float(np.std(per, ddof=1) / np.sqrt(len(per))) if len(per) > 1 else float("nan")
+    return gain, stderr, int(c.size)
 
 
 def apply_motor_calibration(scenario: Scenario, table: pd.DataFrame) -> Scenario:
