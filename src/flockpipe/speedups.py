@@ -31,6 +31,7 @@ SPEEDUP_COLUMNS: dict[str, pa.DataType] = {
     "steps": pa.int32(),
     "warmup_s": pa.float64(),
     "wall_s": pa.float64(),
+    "cpu_s": pa.float64(),
     "speedup": pa.float64(),
     "paper_speedup": pa.float64(),
 }
@@ -47,24 +48,27 @@ def time_one_run(
     warmup_steps: int = 5,
     max_repeat: int = 100,
     **options,
-) -> tuple[float, float]:
-    """(warm-up seconds, best wall seconds) of one run of ``sim``, each run with a fresh seed.
+) -> tuple[float, float, float]:
+    """(warm-up s, best wall s, best process-CPU s) of one run of ``sim``, fresh seed each run.
 
     The warm-up run has ``warmup_steps`` steps and compiles every numba kernel the timed runs
     need (same argument types). Runs are repeated at least ``repeat`` times and until they took
     ``min_time`` seconds together (at most ``max_repeat``), so that millisecond runs are timed
-    reliably; the fastest, least disturbed run is reported.
+    reliably; the fastest, least disturbed run is reported. The CPU time of the (one-threaded)
+    process is what Table 3 uses: a job that Snakemake runs on the other core does not inflate
+    it, while it can inflate wall time on an oversubscribed machine.
     """
     t0 = time.perf_counter()
     sim(scenario.with_(n_steps=warmup_steps), n_robots, 1, seed, **options)
     warm = time.perf_counter() - t0
-    best, total, rep = float("inf"), 0.0, 0
+    best, best_cpu, total, rep = float("inf"), float("inf"), 0.0, 0
     while rep < max(1, repeat) or (total < min_time and rep < max_repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         sim(scenario, n_robots, 1, seed + 1 + rep, **options)
-        wall = time.perf_counter() - t0
-        best, total, rep = min(best, wall), total + wall, rep + 1
-    return warm, best
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        best, best_cpu = min(best, wall), min(best_cpu, cpu)
+        total, rep = total + wall, rep + 1
+    return warm, best, best_cpu
 
 
 def speedup(wall_s: float, steps: int, dt: float) -> float:

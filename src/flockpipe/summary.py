@@ -253,7 +253,7 @@ CLAIMS: list[tuple[str, str, str, Callable[[Inputs], tuple[str, str]]]] = [
     (
         "3.2",
         "Omitting kinematics saves ~25 % of uM-A's computational cost",
-        "mean saving 1 - wall(nokin)/wall(kin) within 15-35 %",
+        "mean saving 1 - t(nokin)/t(kin), CPU s per run, within 15-35 %",
         _nokin_cheaper,
     ),
     (

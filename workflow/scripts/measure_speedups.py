@@ -1,4 +1,4 @@
-"""Table 3: time one run of one model at every N on one thread (JIT excluded)."""
+"""Table 3: time one run of one model at every N on one thread (JIT excluded, CPU seconds)."""
 
 import pandas as pd
 
@@ -16,7 +16,7 @@ with job(sm.log[0], threads=1) as log:
     sim = model_function(model)
     rows = []
     for n, call in sm.params.calls.items():
-        warm, wall = time_one_run(
+        warm, wall, cpu = time_one_run(
             sim,
             scen,
             int(n),
@@ -34,11 +34,19 @@ with job(sm.log[0], threads=1) as log:
                 "steps": scen.n_steps,
                 "warmup_s": warm,
                 "wall_s": wall,
-                "speedup": speedup(wall, scen.n_steps, scen.dt),
+                "cpu_s": cpu,
+                "speedup": speedup(cpu, scen.n_steps, scen.dt),
                 "paper_speedup": paper_speedup(model, int(n)),
             }
         )
-        log.info("%s N=%s: %.4f s per run, speed-up %.3g", model, n, wall, rows[-1]["speedup"])
+        log.info(
+            "%s N=%s: %.4f s wall, %.4f s CPU per run, speed-up %.3g (CPU)",
+            model,
+            n,
+            wall,
+            cpu,
+            rows[-1]["speedup"],
+        )
     table = pd.DataFrame(rows, columns=list(SPEEDUP_COLUMNS))
     write_table(
         table, sm.output[0], "speedups", model=model, threads=1, jit="excluded (warm-up run)"
