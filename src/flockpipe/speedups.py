@@ -1,7 +1,9 @@
 """Simulation speed-ups against wall-clock time (Table 3, Section 6).
 
-speed-up = simulated time / wall-clock time of one run of one model at one N, on one thread with
-nothing else running; JIT compilation is excluded by a short warm-up run before the timed one.
+speed-up = simulated time / time of one run of one model at one N, on one thread; JIT compilation
+is excluded by a short warm-up run before the timed one. The time is the process's CPU time:
+Snakemake 9.27 was seen to start a second job on the other core although measure_speedups asks
+for every core, and CPU time (unlike wall time) is not inflated by it; wall time is kept too.
 A run of k_max = 2400 steps of T = 50 ms simulates 120 s, the duration of a real-robot experiment.
 """
 

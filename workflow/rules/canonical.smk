@@ -60,8 +60,10 @@ rule extract_transitions:
 
 
 rule perturbation_mma:
-    """Perturbation experiments (Section 4.2.2): L uM-A runs from random placement at one N."""
+    """Perturbation experiments (Section 4.2.2): L uM-A runs from random placement at one N,
+    with the same motor calibration as the other uM-A runs."""
     input:
+        calibration=motor_calibration,
         kernels=ancient(rules.warm_kernels.output),
     output:
         metrics=PERT_METRICS,

@@ -1,7 +1,7 @@
 """Perturbation experiments of the system identification (Section 4.2.2): uM-A, random start."""
 
 from flockpipe.calibration.sysid import PERTURBATION_MODEL, perturbation_experiments
-from flockpipe.io import write_table
+from flockpipe.io import read_table, write_table
 from flockpipe.jobs import job
 from flockpipe.scenario import Scenario
 
@@ -9,6 +9,10 @@ sm = snakemake  # noqa: F821
 with job(sm.log[0], sm.threads) as log:
     n = int(sm.wildcards.n)
     scen = Scenario.from_config(sm.config, traj=sm.params.traj, ks=tuple(sm.params.ks))
+    if sm.input.get("calibration"):
+        from flockpipe.calibration.motor import apply_motor_calibration
+
+        scen = apply_motor_calibration(scen, read_table(sm.input.calibration, "motor"))
     metrics, speed = perturbation_experiments(scen, n, sm.params.runs, sm.config["seed"])
     meta = {
         "model": PERTURBATION_MODEL,

@@ -19,6 +19,6 @@ with job(sm.log[0]):
     speedup_table(table).to_csv(sm.output.csv, index=False)
     with open(sm.output.md, "w") as fh:
         fh.write(
-            "Table 3: speed-ups (simulated 120 s / wall-clock s of one run, one thread, JIT "
+            "Table 3: speed-ups (simulated 120 s / CPU s of one run, one thread, JIT "
             "excluded); the paper's values in parentheses.\n\n" + table3_markdown(table)
         )
