@@ -229,16 +229,29 @@ def initial_positions(rng: np.random.Generator, n_robots: int, min_distance: flo
     """Uniform positions in a sqrt(N) x sqrt(N) m square centred on 0, pairwise >= min_distance.
 
     Rejection sampling robot by robot (SCENARIO.md, Runs); raises if the square is too crowded.
+    Accepted robots are kept in a grid of cells of side min_distance, so a candidate is compared
+    with the robots of its 3 x 3 cells only (any other robot is farther than min_distance): the
+    same draws and decisions as comparing with every robot, in O(N) instead of O(N^2).
     """
     if n_robots < 1:
         raise ValueError(f"need at least one robot, got N = {n_robots}")
     side = math.sqrt(n_robots)
     pts = np.empty((n_robots, 2))
+    d2 = min_distance**2
+    cell = min_distance if min_distance > 0 else side
+    grid: dict[tuple[int, int], list[tuple[float, float]]] = {}
     for i in range(n_robots):
         for _attempt in range(100_000):
-            p = rng.uniform(-side / 2, side / 2, size=2)
-            if i == 0 or np.min(np.sum((pts[:i] - p) ** 2, axis=1)) >= min_distance**2:
-                pts[i] = p
+            x, y = rng.uniform(-side / 2, side / 2, size=2)
+            cx, cy = math.floor(x / cell), math.floor(y / cell)
+            if all(
+                (qx - x) ** 2 + (qy - y) ** 2 >= d2
+                for gx in (cx - 1, cx, cx + 1)
+                for gy in (cy - 1, cy, cy + 1)
+                for qx, qy in grid.get((gx, gy), ())
+            ):
+                pts[i] = (x, y)
+                grid.setdefault((cx, cy), []).append((x, y))
                 break
         else:
             raise RuntimeError(f"could not place robot {i} of {n_robots} at >= {min_distance} m")
