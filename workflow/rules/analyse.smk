@@ -70,7 +70,7 @@ rule measure_speedups:
         model="|".join(AVAILABLE_MODELS) or "none",
     conda:
         CONDA_ENV
-    threads: workflow.cores
+    threads: lambda wildcards: workflow.cores
     resources:
         mem_mb=4000,
         runtime=20,
