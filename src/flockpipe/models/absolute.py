@@ -19,7 +19,7 @@ import numpy as np
 from flockpipe.control import holonomic_velocity, target_vector, wheel_speeds
 from flockpipe.kinematics import diff_drive_step
 from flockpipe.metrics import accumulate_knn, check_ks
-from flockpipe.models.base import Result, metrics_frame, traj_frame
+from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
 from flockpipe.neighbours import build_grid, gather, gather_all, scratch
 from flockpipe.rng import kernel_states
 from flockpipe.scenario import Scenario, initial_poses, reference_velocity
@@ -257,15 +257,7 @@ def simulate(
     states = kernel_states(seed, model, n_robots, traj, n_runs=n_runs)
     karr = scenario.ks if ks is None else ks
     mc, md, poses = run_arrays(scenario, poses0, states, kinematics, record_traj, karr, neighbours)
-    meta = {
-        "model": model,
-        "n": n_robots,
-        "traj": traj,
-        "seed": seed,
-        "runs": n_runs,
-        "param_hash": scenario.param_hash(),
-        "motor_gain": scenario.motor_gain,
-    }
+    meta = provenance(model, scenario, n_robots, seed, n_runs, motor_gain=scenario.motor_gain)
     return Result(
         metrics=metrics_frame(
             mc, md, check_ks(karr, n_robots) if n_robots > 1 else [], scenario.dt

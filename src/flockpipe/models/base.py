@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import pandas as pd
+
+from flockpipe.scenario import Scenario
 
 LAZY_FIELDS = ("metrics", "traj")
 
@@ -74,3 +77,24 @@ def traj_array(traj: pd.DataFrame) -> np.ndarray:
     n_t = t["step"].nunique()
     n_rob = t["robot"].nunique()
     return t[["x", "y", "theta"]].to_numpy(dtype=np.float64).reshape(n_runs, n_t, n_rob, 3)
+
+
+@functools.lru_cache(maxsize=32)
+def _param_hash(scenario: Scenario) -> str:
+    """Scenario.param_hash, once per (immutable, hashable) scenario: microsecond models call it."""
+    return scenario.param_hash()
+
+
+def provenance(
+    model: str, scenario: Scenario, n_robots: int, seed: int, n_runs: int, **extra: Any
+) -> dict[str, Any]:
+    """Provenance metadata every model stores with its artifacts (DESIGN.md, Reproducibility)."""
+    return {
+        "model": model,
+        "n": n_robots,
+        "traj": scenario.trajectory.kind,
+        "seed": seed,
+        "runs": n_runs,
+        "param_hash": _param_hash(scenario),
+        **extra,
+    }

@@ -33,7 +33,7 @@ from flockpipe.geometry import (
     zone_radii,
 )
 from flockpipe.metrics import check_ks
-from flockpipe.models.base import Result, metrics_frame
+from flockpipe.models.base import Result, metrics_frame, provenance
 from flockpipe.rng import kernel_states, next_u64, uniform
 from flockpipe.scenario import Scenario
 
@@ -374,12 +374,6 @@ def chain_start(scenario: Scenario, n_robots: int, init: str) -> tuple[int, np.n
     return n_ngb, initial_fractions(*scenario_radii(scenario), mode=init)
 
 
-@functools.lru_cache(maxsize=32)
-def _param_hash(scenario: Scenario) -> str:
-    """Scenario.param_hash, once per (immutable, hashable) scenario."""
-    return scenario.param_hash()
-
-
 def run_metadata(
     model: str,
     scenario: Scenario,
@@ -392,18 +386,17 @@ def run_metadata(
     **extra: Any,
 ) -> dict[str, Any]:
     """Provenance of a uM-C or mean-field run set (stored in the metrics table)."""
-    return {
-        "model": model,
-        "n": n_robots,
-        "traj": scenario.trajectory.kind,
-        "seed": seed,
-        "runs": runs,
-        "param_hash": _param_hash(scenario),
-        "p": np.asarray(p).tolist(),
-        "n_ngb": n_ngb,
-        "init": init,
+    return provenance(
+        model,
+        scenario,
+        n_robots,
+        seed,
+        runs,
+        p=np.asarray(p).tolist(),
+        n_ngb=n_ngb,
+        init=init,
         **extra,
-    }
+    )
 
 
 def simulate(

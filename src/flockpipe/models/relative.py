@@ -24,7 +24,7 @@ from flockpipe.geometry import n_neighbours
 from flockpipe.io import read_table
 from flockpipe.kinematics import diff_drive_step
 from flockpipe.metrics import accumulate_knn, check_ks, nearest_distances
-from flockpipe.models.base import Result, metrics_frame, traj_frame
+from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
 from flockpipe.rng import generator, kernel_states
 from flockpipe.scenario import Scenario
 from flockpipe.sensing import aggregated_reading
@@ -215,11 +215,6 @@ def _cached_mixture(path: str, mtime: float, n_robots: int, traj: str):
     return _with_cholesky(*gmm_components(_cached_table(path, mtime, "gmm"), n_robots, traj))
 
 
-@lru_cache(maxsize=64)
-def _param_hash(scenario: Scenario) -> str:
-    return scenario.param_hash()
-
-
 def _table(source: TableSource, kind: str) -> pd.DataFrame:
     """A calibration table given as a DataFrame or a Parquet path (read once per file version)."""
     if isinstance(source, pd.DataFrame):
@@ -287,15 +282,14 @@ def simulate(
     model = MODEL_NAMES[neighbourhood]
     traj = scenario.trajectory.kind
     min_distance = scenario.robot.diameter
-    meta = {
-        "model": model,
-        "n": n_robots,
-        "traj": traj,
-        "seed": seed,
-        "runs": n_runs,
-        "param_hash": _param_hash(scenario),
-        "motor_gain": scenario.motor_gain,
-    }
+    meta = provenance(
+        model,
+        scenario,
+        n_robots,
+        seed,
+        n_runs,
+        motor_gain=scenario.motor_gain,
+    )
     if neighbourhood == "gmm":
         if gmm is None:
             raise ValueError("mmr-gmm needs a GMM table, e.g. --option gmm=PATH.parquet")

@@ -36,7 +36,7 @@ from flockpipe.control import controller_step
 from flockpipe.io import register_schema
 from flockpipe.kinematics import diff_drive_step, wrap_angle
 from flockpipe.metrics import check_ks, flock_metrics, pairwise_d2
-from flockpipe.models.base import Result, metrics_frame, traj_frame
+from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
 from flockpipe.rng import kernel_states
 from flockpipe.scenario import Robot, Scenario, initial_poses, reference_velocity
 from flockpipe.sensing import board_readings, board_state, reading_errors
@@ -534,16 +534,7 @@ def simulate(
     mc = np.stack([o[0] for o in outs])
     md = np.stack([o[1] for o in outs])
     logs = np.stack([o[3] for o in outs])
-    meta = {
-        "model": model,
-        "n": n_robots,
-        "traj": traj,
-        "seed": seed,
-        "runs": n_runs,
-        "param_hash": scenario.param_hash(),
-        "mode": mode,
-        **asdict(physics),
-    }
+    meta = provenance(model, scenario, n_robots, seed, n_runs, mode=mode, **asdict(physics))
     return SubmicroResult(
         metrics=partial(metrics_frame, mc, md, karr, scenario.dt),
         traj=partial(traj_frame, np.stack([o[2] for o in outs])) if record_traj else None,
