@@ -582,9 +582,11 @@ def write_report(
         "`benchmarks/limit.py`: per step and robot the distance to every other robot and, within "
         "R_w, u(z) (eq. 2, `control.action`) summed into the flocking vector, then a holonomic "
         "move: no noise, no heading, no wheels, no metrics. uM-A on top: two normal draws and a "
-        "rotation (cos, sin) per reading, the flocking vector from the noisy readings, per robot "
-        "the body-frame rotation, atan2/hypot/cos of the wheel conversion and the arc (sin, cos), "
-        "and the k nearest for M_c, M_d. The stage profile below shows which of these costs what.",
+        "rotation per reading (Taylor polynomials of the bearing error), the flocking vector from "
+        "the noisy readings, per robot one rotation into the body frame, atan2 of the wheel "
+        "conversion and cos, sin of the arc, and the k nearest for M_c, M_d; uM-A finds its "
+        "neighbours from Verlet lists (an all-pairs pass every few steps), which the limit does "
+        "not have. The stage profile below shows which of these costs what.",
         "",
         md_table(
             lim,

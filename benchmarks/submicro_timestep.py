@@ -18,7 +18,7 @@ from flockpipe.metrics import summary_over_runs, time_mean
 from flockpipe.models.submicro import Physics, open_loop, simulate
 from flockpipe.scenario import Scenario
 
-TIMESTEPS = (0.001, 0.002, 0.005, 0.01)
+TIMESTEPS = (0.001, 0.0025, 0.005, 0.00625, 0.01)
 
 
 def manoeuvre(n_periods: int = 100) -> np.ndarray:

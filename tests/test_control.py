@@ -130,3 +130,30 @@ def test_controller_step_drives_towards_far_neighbour():
         np.array([1.0]), np.array([0.0]), 1, 0.0, 0.0, 0.0, D, ZMIN, 0.6, 2.0, 2.0, AXLE, VMAX
     )
     assert vl > 0 and vr > 0 and vl == pytest.approx(vr)
+
+
+@given(st.floats(-0.5, 0.5))
+def test_cos_sin_polynomials_agree_with_libm(a):
+    from flockpipe.sensing import cos_sin
+
+    c, s = cos_sin(a)
+    assert abs(c - math.cos(a)) <= 2.3e-16 and abs(s - math.sin(a)) <= 2.3e-16
+
+
+def test_cos_sin_beyond_the_polynomials_is_libm():
+    from flockpipe.sensing import SMALL_ANGLE, cos_sin
+
+    for a in (SMALL_ANGLE + 1e-9, -0.9, 3.0, -40.0):
+        assert cos_sin(a) == (math.cos(a), math.sin(a))
+
+
+@given(st.floats(-5.0, 5.0), st.floats(-0.81, 0.81), st.floats(-0.81, 0.81), st.floats(-20.0, 20.0))
+def test_arc_with_kept_cos_sin_is_the_arc(theta, vl, vr, x0):
+    """diff_drive_arc (cos / sin of heading kept by the caller) moves like diff_drive_step."""
+    from flockpipe.kinematics import diff_drive_arc
+
+    x1, y1, th1, c1, s1 = diff_drive_arc(
+        x0, 1.0, theta, math.cos(theta), math.sin(theta), vl, vr, AXLE, 0.05
+    )
+    assert (x1, y1, th1) == diff_drive_step(x0, 1.0, theta, vl, vr, AXLE, 0.05)
+    assert (c1, s1) == (math.cos(th1), math.sin(th1))

@@ -9,7 +9,14 @@ from hypothesis import strategies as st
 
 from flockpipe.metrics import metrics_of_positions
 from flockpipe.models.absolute import run_arrays, simulate, use_cell_list
-from flockpipe.neighbours import neighbours_of
+from flockpipe.neighbours import (
+    VERLET_SKIN,
+    gather_verlet,
+    neighbours_of,
+    refresh_verlet,
+    scratch,
+    verlet_lists,
+)
 from flockpipe.rng import kernel_states
 from flockpipe.scenario import Scenario
 
@@ -51,6 +58,40 @@ def test_cell_list_equals_all_pairs(n, spread, kmax, seed):
     rng = np.random.default_rng(seed)
     xy = rng.uniform(-spread, spread, size=(n, 2))
     assert_same(xy, min(kmax, n - 1))
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_verlet_lists_follow_a_moving_flock(seed):
+    """Robots moving up to 0.04 m a step: the Verlet lists give the all-pairs answer every
+    step, are reused between rebuilds, and are rebuilt once someone moved skin / 2."""
+    rng = np.random.default_rng(seed)
+    n, kmax = 60, 3
+    xy = rng.uniform(-3.0, 3.0, size=(n, 2))
+    lists = verlet_lists(n)
+    nbr, knn, work = np.empty(n, np.int64), np.empty(kmax), scratch(n)
+    rebuilds = []
+    for _ in range(40):
+        x, y = xy[:, 0].copy(), xy[:, 1].copy()
+        rebuilds.append(refresh_verlet(x, y, R_W + VERLET_SKIN, VERLET_SKIN, lists))
+        for i, (e_idx, e_knn) in enumerate(brute_force(xy, R_W, kmax)):
+            m, f = gather_verlet(x, y, i, lists, R_W**2, kmax, knn, nbr, work)
+            np.testing.assert_array_equal(nbr[:m], e_idx)
+            np.testing.assert_allclose(np.sqrt(knn[:f]), e_knn, rtol=1e-12)
+        step = rng.uniform(0.0, 0.04, size=(n, 1))
+        ang = rng.uniform(0.0, 2 * np.pi, size=(n, 1))
+        xy = xy + step * np.hstack([np.cos(ang), np.sin(ang)])
+    assert rebuilds[0] and 1 < sum(rebuilds) < len(rebuilds)
+
+
+def test_verlet_kNN_of_a_robot_with_few_neighbours():
+    xy = np.array([[0.0, 0.0], [1.0, 0.0], [9.0, 0.0], [20.0, 0.0]])
+    lists = verlet_lists(4)
+    x, y = xy[:, 0].copy(), xy[:, 1].copy()
+    refresh_verlet(x, y, R_W + VERLET_SKIN, VERLET_SKIN, lists)
+    knn = np.empty(3)
+    m, f = gather_verlet(x, y, 0, lists, R_W**2, 3, knn, np.empty(4, np.int64), scratch(4))
+    assert (m, f) == (1, 3)
+    np.testing.assert_allclose(np.sqrt(knn), [1.0, 9.0, 20.0])
 
 
 def test_clustered_flock_with_outliers():

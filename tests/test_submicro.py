@@ -95,6 +95,17 @@ def test_same_seed_same_result_any_processes(scenario):
     assert not np.array_equal(a.traj[["x", "y"]].to_numpy(), c.traj[["x", "y"]].to_numpy())
 
 
+def test_native_stepping_gives_the_python_loop_numbers(scenario):
+    """The jitted loop calling MuJoCo's C mj_step and the Python loop over mujoco.mj_step."""
+    assert submicro.native_runner() is not None, "MuJoCo's shared library was not found"
+    scen = scenario.with_(n_steps=80)
+    a = submicro.simulate(scen, 6, 1, seed=9)
+    b = submicro.simulate(scen, 6, 1, seed=9, native_step=False)
+    pd.testing.assert_frame_equal(a.traj, b.traj, check_exact=True)
+    pd.testing.assert_frame_equal(a.metrics, b.metrics, check_exact=True)
+    pd.testing.assert_frame_equal(a.log, b.log, check_exact=True)
+
+
 def test_kin_mode_differs_from_full_but_shares_the_start(scenario):
     scen = scenario.with_(n_steps=100)
     full = submicro.simulate(scen, 6, 1, seed=3, mode="full")

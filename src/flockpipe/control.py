@@ -49,12 +49,23 @@ def flocking_vector(rx, ry, n, D, z_min):
     if n == 0:
         return fx, fy
     for j in range(n):
-        z = math.sqrt(rx[j] * rx[j] + ry[j] * ry[j])
-        if z > 0.0:
-            g = action(z, D, z_min) / z
-            fx += g * rx[j]
-            fy += g * ry[j]
+        tx, ty = flocking_term(rx[j], ry[j], math.sqrt(rx[j] * rx[j] + ry[j] * ry[j]), D, z_min)
+        fx += tx
+        fy += ty
     return fx / n, fy / n
+
+
+@nb.njit(inline="always")
+def flocking_term(rx, ry, z, D, z_min):
+    """One neighbour's term u(z) r / z of the flocking vector, r = (rx, ry) sensed at range z.
+
+    z is |r|, passed in because a caller often knows it without a square root. z = 0 (no
+    bearing) gives a zero term.
+    """
+    if z > 0.0:
+        g = action(z, D, z_min) / z
+        return g * rx, g * ry
+    return 0.0, 0.0
 
 
 @nb.njit(inline="always")
@@ -78,10 +89,11 @@ def wheel_speeds(xx, xy, k_u, k_w, axle, v_max):
 
     alpha = atan2(X_y, X_x), v = K_u |X| cos(alpha), omega = K_w alpha,
     v_l,r = v -+ omega L / 2; if a wheel exceeds v_max both are scaled by the same factor,
-    which keeps the curvature omega / v of the commanded arc.
+    which keeps the curvature omega / v of the commanded arc. |X| cos(alpha) is X_x itself,
+    which is how v is computed (no hypot, no cosine).
     """
     alpha = math.atan2(xy, xx)
-    v = k_u * math.hypot(xx, xy) * math.cos(alpha)
+    v = k_u * xx
     omega = k_w * alpha
     vl = v - 0.5 * omega * axle
     vr = v + 0.5 * omega * axle
@@ -112,6 +124,19 @@ def target_vector(rx, ry, n, theta, vref_x, vref_y, D, z_min, k_mig):
     fx, fy = flocking_vector(rx, ry, n, D, z_min)
     mx, my = migration_vector(vref_x, vref_y, theta, k_mig)
     return fx + mx, fy + my
+
+
+@nb.njit(inline="always")
+def body_target(fx, fy, cos_th, sin_th, vref_x, vref_y, k_mig):
+    """Target X = F + M in the robot frame from a common-frame flocking vector F.
+
+    The flocking vector is linear in the readings, so a model that senses in the common frame
+    sums F there and rotates once per robot: X = R(-theta) (F + k_mig v_ref), with the
+    robot's cos(theta), sin(theta) given.
+    """
+    wx = fx + k_mig * vref_x
+    wy = fy + k_mig * vref_y
+    return cos_th * wx + sin_th * wy, -sin_th * wx + cos_th * wy
 
 
 @nb.njit

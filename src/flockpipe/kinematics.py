@@ -14,16 +14,32 @@ def diff_drive_step(x, y, theta, vl, vr, axle, dt):
     v = (v_l + v_r) / 2, omega = (v_r - v_l) / L; the robot follows a circular arc (a straight
     line when omega = 0), so a robot told to drive straight at v covers exactly v dt.
     """
+    x1, y1, th1, _, _ = diff_drive_arc(
+        x, y, theta, math.cos(theta), math.sin(theta), vl, vr, axle, dt
+    )
+    return x1, y1, th1
+
+
+@nb.njit(inline="always")
+def diff_drive_arc(x, y, theta, cos_th, sin_th, vl, vr, axle, dt):
+    """:func:`diff_drive_step` for a caller that keeps cos(theta), sin(theta) of each robot.
+
+    Returns (x, y, theta, cos theta, sin theta) after dt: one cosine and one sine per step.
+    """
     v = 0.5 * (vl + vr)
     omega = (vr - vl) / axle
     dth = omega * dt
-    if abs(dth) < 1e-9:
-        # second-order expansion of the arc, exact in the limit omega -> 0
-        mid = theta + 0.5 * dth
-        return x + v * dt * math.cos(mid), y + v * dt * math.sin(mid), theta + dth
-    r = v / omega
     th1 = theta + dth
-    return x + r * (math.sin(th1) - math.sin(theta)), y - r * (math.cos(th1) - math.cos(theta)), th1
+    c1 = math.cos(th1)
+    s1 = math.sin(th1)
+    if abs(dth) < 1e-9:
+        # the arc to second order (exact as omega -> 0): a chord along the mid heading, whose
+        # cosine and sine are those of theta rotated by dth / 2 (cos = 1, sin = dth / 2 here)
+        h = 0.5 * dth
+        step = v * dt
+        return x + step * (cos_th - h * sin_th), y + step * (sin_th + h * cos_th), th1, c1, s1
+    r = v / omega
+    return x + r * (s1 - sin_th), y - r * (c1 - cos_th), th1, c1, s1
 
 
 @nb.njit(inline="always")

@@ -202,6 +202,84 @@ def gather_all(x, y, i, ident, range2, kmax, knn, nbr, work):
     return m, _knn_scan(x[i], y[i], i, 0, x.size, ident, x, y, knn, 0, kmax)
 
 
+# --- Verlet lists (all-pairs mode): candidates within R_w + skin, rebuilt only when needed --------
+#
+# A robot that was farther than R_w + skin from robot i at the last build cannot have come within
+# R_w while no robot has moved more than skin / 2 since: the lists are exact, and one all-pairs
+# pass every few steps replaces one per step. Robots move at most v_max T = 0.04 m per period;
+# a skin of 0.4 m keeps the lists valid for five steps or more and a robot's list about 1.6
+# times its neighbours (measured best at N = 100 among 0.2, 0.3, 0.4, 0.5 m).
+VERLET_SKIN = 0.4
+
+
+@nb.njit(cache=True)
+def verlet_lists(n):
+    """Empty Verlet lists of n robots: (cand, start, x_ref, y_ref), rebuilt on first use."""
+    start = np.zeros(n + 1, np.int64)
+    return np.empty(n * max(n - 1, 1), np.int64), start, np.full(n, np.inf), np.full(n, np.inf)
+
+
+@nb.njit(cache=True)
+def refresh_verlet(x, y, reach, skin, lists):
+    """Rebuild the lists if some robot moved more than skin / 2 since the last build.
+
+    cand[start[i]:start[i + 1]] are the robots j != i within ``reach`` = R_w + skin, ascending.
+    Returns whether the lists were rebuilt.
+    """
+    cand, start, x_ref, y_ref = lists
+    n = x.size
+    worst = 0.0
+    for i in range(n):
+        dx = x[i] - x_ref[i]
+        dy = y[i] - y_ref[i]
+        worst = max(worst, dx * dx + dy * dy)
+    if 4.0 * worst <= skin * skin:
+        return False
+    reach2 = reach * reach
+    pos = 0
+    for i in range(n):
+        start[i] = pos
+        xi = x[i]
+        yi = y[i]
+        for j in range(n):
+            dx = x[j] - xi
+            dy = y[j] - yi
+            cand[pos] = j
+            pos += (dx * dx + dy * dy <= reach2) & (j != i)
+    start[n] = pos
+    x_ref[:] = x
+    y_ref[:] = y
+    return True
+
+
+@nb.njit(inline="always")
+def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work):
+    """:func:`gather_all` through the Verlet lists (same neighbours, same order, same kNN)."""
+    cand, start, _, _ = lists
+    nd2 = work[0]
+    xi = x[i]
+    yi = y[i]
+    m = 0
+    for k in range(start[i], start[i + 1]):
+        j = cand[k]
+        dx = x[j] - xi
+        dy = y[j] - yi
+        d2 = dx * dx + dy * dy
+        nbr[m] = j
+        nd2[m] = d2
+        m += d2 <= range2
+    if kmax == 0 or m >= kmax:
+        return m, _knn_of_neighbours(nd2, m, knn, kmax)
+    return m, _knn_of_all(x, y, i, knn, kmax)
+
+
+@nb.njit(cache=True)
+def _knn_of_all(x, y, i, knn, kmax):
+    """The kmax nearest of robot i among all robots (fewer than kmax within R_w): kept out of
+    line, the rare fallback would otherwise slow down the inlined neighbour loop threefold."""
+    return _knn_scan(x[i], y[i], i, 0, x.size, np.arange(x.size), x, y, knn, 0, kmax)
+
+
 def neighbours_of(x: np.ndarray, y: np.ndarray, r_w: float, kmax: int, cells: bool = True):
     """Python view for tests: per robot, (sorted neighbour indices within R_w, kNN distances)."""
     x = np.ascontiguousarray(x, dtype=float)

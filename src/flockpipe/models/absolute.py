@@ -16,11 +16,19 @@ import math
 import numba as nb
 import numpy as np
 
-from flockpipe.control import holonomic_velocity, target_vector, wheel_speeds
-from flockpipe.kinematics import diff_drive_step
+from flockpipe.control import body_target, flocking_term, holonomic_velocity, wheel_speeds
+from flockpipe.kinematics import diff_drive_arc
 from flockpipe.metrics import accumulate_knn, check_ks
 from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
-from flockpipe.neighbours import build_grid, gather, gather_all, scratch
+from flockpipe.neighbours import (
+    VERLET_SKIN,
+    build_grid,
+    gather,
+    gather_verlet,
+    refresh_verlet,
+    scratch,
+    verlet_lists,
+)
 from flockpipe.rng import kernel_states
 from flockpipe.scenario import Scenario, initial_poses, reference_velocity
 from flockpipe.sensing import aggregated_reading
@@ -36,31 +44,39 @@ NEIGHBOUR_MODES = ("auto", "all", "cells")
 
 
 @nb.njit(inline="always")
-def _robot_update(i, x, y, th, nbr, m, rx, ry, state, kin, vrx, vry, prm):
+def _robot_update(i, x, y, th, cth, sth, nbr, m, state, kin, vrx, vry, prm):
     """Sense the m neighbours nbr[:m] of robot i (in that order), run the controller, move it.
 
-    Readings are taken in the body frame (heading 0 without kinematics) through the aggregated
-    sensor; ``prm`` holds the scenario's numbers (see :func:`_run`). Returns the new pose
-    (x, y, theta) after one control period.
+    The aggregated sensor reads the common-frame offsets (a rotation by the bearing error
+    commutes with the rotation into the body frame) and the flocking vector is summed there;
+    it is rotated into the body frame once (``control.body_target``), with the robot's cos /
+    sin of heading kept in cth, sth (heading 0 without kinematics). ``prm`` holds the
+    scenario's numbers (see :func:`_run`). Returns the new pose and cos / sin of heading.
     """
     D, z_min, k_u, k_w, k_mig, axle, v_max, gain, dt, sig_r, sig_b = prm
-    heading = th[i] if kin else 0.0
-    c = math.cos(heading)
-    s = math.sin(heading)
     xi = x[i]
     yi = y[i]
+    fx = 0.0
+    fy = 0.0
     for q in range(m):
         j = nbr[q]
-        dx = x[j] - xi
-        dy = y[j] - yi
-        rx[q], ry[q] = aggregated_reading(c * dx + s * dy, -s * dx + c * dy, sig_r, sig_b, state)
-    xx, xy = target_vector(rx, ry, m, heading, vrx, vry, D, z_min, k_mig)
+        rx, ry = aggregated_reading(x[j] - xi, y[j] - yi, sig_r, sig_b, state)
+        tx, ty = flocking_term(rx, ry, math.sqrt(rx * rx + ry * ry), D, z_min)
+        fx += tx
+        fy += ty
+    if m:
+        fx /= m
+        fy /= m
     if kin:
+        c = cth[i]
+        s = sth[i]
+        xx, xy = body_target(fx, fy, c, s, vrx, vry, k_mig)
         vl, vr = wheel_speeds(xx, xy, k_u, k_w, axle, v_max)
-        return diff_drive_step(xi, yi, th[i], gain * vl, gain * vr, axle, dt)
+        return diff_drive_arc(xi, yi, th[i], c, s, gain * vl, gain * vr, axle, dt)
+    xx, xy = body_target(fx, fy, 1.0, 0.0, vrx, vry, k_mig)
     vx, vy = holonomic_velocity(xx, xy, k_u, v_max)
     nth = math.atan2(vy, vx) if vx != 0.0 or vy != 0.0 else th[i]
-    return xi + gain * vx * dt, yi + gain * vy * dt, nth
+    return xi + gain * vx * dt, yi + gain * vy * dt, nth, 1.0, 0.0
 
 
 @nb.njit(cache=True)
@@ -92,21 +108,23 @@ def _run(
     x = pose0[:, 0].copy()
     y = pose0[:, 1].copy()
     th = pose0[:, 2].copy()
+    cth = np.cos(th)
+    sth = np.sin(th)
     nx = np.empty(n)
     ny = np.empty(n)
     nth = np.empty(n)
+    ncth = np.empty(n)
+    nsth = np.empty(n)
     nbr = np.empty(n, np.int64)
     work = scratch(n)
-    rx = np.empty(n)
-    ry = np.empty(n)
     kmax = ks[-1] if ks.size else 0
     knn = np.empty(max(kmax, 1))
-    ident = np.arange(n)
     order = np.empty(n, np.int64)
     xs = np.empty(n)
     ys = np.empty(n)
     r_w = math.sqrt(range2)
     grid = build_grid(x, y, r_w, 1, order, xs, ys)  # one cell until the first step
+    lists = verlet_lists(1 if use_cells else n)
     for step in range(n_steps + 1):
         if record:
             pose_out[step, :, 0] = x
@@ -115,6 +133,8 @@ def _run(
         last = step == n_steps
         if use_cells:
             grid = build_grid(x, y, r_w, 4 * n + 16, order, xs, ys)
+        else:
+            refresh_verlet(x, y, r_w + VERLET_SKIN, VERLET_SKIN, lists)
         mc = mc_out[step]
         md = md_out[step]
         mc[:] = 0.0
@@ -124,14 +144,14 @@ def _run(
             if use_cells:
                 m, filled = gather(x, y, i, grid, range2, kmax, knn, nbr, work)
             else:
-                m, filled = gather_all(x, y, i, ident, range2, kmax, knn, nbr, work)
+                m, filled = gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work)
             if kmax:
                 for q in range(filled):
                     knn[q] = math.sqrt(knn[q])
                 accumulate_knn(knn, ks, D, eps, mc, md)
             if not last:
-                nx[i], ny[i], nth[i] = _robot_update(
-                    i, x, y, th, nbr, m, rx, ry, state, kin, vrx, vry, prm
+                nx[i], ny[i], nth[i], ncth[i], nsth[i] = _robot_update(
+                    i, x, y, th, cth, sth, nbr, m, state, kin, vrx, vry, prm
                 )
         mc /= n
         md /= n
@@ -140,6 +160,8 @@ def _run(
         x, nx = nx, x
         y, ny = ny, y
         th, nth = nth, th
+        cth, ncth = ncth, cth
+        sth, nsth = nsth, sth
 
 
 @nb.njit(cache=True, parallel=True)

@@ -20,6 +20,7 @@ and of the realised sensor errors.
 
 from __future__ import annotations
 
+import functools
 import math
 import multiprocessing
 from concurrent.futures import ProcessPoolExecutor
@@ -380,6 +381,7 @@ class _Job:
     ks: np.ndarray
     record: bool
     physics: Physics
+    native_step: bool = True
 
 
 def _run_one(job: _Job):
@@ -402,14 +404,69 @@ def _run_one(job: _Job):
 
 
 def _run_full(job: _Job, p: _Params, w: _Work, state, mc, md, poses, log) -> None:
-    """MuJoCo mode: Python steps the physics; one jitted call a control period does the rest."""
+    """MuJoCo mode: the whole run in one jitted loop that calls MuJoCo's C ``mj_step`` itself
+    (:func:`native_runner`), or, where MuJoCo's library cannot be loaded, a Python loop over
+    the same kernels and ``mujoco.mj_step`` (identical numbers, slower for small flocks)."""
     model, data, qadr = _physics(job.scenario.robot, job.pose0, job.physics)
-    steps = log.shape[0]
-    for step in range(steps + 1):
-        _period_full(step, data.qpos, qadr, w, job.ks, p, mc, md, poses, job.record, log, state)
-        if step == steps:
+    args = (qadr, w, job.ks, p, mc, md, poses, job.record, log, state)
+    runner = native_runner() if job.native_step else None
+    if runner is not None:
+        runner(model._address, data._address, data.qpos, data.ctrl, *args)
+        return
+    for step in range(log.shape[0] + 1):
+        _period_full(step, data.qpos, *args)
+        if step == log.shape[0]:
             break
         _mujoco_advance(model, data, w.cmd, p)
+
+
+def _mujoco_library():
+    """MuJoCo's shared library from the installed ``mujoco`` package, or None."""
+    import ctypes
+    import glob
+    import os
+
+    import mujoco
+
+    folder = os.path.dirname(mujoco.__file__)
+    names = ("libmujoco.so*", "libmujoco*.dylib", "mujoco.dll")
+    for path in sorted(p for pattern in names for p in glob.glob(os.path.join(folder, pattern))):
+        try:
+            return ctypes.CDLL(path)
+        except OSError:
+            continue
+    return None
+
+
+@functools.lru_cache(maxsize=1)
+def native_runner():
+    """A jitted run loop of the MuJoCo mode that calls ``mj_step(const mjModel*, mjData*)`` of
+    MuJoCo's C API directly, ``n_sub`` times a control period: no Python between physics steps
+    (the Python loop costs more than MuJoCo's own step for small flocks). None if the library
+    or its ``mj_step`` cannot be found. Compiled once per process (a function that calls a
+    ctypes pointer cannot go to numba's cache); the kernels it calls are cached.
+    """
+    import ctypes
+
+    lib = _mujoco_library()
+    if lib is None or not hasattr(lib, "mj_step"):
+        return None
+    c_step = lib.mj_step
+    c_step.argtypes = (ctypes.c_size_t, ctypes.c_size_t)  # the two pointers, as addresses
+    c_step.restype = None
+
+    @nb.njit
+    def run(m_addr, d_addr, qpos, ctrl, qadr, w, ks, p, mc, md, pose_out, record, log, state):
+        steps = log.shape[0]
+        for step in range(steps + 1):
+            _period_full(step, qpos, qadr, w, ks, p, mc, md, pose_out, record, log, state)
+            if step == steps:
+                break
+            for _ in range(p.n_sub):
+                _ramp(ctrl, w.cmd, p.wheel_radius, p.max_step)
+                c_step(m_addr, d_addr)
+
+    return run
 
 
 def _physics(robot: Robot, poses: np.ndarray, physics: Physics):
@@ -496,12 +553,14 @@ def simulate(
     wheel_torque: float = Physics.wheel_torque,
     contact_timeconst: float = Physics.contact_timeconst,
     processes: int = 1,
+    native_step: bool = True,
 ) -> SubmicroResult:
     """sub-uM: ``n_runs`` independent runs of ``n_robots`` Khepera IV robots (``mode`` full or kin).
 
     Run r draws its placement and its sensor noise from the streams (model, N, traj, r) of
     ``seed``; ``processes > 1`` spreads runs over worker processes with identical results.
     The keyword arguments after ``ks`` are the :class:`Physics` settings (config ``submicro``).
+    ``native_step=False`` steps MuJoCo from Python instead of the jitted loop (same numbers).
     """
     if mode not in MODES:
         raise ValueError(f"unknown sub-uM mode {mode!r}; choose from {sorted(MODES)}")
@@ -522,7 +581,7 @@ def simulate(
         float(contact_timeconst),
     )
     jobs = [
-        _Job(mode, scenario, poses0[r], states[r], karr, record_traj, physics)
+        _Job(mode, scenario, poses0[r], states[r], karr, record_traj, physics, native_step)
         for r in range(n_runs)
     ]
     if processes > 1 and n_runs > 1:
