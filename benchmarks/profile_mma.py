@@ -61,7 +61,7 @@ def _replay(poses, level, use_cells, ks, state, range2, eps, prm):
         if use_cells:
             grid = build_grid(x, y, r_w, 4 * n + 16, order, xs, ys)
         else:
-            refresh_verlet(x, y, r_w + VERLET_SKIN, VERLET_SKIN, lists)
+            lists, _ = refresh_verlet(x, y, r_w + VERLET_SKIN, VERLET_SKIN, lists)
         for i in range(n):
             if use_cells:
                 m, f = gather(x, y, i, grid, range2, ks[-1], knn, nbr, work)

@@ -12,7 +12,7 @@ seconds because a machine shared with other jobs inflates the wall clock. Sectio
 1. every model of ``flockpipe.registry.MODELS`` at every N of the config, beside Table 3;
 2. the Mesa peer (``mesa_peer.py``): metrics compared statistically, then speed at N = 100;
 3. the limit (``limit.py``): a minimal numba kernel of the unavoidable work of a uM-A step;
-4. flocks of up to 10,000: all pairs against the cell list, and a full 10,000-robot run;
+4. flocks of up to 10,000: Verlet lists against the cell list, and a full 10,000-robot run;
 5. where the time goes: uM-A by stage (``profile_mma.py``), the other models by cProfile.
 """
 
@@ -232,8 +232,8 @@ def section_limit(scen: Scenario, ns: list[int], repeat: int, seed: int):
 
 
 def section_scaling(scen: Scenario, ns: list[int], steps: int, full_n: int, seed: int):
-    """All pairs against the cell list: ``steps`` steps up to N = 1000 (the crossover), then
-    200 steps of the cell list and 20 of all pairs (the sparse start of a run)."""
+    """Verlet lists (all-pairs rebuilds) against the cell list: ``steps`` steps up to N = 1000,
+    then 200 steps of the cell list and 20 of the Verlet lists (the sparse start of a run)."""
     rows = []
     for n in ns:
         for mode in ("all", "cells"):
@@ -276,7 +276,7 @@ def crossover(scal: pd.DataFrame) -> str:
     # the smallest N from which the cell list wins at every larger N measured
     beyond = win[::-1].cummin()[::-1]
     if not beyond.any():
-        return "the cell list did not overtake all pairs at the N measured"
+        return "the cell list did not overtake the Verlet lists at the N measured"
     return (
         f"the cell list is faster (CPU seconds) from N = {int(beyond[beyond].index.min())} on "
         "among the N "
@@ -595,9 +595,12 @@ def write_report(
         "",
         "## Flocks of 10,000",
         "",
-        "uM-A with all pairs against the cell list (cells of side R_w, `neighbours.py`), from the "
-        "random initial placement, over the steps given (N > 1000: the first steps only, when "
-        "the flock is sparser than later, so those rates are upper bounds). The two paths "
+        "uM-A with `neighbours=\"all\"` (Verlet lists of the robots within R_w + 0.3 m, rebuilt "
+        "by an all-pairs pass whenever a robot has moved 0.15 m: O(N^2) per rebuild, O(N) "
+        "per step between) against the cell list (cells of side R_w, `neighbours.py`), from "
+        "the random initial placement, over the steps given (N > 1000: the first steps only, "
+        "when the flock is sparser and faster than later, so those rates are not those of a "
+        "whole run; `absolute.CELL_LIST_MIN_N` records whole-run timings). The two paths "
         "give bit-identical results: same neighbours, "
         "noise drawn in the same order (neighbour indices sorted), same kNN metrics "
         "(`tests/test_neighbours.py`).",

@@ -67,12 +67,14 @@ def test_verlet_lists_follow_a_moving_flock(seed):
     rng = np.random.default_rng(seed)
     n, kmax = 60, 3
     xy = rng.uniform(-3.0, 3.0, size=(n, 2))
+    xy[:20] *= 0.2  # a dense core: more than the 32 candidates a robot gets at first
     lists = verlet_lists(n)
     nbr, knn, work = np.empty(n, np.int64), np.empty(kmax), scratch(n)
     rebuilds = []
     for _ in range(40):
         x, y = xy[:, 0].copy(), xy[:, 1].copy()
-        rebuilds.append(refresh_verlet(x, y, R_W + VERLET_SKIN, VERLET_SKIN, lists))
+        lists, rebuilt = refresh_verlet(x, y, R_W + VERLET_SKIN, VERLET_SKIN, lists)
+        rebuilds.append(rebuilt)
         for i, (e_idx, e_knn) in enumerate(brute_force(xy, R_W, kmax)):
             m, f = gather_verlet(x, y, i, lists, R_W**2, kmax, knn, nbr, work)
             np.testing.assert_array_equal(nbr[:m], e_idx)
@@ -83,11 +85,25 @@ def test_verlet_lists_follow_a_moving_flock(seed):
     assert rebuilds[0] and 1 < sum(rebuilds) < len(rebuilds)
 
 
+def test_verlet_lists_grow_for_a_crowd():
+    rng = np.random.default_rng(5)
+    xy = rng.uniform(0.0, 1.0, size=(80, 2))  # everybody sees everybody: 80 x 79 candidates
+    lists = verlet_lists(80)
+    before = lists[0].size
+    lists, rebuilt = refresh_verlet(xy[:, 0], xy[:, 1], R_W + VERLET_SKIN, VERLET_SKIN, lists)
+    assert rebuilt and before < 80 * 79 <= lists[0].size
+    nbr, knn = np.empty(80, np.int64), np.empty(5)
+    for i, (e_idx, e_knn) in enumerate(brute_force(xy, R_W, 5)):
+        m, f = gather_verlet(xy[:, 0], xy[:, 1], i, lists, R_W**2, 5, knn, nbr, scratch(80))
+        np.testing.assert_array_equal(nbr[:m], e_idx)
+        np.testing.assert_allclose(np.sqrt(knn[:f]), e_knn, rtol=1e-12)
+
+
 def test_verlet_kNN_of_a_robot_with_few_neighbours():
     xy = np.array([[0.0, 0.0], [1.0, 0.0], [9.0, 0.0], [20.0, 0.0]])
     lists = verlet_lists(4)
     x, y = xy[:, 0].copy(), xy[:, 1].copy()
-    refresh_verlet(x, y, R_W + VERLET_SKIN, VERLET_SKIN, lists)
+    lists, _ = refresh_verlet(x, y, R_W + VERLET_SKIN, VERLET_SKIN, lists)
     knn = np.empty(3)
     m, f = gather_verlet(x, y, 0, lists, R_W**2, 3, knn, np.empty(4, np.int64), scratch(4))
     assert (m, f) == (1, 3)

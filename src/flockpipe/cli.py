@@ -169,26 +169,35 @@ def cmd_inspect(args: argparse.Namespace) -> int:
     return 0
 
 
+# ``flockpipe bench`` repeats runs until they took this long together (and at least --repeat).
+BENCH_MIN_TIME_S = 1.0
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     import numba
+
+    from flockpipe.speedups import time_one_run
 
     numba.set_num_threads(1)
     scen = _load_scenario(args)
     sim = model_function(args.model)
     opts = _model_options(args)
     _check_options(args.model, sim, opts)
-    t0 = time.perf_counter()
-    sim(scen, args.n, 1, args.seed, record_traj=False, **opts)
-    warm = time.perf_counter() - t0
-    times = []
-    for rep in range(args.repeat):
-        t0 = time.perf_counter()
-        sim(scen, args.n, 1, args.seed + 1 + rep, record_traj=False, **opts)
-        times.append(time.perf_counter() - t0)
-    best = min(times)
+    # at least --repeat runs and at least one second of runs (microsecond models: thousands)
+    warm, best, _ = time_one_run(
+        sim,
+        scen,
+        args.n,
+        args.seed,
+        repeat=args.repeat,
+        min_time=BENCH_MIN_TIME_S,
+        max_repeat=10_000,
+        record_traj=False,
+        **opts,
+    )
     print(f"model: {args.model}  N: {args.n}  steps: {scen.n_steps}  threads: 1")
-    print(f"warm-up (includes JIT compilation): {warm:.3f} s")
-    print(f"wall per run (best of {args.repeat}, JIT excluded): {best:.5f} s")
+    print(f"warm-up run (5 steps, includes JIT compilation): {warm:.3f} s")
+    print(f"wall per run (best run, JIT excluded): {best:.6f} s")
     print(f"robot-steps per second: {args.n * scen.n_steps / best:,.0f}")
     print(f"speedup: {REAL_TIME_S * scen.n_steps / 2400 / best:.1f}")
     return 0
@@ -214,7 +223,12 @@ def build_parser() -> argparse.ArgumentParser:
         "bench", help="time one run after warm-up on one thread; last line 'speedup: X'"
     )
     _add_model_args(p)
-    p.add_argument("--repeat", type=_count, default=3, help="timed runs (the best is reported)")
+    p.add_argument(
+        "--repeat",
+        type=_count,
+        default=3,
+        help="least number of timed runs (more until they took 1 s; the best is reported)",
+    )
     p.set_defaults(func=cmd_bench, subparser=p)
     return parser
 

@@ -207,16 +207,16 @@ def gather_all(x, y, i, ident, range2, kmax, knn, nbr, work):
 # A robot that was farther than R_w + skin from robot i at the last build cannot have come within
 # R_w while no robot has moved more than skin / 2 since: the lists are exact, and one all-pairs
 # pass every few steps replaces one per step. Robots move at most v_max T = 0.04 m per period;
-# a skin of 0.4 m keeps the lists valid for five steps or more and a robot's list about 1.6
-# times its neighbours (measured best at N = 100 among 0.2, 0.3, 0.4, 0.5 m).
-VERLET_SKIN = 0.4
+# flocks move much slower than that: with a skin of 0.3 m a 100-robot run of 2400 steps on the
+# figure eight rebuilt 174 times, and a robot's list holds about 1.3 times its neighbours.
+VERLET_SKIN = 0.3
 
 
 @nb.njit(cache=True)
 def verlet_lists(n):
-    """Empty Verlet lists of n robots: (cand, start, x_ref, y_ref), rebuilt on first use."""
+    """Empty Verlet lists of n robots: (cand, start, x_ref, y_ref), built on first refresh."""
     start = np.zeros(n + 1, np.int64)
-    return np.empty(n * max(n - 1, 1), np.int64), start, np.full(n, np.inf), np.full(n, np.inf)
+    return np.empty(32 * n + 1, np.int64), start, np.full(n, np.inf), np.full(n, np.inf)
 
 
 @nb.njit(cache=True)
@@ -224,7 +224,7 @@ def refresh_verlet(x, y, reach, skin, lists):
     """Rebuild the lists if some robot moved more than skin / 2 since the last build.
 
     cand[start[i]:start[i + 1]] are the robots j != i within ``reach`` = R_w + skin, ascending.
-    Returns whether the lists were rebuilt.
+    Returns (lists, rebuilt): the candidate array grows (doubling) when a build needs more room.
     """
     cand, start, x_ref, y_ref = lists
     n = x.size
@@ -234,10 +234,14 @@ def refresh_verlet(x, y, reach, skin, lists):
         dy = y[i] - y_ref[i]
         worst = max(worst, dx * dx + dy * dy)
     if 4.0 * worst <= skin * skin:
-        return False
+        return lists, False
     reach2 = reach * reach
     pos = 0
     for i in range(n):
+        if cand.size - pos < n:
+            grown = np.empty(2 * cand.size + n, np.int64)
+            grown[:pos] = cand[:pos]
+            cand = grown
         start[i] = pos
         xi = x[i]
         yi = y[i]
@@ -249,7 +253,7 @@ def refresh_verlet(x, y, reach, skin, lists):
     start[n] = pos
     x_ref[:] = x
     y_ref[:] = y
-    return True
+    return (cand, start, x_ref, y_ref), True
 
 
 @nb.njit(inline="always")

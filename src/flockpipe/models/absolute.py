@@ -36,10 +36,12 @@ from flockpipe.sensing import aggregated_reading
 MODEL_NAMES = {True: "mma", False: "mma-nokin"}
 
 
-# Flocks of at least this many robots use the cell list (neighbours.py) by default: below it the
-# all-pairs pass is cheaper over a whole run (CPU seconds of 2400 steps: N = 200 all pairs 10 %
-# faster, N = 300 equal, N = 500 the cell list 10 % faster; benchmarks/run.py, "Flocks of 10,000").
-CELL_LIST_MIN_N = 300
+# Flocks of at least this many robots use the cell list (neighbours.py) by default; smaller ones
+# use Verlet lists refreshed by an all-pairs pass every few steps, which are cheaper over a whole
+# run up to here (CPU seconds of 2400 steps on the figure eight: N = 800 Verlet 1.18 s, cells
+# 1.41 s; N = 1200 1.97 s against 2.16 s; N = 2000 3.52 s against 3.38 s). The Verlet lists hold
+# N (N - 1) indices at most (18 MB at N = 1500).
+CELL_LIST_MIN_N = 1500
 NEIGHBOUR_MODES = ("auto", "all", "cells")
 
 
@@ -134,7 +136,7 @@ def _run(
         if use_cells:
             grid = build_grid(x, y, r_w, 4 * n + 16, order, xs, ys)
         else:
-            refresh_verlet(x, y, r_w + VERLET_SKIN, VERLET_SKIN, lists)
+            lists, _ = refresh_verlet(x, y, r_w + VERLET_SKIN, VERLET_SKIN, lists)
         mc = mc_out[step]
         md = md_out[step]
         mc[:] = 0.0

@@ -135,6 +135,13 @@ def new_table(p, n_ngb):
     return pmfs, sid, counts, rows, np.empty(n_states * n_states, dtype=np.uint64), scratch
 
 
+@functools.lru_cache(maxsize=8)
+def shared_table(p: tuple[float, ...], n_ngb: int):
+    """:func:`new_table` of (p, N_ngb), one per process: the rows a run builds serve every later
+    run with the same law (a row is a function of p, N_ngb and its state only)."""
+    return new_table(np.asarray(p, dtype=np.float64), n_ngb)
+
+
 @nb.njit(cache=True)
 def build_row(s, pmfs, sid, counts, rows, packed, scratch):
     """Tabulate row s: the exact law of the next counts, then Walker's alias slots (Vose).
@@ -420,7 +427,7 @@ def simulate(
     karr = check_ks(scenario.ks if ks is None else ks, n_robots)
     p = chain_probabilities(scenario, n_robots, source, **options)
     n_ngb, fractions = chain_start(scenario, n_robots, init)
-    table = new_table(p, n_ngb)
+    table = shared_table(tuple(p.tolist()), n_ngb)
     mdt = md_table(table[2], karr)
     model = MODEL_NAMES.get(source, "mmc")
     states = kernel_states(seed, model, n_robots, scenario.trajectory.kind, n_runs=n_runs)
