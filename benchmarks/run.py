@@ -595,7 +595,7 @@ def write_report(
         "",
         "## Flocks of 10,000",
         "",
-        "uM-A with `neighbours=\"all\"` (Verlet lists of the robots within R_w + 0.3 m, rebuilt "
+        'uM-A with `neighbours="all"` (Verlet lists of the robots within R_w + 0.3 m, rebuilt '
         "by an all-pairs pass whenever a robot has moved 0.15 m: O(N^2) per rebuild, O(N) "
         "per step between) against the cell list (cells of side R_w, `neighbours.py`), from "
         "the random initial placement, over the steps given (N > 1000: the first steps only, "
