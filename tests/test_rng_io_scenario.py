@@ -19,6 +19,20 @@ def test_normal_draws_are_standard_normal():
     assert abs(stats.kurtosis(out)) < 0.05
 
 
+def test_batched_normals_are_the_single_draws():
+    """fill_normal (state kept in registers) continues the very stream normal() draws."""
+    from flockpipe.rng import normal
+
+    a = kernel_states(4, "batch", n_runs=1)[0].copy()
+    b = a.copy()
+    out = np.empty(20_000)
+    fill_normal(a, out)
+    np.testing.assert_array_equal(out, [normal(b) for _ in range(out.size)])
+    np.testing.assert_array_equal(a, b)
+    # the tail (|x| > 3.44) and wedge paths are among them
+    assert (np.abs(out) > 3.44).any()
+
+
 def test_uniform_in_open_interval():
     s = kernel_states(3, "u", n_runs=1)[0].copy()
     u = np.array([uniform(s) for _ in range(10_000)])

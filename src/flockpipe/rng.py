@@ -58,23 +58,36 @@ def _rotl(x, k):
 
 
 @nb.njit(inline="always")
+def _step(s0, s1, s2, s3):
+    """One xoshiro256** step on a state held in four scalars: (output, new state)."""
+    result = _rotl(s1 * _U64(5), 7) * _U64(9)
+    t = s1 << _U64(17)
+    s2 ^= s0
+    s3 ^= s1
+    s1 ^= s2
+    s0 ^= s3
+    s2 ^= t
+    s3 = _rotl(s3, 45)
+    return result, s0, s1, s2, s3
+
+
+@nb.njit(inline="always")
 def next_u64(s):
     """Next 64-bit output of xoshiro256** with state ``s`` (uint64[4], updated in place)."""
-    result = _rotl(s[1] * _U64(5), 7) * _U64(9)
-    t = s[1] << _U64(17)
-    s[2] ^= s[0]
-    s[3] ^= s[1]
-    s[1] ^= s[2]
-    s[0] ^= s[3]
-    s[2] ^= t
-    s[3] = _rotl(s[3], 45)
+    result, s[0], s[1], s[2], s[3] = _step(s[0], s[1], s[2], s[3])
     return result
+
+
+@nb.njit(inline="always")
+def _uniform_of(u):
+    """Uniform double in (0, 1) from 64 random bits (the high 53)."""
+    return (float(u >> _U64(11)) + 0.5) * (1.0 / 9007199254740992.0)
 
 
 @nb.njit
 def uniform(s):
     """Uniform double in the open interval (0, 1)."""
-    return (float(next_u64(s) >> _U64(11)) + 0.5) * (1.0 / 9007199254740992.0)
+    return _uniform_of(next_u64(s))
 
 
 def _ziggurat_tables(layers: int = 128):
@@ -107,28 +120,48 @@ _R_TAIL = 3.442620
 
 
 @nb.njit(inline="always")
-def normal(s):
-    """Standard normal draw (ziggurat; layer from the low 7 bits, value from the high 32)."""
+def _normal_of(s0, s1, s2, s3):
+    """Standard normal draw (ziggurat; layer from the low 7 bits, value from the high 32) on a
+    state held in scalars: (draw, new state)."""
     while True:
-        u = next_u64(s)
+        u, s0, s1, s2, s3 = _step(s0, s1, s2, s3)
         iz = np.int64(u & _MASK_LAYER)
         hz = np.int64(np.int32(np.uint32(u >> _U64(32))))
         if abs(hz) < _KN[iz]:
-            return hz * _WN[iz]
+            return hz * _WN[iz], s0, s1, s2, s3
         x = hz * _WN[iz]
         if iz == 0:
             while True:
-                xt = -np.log(uniform(s)) / _R_TAIL
-                y = -np.log(uniform(s))
+                u, s0, s1, s2, s3 = _step(s0, s1, s2, s3)
+                xt = -np.log(_uniform_of(u)) / _R_TAIL
+                u, s0, s1, s2, s3 = _step(s0, s1, s2, s3)
+                y = -np.log(_uniform_of(u))
                 if y + y >= xt * xt:
                     break
-            return _R_TAIL + xt if hz > 0 else -_R_TAIL - xt
-        if _FN[iz] + uniform(s) * (_FN[iz - 1] - _FN[iz]) < np.exp(-0.5 * x * x):
-            return x
+            return (_R_TAIL + xt if hz > 0 else -_R_TAIL - xt), s0, s1, s2, s3
+        u, s0, s1, s2, s3 = _step(s0, s1, s2, s3)
+        if _FN[iz] + _uniform_of(u) * (_FN[iz - 1] - _FN[iz]) < np.exp(-0.5 * x * x):
+            return x, s0, s1, s2, s3
+
+
+@nb.njit(inline="always")
+def normal(s):
+    """Standard normal draw with state ``s`` (uint64[4], updated in place)."""
+    x, s[0], s[1], s[2], s[3] = _normal_of(s[0], s[1], s[2], s[3])
+    return x
+
+
+@nb.njit(inline="always")
+def fill_normals(s, out, n):
+    """out[:n] = n normal draws, the same as n calls of :func:`normal`, with the state kept in
+    registers for the whole loop (a caller's array stores cannot force it back to memory)."""
+    s0, s1, s2, s3 = s[0], s[1], s[2], s[3]
+    for i in range(n):
+        out[i], s0, s1, s2, s3 = _normal_of(s0, s1, s2, s3)
+    s[0], s[1], s[2], s[3] = s0, s1, s2, s3
 
 
 @nb.njit
 def fill_normal(s, out):
     """Fill ``out`` with standard normal draws (for tests and vectorised callers)."""
-    for i in range(out.size):
-        out[i] = normal(s)
+    fill_normals(s, out, out.size)
