@@ -319,6 +319,9 @@ def section_profiles(cfg: dict, profile_n: int, big_n: int, steps: int, seed: in
         if opts is None:
             continue
         s = scen.with_(n_steps=min(steps, scen.n_steps))
+        if name == "submicro":
+            prof[name] = submicro_share(scen, seed)
+            continue
         try:
             sim(s.with_(n_steps=3), 20, 1, seed, record_traj=False, **opts)
             pr = cProfile.Profile()
@@ -332,6 +335,22 @@ def section_profiles(cfg: dict, profile_n: int, big_n: int, steps: int, seed: in
         pstats.Stats(pr, stream=buf).sort_stats("tottime").print_stats(6)
         prof[name] = _top_lines(buf.getvalue())
     return pd.DataFrame(stages), prof
+
+
+def submicro_share(scen: Scenario, seed: int) -> str:
+    """sub-uM's split between MuJoCo's step and the rest (cProfile cannot see inside the jitted
+    run loop that calls mj_step): N = 4 over a whole run, N = 100 over 400 steps."""
+    from flockpipe.models import submicro
+
+    lines = ["MuJoCo's own timer (mjTIMER_STEP) against the wall time of one run:"]
+    for n, steps in ((4, scen.n_steps), (100, 400)):
+        print(f"  profile sub-uM N={n}", flush=True)
+        wall, step = submicro.physics_share(scen.with_(n_steps=steps), n, seed)
+        lines.append(
+            f"N = {n}, {steps} steps: {wall:.3f} s, mj_step {step:.3f} s ({step / wall:.1%}); "
+            f"board sensor, controller, metrics and motor ramps {1 - step / wall:.1%}"
+        )
+    return "\n".join(lines)
 
 
 def _top_lines(text: str) -> str:
@@ -623,8 +642,13 @@ def write_report(
         "",
     ]
     for name, text in prof.items():
+        how = (
+            "one run timed against MuJoCo's step timer"
+            if name == "submicro"
+            else f"cProfile of one run, N = 20, {args.profile_steps} steps, top by own time"
+        )
         out += [
-            f"{name} (cProfile of one run, N = 20, {args.profile_steps} steps, top by own time):",
+            f"{name} ({how}):",
             "",
             "```",
             text,

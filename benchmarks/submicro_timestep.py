@@ -1,6 +1,6 @@
 """Convergence check of the sub-uM physics timestep (the choice: config submicro.physics_timestep).
 
-    python benchmarks/submicro_timestep.py [--steps 1200] [--runs 4] [--n 10]
+    python benchmarks/submicro_timestep.py [--steps 1200] [--runs 4] [--n 10] [--timesteps ...]
 
 1. Open loop, one robot: steady speed of a straight command and yaw rate of a turn, and the pose
    reached after a 5 s manoeuvre, for each timestep, against the finest one.
@@ -35,15 +35,17 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=1200)
     ap.add_argument("--runs", type=int, default=4)
     ap.add_argument("--n", type=int, default=10)
+    ap.add_argument("--timesteps", type=float, nargs="+", default=list(TIMESTEPS))
     args = ap.parse_args()
+    timesteps = sorted(args.timesteps)
     scen = Scenario()
     cmd = manoeuvre()
-    ref = open_loop(scen, cmd, physics=Physics(timestep=TIMESTEPS[0]))
+    ref = open_loop(scen, cmd, physics=Physics(timestep=timesteps[0]))
     print(
         "open loop (one robot): steady v [m/s] (cmd 0.3), yaw rate [rad/s] (kin 2.846), "
-        "pose error vs dt=0.001 after 5 s [m]"
+        f"pose error vs dt={timesteps[0]} after 5 s [m]"
     )
-    for dt in TIMESTEPS:
+    for dt in timesteps:
         out = open_loop(scen, cmd, physics=Physics(timestep=dt))
         v = np.hypot(*(out[40, :2] - out[20, :2])) / (20 * scen.dt)
         w = (np.unwrap(out[:, 2])[80] - np.unwrap(out[:, 2])[60]) / (20 * scen.dt)
@@ -52,7 +54,7 @@ def main() -> None:
     print(f"closed loop: N={args.n}, {args.runs} runs x {args.steps} steps, eq. 5 from step 400")
     for traj in ("static", "eight"):
         s = scen.with_(kind=traj, n_steps=args.steps)
-        for dt in TIMESTEPS:
+        for dt in timesteps:
             t0 = time.perf_counter()
             res = simulate(
                 s, args.n, args.runs, 2023, mode="full", record_traj=False, physics_timestep=dt

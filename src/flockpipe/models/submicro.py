@@ -420,6 +420,38 @@ def _run_full(job: _Job, p: _Params, w: _Work, state, mc, md, poses, log) -> Non
         _mujoco_advance(model, data, w.cmd, p)
 
 
+def physics_share(scenario: Scenario, n_robots: int, seed: int, physics: Physics | None = None):
+    """Where one run of the MuJoCo mode spends its time: (wall seconds of the run, seconds in
+    ``mj_step`` by MuJoCo's own timer). The rest is the board sensor, the shared controller,
+    the metrics and the motor ramps, which the jitted loop interleaves with the physics steps
+    (a Python profiler cannot see inside it). Run 0 of ``seed``; JIT warmed up beforehand."""
+    import time
+
+    import mujoco
+
+    physics = physics or Physics()
+    ks = check_ks(scenario.ks, n_robots) if n_robots > 1 else np.zeros(0, np.int64)
+    pose0 = initial_poses(seed, "submicro", scenario.trajectory.kind, n_robots, 1,
+                          scenario.robot.diameter)[0]  # fmt: skip
+    state = kernel_states(seed, "submicro", n_robots, scenario.trajectory.kind, n_runs=1)[0]
+    _run_one(_Job("full", scenario.with_(n_steps=2), pose0, state, ks, False, physics))
+    steps = scenario.n_steps
+    p = _params(scenario, physics.timestep)
+    w = _work(pose0, ks)
+    model, data, qadr = _physics(scenario.robot, pose0, physics)
+    mc = np.full((steps + 1, ks.size), np.nan)
+    md = mc.copy()
+    args = (qadr, w, ks, p, mc, md, np.empty((1, n_robots, 3)), False,
+            np.zeros((steps, len(LOG_COLUMNS))), state.copy())  # fmt: skip
+    runner = native_runner()
+    if runner is None:
+        raise RuntimeError("MuJoCo's shared library was not found: no native stepping")
+    t0 = time.perf_counter()
+    runner(model._address, data._address, data.qpos, data.ctrl, *args)
+    wall = time.perf_counter() - t0
+    return wall, float(data.timer[int(mujoco.mjtTimer.mjTIMER_STEP)].duration)
+
+
 def _mujoco_library():
     """MuJoCo's shared library from the installed ``mujoco`` package, or None."""
     import ctypes
