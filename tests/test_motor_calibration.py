@@ -126,3 +126,32 @@ def test_open_loop_experiment_gain(scenario):
         long, submicro.open_loop(scenario, long, mode="kin"), scenario.robot.axle_length, dt
     )[0]
     assert 0.0 < g_short < g_long < 1.0
+
+
+def _metrics(level_mc, level_md, runs=4, steps=10):
+    """Metrics of ``runs`` runs whose eq. 5 means are level + run / 100 (k = 3)."""
+    rows = [
+        {"run": r, "step": s, "k": 3, "mc": level_mc + r / 100, "md": level_md + r / 100}
+        for r in range(runs)
+        for s in range(steps)
+    ]
+    return pd.DataFrame(rows)
+
+
+def test_calibration_effect_hand_computed():
+    from flockpipe.calibration.motor import calibration_effect
+
+    key = ("eight", 10)
+    runs = {
+        "submicro": {key: _metrics(-0.10, 0.80)},
+        "calibrated": {key: _metrics(-0.08, 0.85)},
+        "uncalibrated": {key: _metrics(-0.13, 0.82)},
+    }
+    table = calibration_effect(runs, k_start=0, k=3).set_index("metric")
+    # means are level + 0.015 (runs 0..3), std over runs that of 0, .01, .02, .03
+    assert table.loc["mc", "submicro_mean"] == pytest.approx(-0.085)
+    assert table.loc["md", "calibrated_std"] == pytest.approx(np.std([0, 0.01, 0.02, 0.03], ddof=1))
+    assert table.loc["mc", "calibrated_error"] == pytest.approx(0.02)
+    assert table.loc["mc", "uncalibrated_error"] == pytest.approx(-0.03)
+    assert table.loc["md", "uncalibrated_error"] == pytest.approx(0.02)
+    assert bool(table.loc["mc", "calibrated_closer"]) and not table.loc["md", "calibrated_closer"]

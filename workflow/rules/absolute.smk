@@ -30,6 +30,62 @@ rule simulate_mma:
         "../scripts/simulate_model.py"
 
 
+rule simulate_mma_uncalibrated:
+    """uM-A with coefficient 1 and the nominal sensor sigmas, no sub-uM calibration: the
+    baseline against which calibration is judged (calibration_effect)."""
+    input:
+        kernels=ancient(rules.warm_kernels.output),
+    output:
+        metrics="results/sim/mma-uncal/{traj}/N{n}.metrics.parquet",
+    log:
+        "logs/simulate_mma/uncal_{traj}_N{n}.log",
+    benchmark:
+        "benchmarks/simulate_mma/uncal_{traj}_N{n}.tsv"
+    conda:
+        CONDA_ENV
+    threads: 1
+    resources:
+        mem_mb=lambda wc: 500 + int(wc.n) * 40,
+        runtime=10,
+    params:
+        model="mma",
+        runs=REPS["mma"],
+        ks=lambda wc: metric_ks(wc.n),
+        code=code_fingerprint(*CODE_CORE, "models/absolute.py", "neighbours.py"),
+    script:
+        "../scripts/simulate_model.py"
+
+
+rule calibration_effect:
+    """sub-uM, uM-A calibrated and uM-A with coefficient 1 side by side (eq. 5, every N and
+    trajectory): does the calibration of Section 3.2 bring uM-A closer to sub-uM?"""
+    input:
+        submicro=[sim_metrics("submicro", t, n) for t in TRAJS for n in N_ROBOTS],
+        calibrated=[sim_metrics("mma", t, n) for t in TRAJS for n in N_ROBOTS],
+        uncalibrated=[
+            f"results/sim/mma-uncal/{t}/N{n}.metrics.parquet"
+            for t in TRAJS
+            for n in N_ROBOTS
+        ],
+    output:
+        report(
+            "results/tables/calibration_effect.csv",
+            caption="../report/calibration_effect.rst",
+            category="Tables",
+        ),
+    log:
+        "logs/calibration_effect/effect.log",
+    conda:
+        CONDA_ENV
+    params:
+        cases=[[t, n] for t in TRAJS for n in N_ROBOTS],
+        k_start=config["experiment"]["k_start"],
+        k=min(config["metrics"]["k"]),
+        code=code_fingerprint("calibration/motor.py", "metrics.py"),
+    script:
+        "../scripts/calibration_effect.py"
+
+
 rule summarise_runs:
     input:
         metrics=lambda wc: [
@@ -57,3 +113,4 @@ ALL_TARGETS.extend(
     sim_metrics(m, t, n) for m in MMA_MODELS for t in TRAJS for n in N_ROBOTS
 )
 ALL_TARGETS.extend(f"results/summary/{m}.runs.parquet" for m in MMA_MODELS)
+ALL_TARGETS.append("results/tables/calibration_effect.csv")
