@@ -36,11 +36,13 @@ rule simulate_mma_uncalibrated:
     input:
         kernels=ancient(rules.warm_kernels.output),
     output:
-        metrics="results/sim/mma-uncal/{traj}/N{n}.metrics.parquet",
+        metrics="results/sim/{model}-uncal/{traj}/N{n}.metrics.parquet",
     log:
-        "logs/simulate_mma/uncal_{traj}_N{n}.log",
+        "logs/simulate_mma/{model}-uncal_{traj}_N{n}.log",
     benchmark:
-        "benchmarks/simulate_mma/uncal_{traj}_N{n}.tsv"
+        "benchmarks/simulate_mma/{model}-uncal_{traj}_N{n}.tsv"
+    wildcard_constraints:
+        model="mma",
     conda:
         CONDA_ENV
     threads: 1
@@ -48,7 +50,6 @@ rule simulate_mma_uncalibrated:
         mem_mb=lambda wc: 500 + int(wc.n) * 40,
         runtime=10,
     params:
-        model="mma",
         runs=REPS["mma"],
         ks=lambda wc: metric_ks(wc.n),
         code=code_fingerprint(*CODE_CORE, "models/absolute.py", "neighbours.py"),

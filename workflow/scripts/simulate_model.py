@@ -7,7 +7,7 @@ from flockpipe.scenario import Scenario
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0], sm.threads) as log:
-    model = sm.params.get("model") or sm.wildcards.model
+    model = sm.wildcards.model
     n = int(sm.wildcards.n)
     scen = Scenario.from_config(sm.config, traj=sm.wildcards.traj, ks=tuple(sm.params.ks))
     if sm.input.get("calibration"):
