@@ -139,7 +139,7 @@ def _metrics(level_mc, level_md, runs=4, steps=10):
 
 
 def test_calibration_effect_hand_computed():
-    from flockpipe.calibration.motor import calibration_effect
+    from flockpipe.calibration.effect import calibration_effect
 
     key = ("eight", 10)
     runs = {

@@ -82,7 +82,7 @@ rule calibration_effect:
         cases=[[t, n] for t in TRAJS for n in N_ROBOTS],
         k_start=config["experiment"]["k_start"],
         k=min(config["metrics"]["k"]),
-        code=code_fingerprint("calibration/motor.py", "metrics.py"),
+        code=code_fingerprint("calibration/effect.py", "metrics.py"),
     script:
         "../scripts/calibration_effect.py"
 

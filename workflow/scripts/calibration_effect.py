@@ -1,6 +1,6 @@
 """sub-uM, calibrated uM-A and uM-A with coefficient 1, eq. 5 side by side (issue 3)."""
 
-from flockpipe.calibration.motor import EFFECT_SOURCES, calibration_effect
+from flockpipe.calibration.effect import EFFECT_SOURCES, calibration_effect
 from flockpipe.io import read_table
 from flockpipe.jobs import job
 

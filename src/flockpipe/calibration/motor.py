@@ -172,35 +172,3 @@ def apply_motor_calibration(scenario: Scenario, table: pd.DataFrame) -> Scenario
         range_noise=float(values["range_noise"]),
         bearing_noise=float(values["bearing_noise"]),
     )
-
-
-EFFECT_SOURCES = ("submicro", "calibrated", "uncalibrated")
-
-
-def calibration_effect(runs: dict[str, dict[tuple[str, int], pd.DataFrame]], k_start: int, k: int):
-    """Issue 3's comparison: eq. 5 means (mean and std over runs) of sub-uM, of uM-A with the
-    fitted calibration and of uM-A with coefficient 1 and the nominal sigmas, per trajectory, N
-    and metric, with each uM-A's error against sub-uM and whether calibration brings uM-A closer.
-
-    ``runs[source][(traj, n)]`` is a metrics table (run, step, k, mc, md) of source ``source`` in
-    :data:`EFFECT_SOURCES`.
-    """
-    from flockpipe.metrics import summary_over_runs, time_mean
-
-    rows = []
-    for traj, n in sorted(runs["submicro"]):
-        stats = {}
-        for source in EFFECT_SOURCES:
-            per_run = time_mean(runs[source][(traj, n)], k_start)
-            summ = summary_over_runs(per_run[per_run["k"] == k])
-            stats[source] = summ.iloc[0]
-        for metric in ("mc", "md"):
-            row = {"traj": traj, "n": n, "k": k, "metric": metric}
-            for source in EFFECT_SOURCES:
-                row[f"{source}_mean"] = stats[source][f"{metric}_mean"]
-                row[f"{source}_std"] = stats[source][f"{metric}_std"]
-            for source in EFFECT_SOURCES[1:]:
-                row[f"{source}_error"] = row[f"{source}_mean"] - row["submicro_mean"]
-            row["calibrated_closer"] = abs(row["calibrated_error"]) < abs(row["uncalibrated_error"])
-            rows.append(row)
-    return pd.DataFrame(rows)
