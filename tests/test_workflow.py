@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pandas as pd
 import pytest
 import yaml
 
@@ -87,6 +88,11 @@ def test_small_real_run_writes_valid_artifacts(small_run):
     assert "split" in summary.columns  # broken flocks are flagged per run
     report = (small_run / "results/summary.md").read_text()
     assert "## Conclusions" in report
+    effect = pd.read_csv(small_run / "results/tables/calibration_effect.csv")
+    paper = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    n_cases = len(cfg["experiment"]["n_robots"]) * len(paper["trajectory"]["kinds"])
+    assert len(effect) == 2 * n_cases  # M_c and M_d of every N and trajectory
+    assert effect[["submicro_mean", "calibrated_mean", "uncalibrated_mean"]].notna().all().all()
 
 
 def test_second_run_has_nothing_to_do(small_run):
