@@ -110,10 +110,15 @@ def model_options(name: str) -> tuple[dict | None, str]:
     return None, f"skipped: needs {', '.join(missing)}"
 
 
+MIN_TIMED_S = 0.5  # short runs are repeated until their wall times add up to this
+MAX_REPEAT = 2000
+
+
 def time_model(
     sim, scen: Scenario, n: int, seed: int, repeat: int, budget_s: float, **opts
 ) -> dict:
-    """Median wall / CPU seconds of one full run; extrapolated from a shorter run if slow."""
+    """Median wall / CPU seconds of one full run (fresh seed each run); extrapolated from a
+    shorter run if slow; millisecond models are repeated until MIN_TIMED_S of runs."""
     sim(scen.with_(n_steps=3), n, 1, seed, record_traj=False, **opts)  # compile
     probe = min(scen.n_steps, 50)
     w, _ = timed(sim, scen.with_(n_steps=probe), n, 1, seed, record_traj=False, **opts)
@@ -122,17 +127,20 @@ def time_model(
         steps = max(probe, int(budget_s / max(w, 1e-9) * probe / max(repeat, 1)))
         steps = min(steps, scen.n_steps)
     walls, cpus = [], []
-    for rep in range(repeat):
+    rep = 0
+    # at least ``repeat`` runs, and for short runs as many as fill MIN_TIMED_S (median kept)
+    while rep < repeat or (sum(walls) < MIN_TIMED_S and rep < MAX_REPEAT):
         w, c = timed(
             sim, scen.with_(n_steps=steps), n, 1, seed + 1 + rep, record_traj=False, **opts
         )
         walls.append(w * scen.n_steps / steps)
         cpus.append(c * scen.n_steps / steps)
+        rep += 1
     return {
         "wall_s": float(np.median(walls)),
         "cpu_s": float(np.median(cpus)),
         "timed_steps": steps,
-        "repeat": repeat,
+        "repeat": rep,
     }
 
 
@@ -231,6 +239,9 @@ def section_limit(scen: Scenario, ns: list[int], repeat: int, seed: int):
     return pd.DataFrame(rows).astype({"n": int})
 
 
+FULL_RUNS = 2  # timed runs of the 10,000-robot flock (seeds seed + 1, seed + 2), best reported
+
+
 def section_scaling(scen: Scenario, ns: list[int], steps: int, full_n: int, seed: int):
     """Verlet lists (all-pairs rebuilds) against the cell list: ``steps`` steps up to N = 1000,
     then 200 steps of the cell list and 20 of the Verlet lists (the sparse start of a run)."""
@@ -255,13 +266,18 @@ def section_scaling(scen: Scenario, ns: list[int], steps: int, full_n: int, seed
                 }
             )
     scal = pd.DataFrame(rows)
-    print(f"  full run N={full_n} (as `flockpipe bench mma --n {full_n}`)", flush=True)
+    print(f"  full runs N={full_n} (as `flockpipe bench mma --n {full_n} --repeat 2`)", flush=True)
     absolute.simulate(scen.with_(n_steps=2), full_n, 1, seed, record_traj=False)
-    w, c = timed(absolute.simulate, scen, full_n, 1, seed + 1, record_traj=False)
+    runs = [
+        timed(absolute.simulate, scen, full_n, 1, seed + 1 + rep, record_traj=False)
+        for rep in range(FULL_RUNS)
+    ]
+    w, c = min(runs)  # the best run, as flockpipe bench reports it
     full = {
         "n": full_n,
         "wall_s": w,
         "cpu_s": c,
+        "walls": [r[0] for r in runs],
         "speedup": speedup(w, scen.n_steps, scen.dt),
         "robot_steps_per_s": full_n * scen.n_steps / w,
         "neighbours": "cells" if absolute.use_cell_list(full_n) else "all",
@@ -507,7 +523,8 @@ def write_report(
         f"at end {tuple(round(x, 2) for x in load_end)}: with load above 1 other jobs shared "
         "the CPU and wall times are inflated; CPU seconds are less affected.",
         "- One thread (numba, BLAS); JIT compilation excluded (warm-up run first); figures are "
-        f"medians of {args.repeat} runs with fresh seeds; speed-up = 120 s / wall s of one run "
+        f"medians of at least {args.repeat} runs with fresh seeds (runs shorter than 0.1 s: as "
+        f"many as fill {MIN_TIMED_S} s, column repeat); speed-up = 120 s / wall s of one run "
         "of 2400 steps; throughput = N * steps / wall s.",
         "",
         "## Table 3: speed-ups, ours beside the paper's",
@@ -628,8 +645,10 @@ def write_report(
         "",
         f"Crossover: {crossover(scal)}.",
         "",
-        f"Full run, N = {full['n']:,}, 2400 steps, eight trajectory, metrics every step "
-        f"(`simulate`, as `flockpipe bench mma --n {full['n']}`; initial placement included): "
+        f"Full runs, N = {full['n']:,}, 2400 steps, eight trajectory, metrics every step "
+        f"(`simulate`, as `flockpipe bench mma --n {full['n']}`; initial placement included), "
+        f"{len(full['walls'])} seeds: "
+        f"{', '.join(f'{x:.1f}' for x in full['walls'])} s wall; the best "
         f"{full['wall_s']:.1f} s wall, {full['cpu_s']:.1f} s CPU, speed-up "
         f"{g(full['speedup'])}, {g(full['robot_steps_per_s'])} robot-steps/s.",
         "",
