@@ -1,6 +1,12 @@
 """Convergence check of the sub-uM physics timestep (the choice: config submicro.physics_timestep).
 
     python benchmarks/submicro_timestep.py [--steps 1200] [--runs 4] [--n 10] [--timesteps ...]
+        [--contact-timeconst S]
+
+The contact time constant is held fixed (MuJoCo raises it to 2 timesteps where it is smaller).
+The check behind config submicro.physics_timestep:
+    python benchmarks/submicro_timestep.py --runs 20 --timesteps 0.001 0.005 0.00625 \
+        --contact-timeconst 0.01
 
 1. Open loop, one robot: steady speed of a straight command and yaw rate of a turn, and the pose
    reached after a 5 s manoeuvre, for each timestep, against the finest one.
@@ -36,17 +42,22 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=4)
     ap.add_argument("--n", type=int, default=10)
     ap.add_argument("--timesteps", type=float, nargs="+", default=list(TIMESTEPS))
+    ap.add_argument("--contact-timeconst", type=float, default=Physics.contact_timeconst)
     args = ap.parse_args()
     timesteps = sorted(args.timesteps)
     scen = Scenario()
     cmd = manoeuvre()
-    ref = open_loop(scen, cmd, physics=Physics(timestep=timesteps[0]))
+    ref = open_loop(
+        scen, cmd, physics=Physics(timestep=timesteps[0], contact_timeconst=args.contact_timeconst)
+    )
     print(
         "open loop (one robot): steady v [m/s] (cmd 0.3), yaw rate [rad/s] (kin 2.846), "
         f"pose error vs dt={timesteps[0]} after 5 s [m]"
     )
     for dt in timesteps:
-        out = open_loop(scen, cmd, physics=Physics(timestep=dt))
+        out = open_loop(
+            scen, cmd, physics=Physics(timestep=dt, contact_timeconst=args.contact_timeconst)
+        )
         v = np.hypot(*(out[40, :2] - out[20, :2])) / (20 * scen.dt)
         w = (np.unwrap(out[:, 2])[80] - np.unwrap(out[:, 2])[60]) / (20 * scen.dt)
         err = np.hypot(*(out[-1, :2] - ref[-1, :2]))
@@ -57,7 +68,14 @@ def main() -> None:
         for dt in timesteps:
             t0 = time.perf_counter()
             res = simulate(
-                s, args.n, args.runs, 2023, mode="full", record_traj=False, physics_timestep=dt
+                s,
+                args.n,
+                args.runs,
+                2023,
+                mode="full",
+                record_traj=False,
+                physics_timestep=dt,
+                contact_timeconst=args.contact_timeconst,
             )
             wall = time.perf_counter() - t0
             sm = summary_over_runs(time_mean(res.metrics, 400)).iloc[0]

@@ -63,12 +63,12 @@ metrics:
 
 submicro:
   modes: [full, kin]
-  physics_timestep: 0.005
+  physics_timestep: 0.00625
   floor_friction: 1.0
   threads: 2
   wheel_kv: 0.05
   wheel_torque: 0.05
-  contact_timeconst: 0.01
+  contact_timeconst: 0.0125
 
 mma:
   motor_gain: 1.0

@@ -80,6 +80,10 @@ INVALID = {
         {"submicro": {"physics_timestep": 0.003}},
         "sensing.control_period = 0.05 must be a multiple",
     ),
+    "contact time constant below 2 timesteps": (
+        {"submicro": {"contact_timeconst": 0.01}},
+        "submicro.contact_timeconst = 0.01 must be >= 2 x submicro.physics_timestep",
+    ),
     "z_min above D": ({"controller": {"z_min": 0.8}}, "controller.z_min must not exceed"),
     "ideal range beyond sensing range": ({"controller": {"D": 1.45}}, "controller.D + metrics.eps"),
 }

@@ -53,7 +53,7 @@ def test_mjcf_has_two_actuated_wheels_per_robot(scenario):
     poses = np.array([[0.0, 0.0, 0.0], [0.5, 0.0, 1.0], [0.0, 0.5, 2.0]])
     model = mujoco.MjModel.from_xml_string(submicro.mjcf(scenario.robot, poses, submicro.Physics()))
     assert model.nu == 6 and model.nv == 3 * 8
-    assert model.opt.timestep == pytest.approx(0.005)
+    assert model.opt.timestep == pytest.approx(submicro.Physics().timestep)
 
 
 def test_robots_collide_without_interpenetrating(scenario):

@@ -59,6 +59,12 @@ def check_config(config: dict[str, Any]) -> None:
             f"sensing.control_period = {period} must be a multiple of "
             f"submicro.physics_timestep = {dt}"
         )
+    timeconst = _get(config, "submicro.contact_timeconst")
+    if timeconst < 2 * dt - 1e-12:
+        raise ConfigError(
+            f"submicro.contact_timeconst = {timeconst} must be >= 2 x submicro.physics_timestep "
+            f"= {2 * dt} (MuJoCo would silently raise it to that)"
+        )
     if _get(config, "controller.z_min") > _get(config, "controller.D"):
         raise ConfigError("controller.z_min must not exceed controller.D")
     rng = _get(config, "sensing.range")

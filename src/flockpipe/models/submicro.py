@@ -163,11 +163,11 @@ def _work(pose0: np.ndarray, ks: np.ndarray) -> _Work:
 class Physics:
     """MuJoCo settings of sub-uM (config ``submicro``): timestep, friction, motors, contacts."""
 
-    timestep: float = 0.005
+    timestep: float = 0.00625
     floor_friction: float = 1.0
     wheel_kv: float = 0.05
     wheel_torque: float = 0.05
-    contact_timeconst: float = 0.01
+    contact_timeconst: float = 0.0125
 
 
 def mjcf(robot: Robot, poses: np.ndarray, physics: Physics) -> str:
