@@ -1,4 +1,5 @@
-"""Neighbour search for large flocks: a uniform cell list (grid of square cells of side h >= R_w).
+"""Neighbour search of uM-A: Verlet lists for flocks up to a thousand or so, and for larger flocks
+a uniform cell list (grid of square cells of side h >= R_w).
 
 Every robot within R_w of robot i lies in the 3 x 3 block of cells around i's cell, so a step of
 uM-A costs O(N) instead of O(N^2) once the flock is larger than a few cells. The k nearest
@@ -7,6 +8,10 @@ the k-th distance found is no larger than the distance to any cell not yet searc
 exactly the all-pairs one. Candidates of one cell are in ascending robot index (stable counting
 sort), and :func:`gather` returns the neighbours within R_w sorted by index, so a caller that
 draws noise per neighbour in that order draws the same numbers as an all-pairs loop.
+
+The Verlet lists (:func:`refresh_verlet`, :func:`gather_verlet`) keep, per robot, the robots
+within R_w plus a skin, in index order, rebuilt by an all-pairs pass only when some robot has
+moved half the skin: the same neighbours, in the same order, as :func:`gather_all`.
 """
 
 from __future__ import annotations

@@ -5,8 +5,9 @@ controller and moves with differential-drive kinematics (``kinematics=True``) or
 (``False``). Friction, slip and collisions are neglected (Section 3.1); the whole motor chain is
 one linear coefficient ``motor_gain`` (Section 3.2), calibrated against sub-uM. Runs are batched
 in one numba kernel (parallel over runs when numba has more than one thread). Neighbours come
-from one pass over all robots or, for large flocks, from a cell list (``neighbours.py``), with
-bit-identical results: the cost of a step grows as O(N) instead of O(N^2).
+from Verlet lists refreshed by an all-pairs pass every few steps or, for large flocks, from a
+cell list (``neighbours.py``), with bit-identical results: the cost of a step grows as O(N)
+instead of O(N^2).
 """
 
 from __future__ import annotations
@@ -100,9 +101,9 @@ def _run(
 ):
     """One run of uM-A: synchronous sense-control-move for n_steps periods, metrics every step.
 
-    One pass per robot and step finds its neighbours within R_w and its k nearest (all pairs, or
-    the cell list when ``use_cells``), adds its M_c,k and M_d,k (eqs. 3, 4) and computes its move
-    from the positions of the step: no N x N matrix is stored.
+    One pass per robot and step finds its neighbours within R_w and its k nearest (Verlet lists,
+    or the cell list when ``use_cells``), adds its M_c,k and M_d,k (eqs. 3, 4) and computes its
+    move from the positions of the step: no N x N matrix is stored.
     """
     traj_code, amp, period = traj
     D, dt = prm[0], prm[8]
@@ -226,10 +227,10 @@ def run_arrays(
 ):
     """Run the kernel from given initial poses (R, N, 3) and RNG states (R, 4).
 
-    ``neighbours``: ``all`` (all pairs), ``cells`` (cell list) or ``auto``; both give the same
-    numbers (same neighbours, same noise draws in the same order). Returns (mc, md, poses) with
-    shapes (R, S+1, K), (R, S+1, K), (R, S+1, N, 3) (poses is None when not recorded). Used by
-    :func:`simulate` and by callers that need their own placement.
+    ``neighbours``: ``all`` (Verlet lists built from all pairs), ``cells`` (cell list) or
+    ``auto``; both give the same numbers (same neighbours, same noise draws in the same order).
+    Returns (mc, md, poses) with shapes (R, S+1, K), (R, S+1, K), (R, S+1, N, 3) (poses is None
+    when not recorded). Used by :func:`simulate` and by callers that need their own placement.
     """
     poses0 = np.ascontiguousarray(poses0, dtype=np.float64)
     n_runs, n_rob, _ = poses0.shape
