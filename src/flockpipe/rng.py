@@ -151,17 +151,12 @@ def normal(s):
     return x
 
 
-@nb.njit(inline="always")
-def fill_normals(s, out, n):
-    """out[:n] = n normal draws, the same as n calls of :func:`normal`, with the state kept in
-    registers for the whole loop (a caller's array stores cannot force it back to memory)."""
-    s0, s1, s2, s3 = s[0], s[1], s[2], s[3]
-    for i in range(n):
-        out[i], s0, s1, s2, s3 = _normal_of(s0, s1, s2, s3)
-    s[0], s[1], s[2], s[3] = s0, s1, s2, s3
-
-
 @nb.njit
 def fill_normal(s, out):
-    """Fill ``out`` with standard normal draws (for tests and vectorised callers)."""
-    fill_normals(s, out, out.size)
+    """Fill ``out`` with standard normal draws, the same as out.size calls of :func:`normal`,
+    with the state kept in registers for the whole loop (stores to ``out`` cannot force it back
+    to memory)."""
+    s0, s1, s2, s3 = s[0], s[1], s[2], s[3]
+    for i in range(out.size):
+        out[i], s0, s1, s2, s3 = _normal_of(s0, s1, s2, s3)
+    s[0], s[1], s[2], s[3] = s0, s1, s2, s3
