@@ -24,7 +24,7 @@ import functools
 import math
 import multiprocessing
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from functools import partial
 from typing import NamedTuple
 
@@ -386,6 +386,12 @@ class _Job:
 
 def _run_one(job: _Job):
     """Run one job: (mc, md, poses or None, log) of shapes (S+1, K) twice, (S+1, N, 3), (S, C)."""
+    mc, md, poses, log, _ = _execute(job)
+    return mc, md, poses, log
+
+
+def _execute(job: _Job):
+    """:func:`_run_one`, plus the MuJoCo data of the run (None in the kinematic mode)."""
     s = job.scenario
     n = job.pose0.shape[0]
     steps = s.n_steps
@@ -396,28 +402,31 @@ def _run_one(job: _Job):
     log = np.zeros((steps, len(LOG_COLUMNS)))
     state = job.state.copy()
     w = _work(job.pose0, job.ks)
+    data = None
     if job.mode == "kin":
         _run_kin(w, state, steps, p, job.ks, mc, md, poses, job.record, log)
     else:
-        _run_full(job, p, w, state, mc, md, poses, log)
-    return mc, md, (poses if job.record else None), log
+        data = _run_full(job, p, w, state, mc, md, poses, log)
+    return mc, md, (poses if job.record else None), log, data
 
 
 def _run_full(job: _Job, p: _Params, w: _Work, state, mc, md, poses, log) -> None:
     """MuJoCo mode: the whole run in one jitted loop that calls MuJoCo's C ``mj_step`` itself
     (:func:`native_runner`), or, where MuJoCo's library cannot be loaded, a Python loop over
-    the same kernels and ``mujoco.mj_step`` (identical numbers, slower for small flocks)."""
+    the same kernels and ``mujoco.mj_step`` (identical numbers, slower for small flocks).
+    Returns the MuJoCo data after the run (its timers are read by :func:`physics_share`)."""
     model, data, qadr = _physics(job.scenario.robot, job.pose0, job.physics)
     args = (qadr, w, job.ks, p, mc, md, poses, job.record, log, state)
     runner = native_runner() if job.native_step else None
     if runner is not None:
         runner(model._address, data._address, data.qpos, data.ctrl, *args)
-        return
+        return data
     for step in range(log.shape[0] + 1):
         _period_full(step, data.qpos, *args)
         if step == log.shape[0]:
             break
         _mujoco_advance(model, data, w.cmd, p)
+    return data
 
 
 def physics_share(scenario: Scenario, n_robots: int, seed: int, physics: Physics | None = None):
@@ -429,25 +438,17 @@ def physics_share(scenario: Scenario, n_robots: int, seed: int, physics: Physics
 
     import mujoco
 
+    if native_runner() is None:
+        raise RuntimeError("MuJoCo's shared library was not found: no native stepping")
     physics = physics or Physics()
     ks = check_ks(scenario.ks, n_robots) if n_robots > 1 else np.zeros(0, np.int64)
     pose0 = initial_poses(seed, "submicro", scenario.trajectory.kind, n_robots, 1,
                           scenario.robot.diameter)[0]  # fmt: skip
     state = kernel_states(seed, "submicro", n_robots, scenario.trajectory.kind, n_runs=1)[0]
-    _run_one(_Job("full", scenario.with_(n_steps=2), pose0, state, ks, False, physics))
-    steps = scenario.n_steps
-    p = _params(scenario, physics.timestep)
-    w = _work(pose0, ks)
-    model, data, qadr = _physics(scenario.robot, pose0, physics)
-    mc = np.full((steps + 1, ks.size), np.nan)
-    md = mc.copy()
-    args = (qadr, w, ks, p, mc, md, np.empty((1, n_robots, 3)), False,
-            np.zeros((steps, len(LOG_COLUMNS))), state.copy())  # fmt: skip
-    runner = native_runner()
-    if runner is None:
-        raise RuntimeError("MuJoCo's shared library was not found: no native stepping")
+    job = _Job("full", scenario, pose0, state, ks, False, physics)
+    _execute(replace(job, scenario=scenario.with_(n_steps=2)))  # compile
     t0 = time.perf_counter()
-    runner(model._address, data._address, data.qpos, data.ctrl, *args)
+    data = _execute(job)[-1]
     wall = time.perf_counter() - t0
     return wall, float(data.timer[int(mujoco.mjtTimer.mjTIMER_STEP)].duration)
 
