@@ -285,7 +285,8 @@ def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work):
 @nb.njit(cache=True)
 def _knn_of_all(x, y, i, knn, kmax):
     """The kmax nearest of robot i among all robots (fewer than kmax within R_w): kept out of
-    line, the rare fallback would otherwise slow down the inlined neighbour loop threefold."""
+    line, as the rare fallback inlined made the neighbour loop slower in a micro-benchmark
+    (3.8 against 3.3 ns per candidate)."""
     return _knn_scan(x[i], y[i], i, 0, x.size, np.arange(x.size), x, y, knn, 0, kmax)
 
 
