@@ -87,3 +87,67 @@ def test_motor_gain_scales_displacement(scenario):
     _, _, full = absolute.run_arrays(scen, pose0, states, True, True, [])
     _, _, half = absolute.run_arrays(scen.with_(motor_gain=0.5), pose0, states, True, True, [])
     assert np.hypot(*half[0, 1, 0, :2]) == pytest.approx(0.5 * np.hypot(*full[0, 1, 0, :2]))
+
+
+@pytest.mark.parametrize("kinematics", [True, False])
+def test_block_size_does_not_change_the_numbers(scenario, kinematics):
+    """Blocks of 1 reading (robot by robot), 7, the default and the whole flock: same numbers."""
+    scen = scenario.with_(n_steps=60, bearing_noise=0.4)
+    poses0 = np.random.default_rng(2).uniform(-1.0, 1.0, size=(2, 30, 3))
+    states = kernel_states(4, "blocks", n_runs=2)
+    runs = [
+        absolute.run_arrays(scen, poses0, states, kinematics, True, [1, 3], block=b)
+        for b in (1, 7, absolute.READING_BLOCK, 10**6)
+    ]
+    for other in runs[1:]:
+        for a, b in zip(runs[0], other, strict=True):
+            np.testing.assert_array_equal(a, b)
+
+
+def test_one_step_is_the_robot_by_robot_sensor_and_controller(scenario):
+    """One step of the block kernel against the sensor, flocking term, controller and arc of
+    each robot in turn, with a bearing noise large enough that some readings take libm."""
+    from flockpipe.control import body_target, flocking_term, wheel_speeds
+    from flockpipe.kinematics import diff_drive_arc
+    from flockpipe.rng import normal
+    from flockpipe.sensing import SMALL_ANGLE, noisy_offset
+
+    scen = scenario.with_(n_steps=1, bearing_noise=0.4)
+    c, r, se = scen.controller, scen.robot, scen.sensing
+    pose0 = np.random.default_rng(8).uniform(-1.2, 1.2, size=(12, 3))
+    state = kernel_states(2, "one-step", n_runs=1)
+    _, _, poses = absolute.run_arrays(scen, pose0[None], state, True, True, [3])
+    s = state[0].copy()
+    vrx, vry = scen.trajectory.velocity(np.array([0.0]))[0]
+    big = 0
+    for i in range(12):
+        fx = fy = 0.0
+        m = 0
+        for j in range(12):
+            dx, dy = pose0[j, 0] - pose0[i, 0], pose0[j, 1] - pose0[i, 1]
+            if j == i or dx * dx + dy * dy > se.range**2:
+                continue
+            probe = s.copy()  # the bearing error this reading will draw: its second normal
+            normal(probe)
+            big += abs(se.bearing_noise * normal(probe)) > SMALL_ANGLE
+            rx, ry = noisy_offset(dx, dy, se.range_noise, se.bearing_noise, s)
+            tx, ty = flocking_term(rx, ry, math.sqrt(rx * rx + ry * ry), c.D, c.z_min)
+            fx, fy, m = fx + tx, fy + ty, m + 1
+        fx, fy = (fx / m, fy / m) if m else (0.0, 0.0)
+        th = pose0[i, 2]
+        xx, xy = body_target(fx, fy, math.cos(th), math.sin(th), vrx, vry, c.k_mig)
+        vl, vr = wheel_speeds(xx, xy, c.k_u, c.k_w, r.axle_length, r.max_wheel_speed)
+        g = scen.motor_gain
+        expected = diff_drive_arc(
+            pose0[i, 0],
+            pose0[i, 1],
+            th,
+            math.cos(th),
+            math.sin(th),
+            g * vl,
+            g * vr,
+            r.axle_length,
+            scen.dt,
+        )[:3]
+        assert tuple(poses[0, 1, i]) == expected
+    assert big > 0  # the libm path of the rotation was taken

@@ -29,6 +29,11 @@ def brute_force(xy: np.ndarray, r_w: float, kmax: int):
     return [(np.flatnonzero(row <= r_w), np.sort(row)[:kmax]) for row in d]
 
 
+def offsets(n: int):
+    """Room for one robot's neighbour offsets (dxs, dys, first index) of a gather."""
+    return np.empty(n), np.empty(n), 0
+
+
 def assert_same(xy: np.ndarray, kmax: int) -> None:
     expected = brute_force(xy, R_W, kmax)
     for cells in (False, True):
@@ -76,7 +81,7 @@ def test_verlet_lists_follow_a_moving_flock(seed):
         lists, rebuilt = refresh_verlet(x, y, R_W + VERLET_SKIN, VERLET_SKIN, lists)
         rebuilds.append(rebuilt)
         for i, (e_idx, e_knn) in enumerate(brute_force(xy, R_W, kmax)):
-            m, f = gather_verlet(x, y, i, lists, R_W**2, kmax, knn, nbr, work)
+            m, f = gather_verlet(x, y, i, lists, R_W**2, kmax, knn, nbr, work, *offsets(n))
             np.testing.assert_array_equal(nbr[:m], e_idx)
             np.testing.assert_allclose(np.sqrt(knn[:f]), e_knn, rtol=1e-12)
         step = rng.uniform(0.0, 0.04, size=(n, 1))
@@ -94,7 +99,9 @@ def test_verlet_lists_grow_for_a_crowd():
     assert rebuilt and before < 80 * 79 <= lists[0].size
     nbr, knn = np.empty(80, np.int64), np.empty(5)
     for i, (e_idx, e_knn) in enumerate(brute_force(xy, R_W, 5)):
-        m, f = gather_verlet(xy[:, 0], xy[:, 1], i, lists, R_W**2, 5, knn, nbr, scratch(80))
+        m, f = gather_verlet(
+            xy[:, 0], xy[:, 1], i, lists, R_W**2, 5, knn, nbr, scratch(80), *offsets(80)
+        )
         np.testing.assert_array_equal(nbr[:m], e_idx)
         np.testing.assert_allclose(np.sqrt(knn[:f]), e_knn, rtol=1e-12)
 
@@ -105,7 +112,9 @@ def test_verlet_kNN_of_a_robot_with_few_neighbours():
     x, y = xy[:, 0].copy(), xy[:, 1].copy()
     lists, _ = refresh_verlet(x, y, R_W + VERLET_SKIN, VERLET_SKIN, lists)
     knn = np.empty(3)
-    m, f = gather_verlet(x, y, 0, lists, R_W**2, 3, knn, np.empty(4, np.int64), scratch(4))
+    m, f = gather_verlet(
+        x, y, 0, lists, R_W**2, 3, knn, np.empty(4, np.int64), scratch(4), *offsets(4)
+    )
     assert (m, f) == (1, 3)
     np.testing.assert_allclose(np.sqrt(knn), [1.0, 9.0, 20.0])
 

@@ -6,8 +6,9 @@ uM-A costs O(N) instead of O(N^2) once the flock is larger than a few cells. The
 neighbours of the metrics (eqs. 3, 4) are searched ring by ring around the robot's cell until
 the k-th distance found is no larger than the distance to any cell not yet searched: the result is
 exactly the all-pairs one. Candidates of one cell are in ascending robot index (stable counting
-sort), and :func:`gather` returns the neighbours within R_w sorted by index, so a caller that
-draws noise per neighbour in that order draws the same numbers as an all-pairs loop.
+sort), and :func:`gather` returns the neighbours within R_w sorted by index, with their offsets
+appended to the caller's block of readings in that order, so a caller that draws noise per
+neighbour in that order draws the same numbers as an all-pairs loop.
 
 The Verlet lists (:func:`refresh_verlet`, :func:`gather_verlet`) keep, per robot, the robots
 within R_w plus a skin, in index order, rebuilt by an all-pairs pass only when some robot has
@@ -28,6 +29,8 @@ from flockpipe.metrics import knn_insert
 _CELL_MARGIN = 1.0 + 1e-9
 # Neighbour lists longer than this are sorted by quicksort instead of by rank.
 RANK_SORT_MAX = 64
+# Up to this many nearest neighbours (the paper's k = 3) the kNN buffer lives in registers.
+KNN_IN_REGISTERS = 4
 
 
 @nb.njit(cache=True)
@@ -124,8 +127,21 @@ def _knn_of_neighbours(nd2, m, knn, kmax):
     """The kmax nearest from the neighbours within R_w, which hold them whenever m >= kmax.
 
     Branch-free insertion: each distance is carried through the sorted buffer by min / max
-    (the order of arrival is random, so a branching insertion mispredicts often).
+    (the order of arrival is random, so a branching insertion mispredicts often). Up to
+    KNN_IN_REGISTERS nearest the buffer is four scalars instead of an array in memory.
     """
+    if kmax <= KNN_IN_REGISTERS:
+        b0 = b1 = b2 = b3 = np.inf
+        for q in range(m):
+            d = nd2[q]
+            b0, d = min(b0, d), max(b0, d)
+            b1, d = min(b1, d), max(b1, d)
+            b2, d = min(b2, d), max(b2, d)
+            b3 = min(b3, d)
+        for p, b in enumerate((b0, b1, b2, b3)):
+            if p < kmax:
+                knn[p] = b
+        return min(m, kmax)
     for p in range(kmax):
         knn[p] = np.inf
     for q in range(m):
@@ -144,10 +160,10 @@ def scratch(n):
 
 
 @nb.njit(cache=True)
-def gather(x, y, i, grid, range2, kmax, knn, nbr, work):
-    """Neighbours of robot i within R_w, sorted by index, into nbr, and the sorted squared
-    distances of its kmax nearest robots into knn (``grid`` from :func:`build_grid`, ``work``
-    from :func:`scratch`).
+def gather(x, y, i, grid, range2, kmax, knn, nbr, work, dxs, dys, off):
+    """Neighbours of robot i within R_w, sorted by index, into nbr, their offsets x_j - x_i,
+    y_j - y_i into dxs, dys from index off on, and the sorted squared distances of its kmax
+    nearest robots into knn (``grid`` from :func:`build_grid`, ``work`` from :func:`scratch`).
 
     The kNN are exact: with fewer than kmax neighbours within R_w the search grows ring by ring
     while a closer robot could lie outside the searched block. Returns (neighbours, kNN filled).
@@ -166,6 +182,10 @@ def gather(x, y, i, grid, range2, kmax, knn, nbr, work):
         b = start[row + min(cx + 2, ncx)]
         m = _within(xi, yi, i, a, b, order, xs, ys, range2, d2buf, found, nd2, m)
     _rank_sort(found, nbr, m)
+    for q in range(m):
+        j = nbr[q]
+        dxs[off + q] = x[j] - xi
+        dys[off + q] = y[j] - yi
     if kmax == 0 or m >= kmax:
         return m, _knn_of_neighbours(nd2, m, knn, kmax)
     filled = 0
@@ -262,8 +282,11 @@ def refresh_verlet(x, y, reach, skin, lists):
 
 
 @nb.njit(inline="always")
-def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work):
-    """:func:`gather_all` through the Verlet lists (same neighbours, same order, same kNN)."""
+def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work, dxs, dys, off):
+    """:func:`gather` through the Verlet lists (same neighbours, offsets and kNN, same order).
+
+    dxs, dys need room for robot i's whole candidate list from off on (N - 1 at most).
+    """
     cand, start, _, _ = lists
     nd2 = work[0]
     xi = x[i]
@@ -276,6 +299,8 @@ def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work):
         d2 = dx * dx + dy * dy
         nbr[m] = j
         nd2[m] = d2
+        dxs[off + m] = dx
+        dys[off + m] = dy
         m += d2 <= range2
     if kmax == 0 or m >= kmax:
         return m, _knn_of_neighbours(nd2, m, knn, kmax)
@@ -302,9 +327,11 @@ def neighbours_of(x: np.ndarray, y: np.ndarray, r_w: float, kmax: int, cells: bo
     if cells:
         grid = build_grid(x, y, r_w, 4 * n + 16, np.empty(n, np.int64), np.empty(n), np.empty(n))
     out = []
+    dxs = np.empty(n)
+    dys = np.empty(n)
     for i in range(n):
         if cells:
-            m, f = gather(x, y, i, grid, r_w * r_w, kmax, knn, nbr, work)
+            m, f = gather(x, y, i, grid, r_w * r_w, kmax, knn, nbr, work, dxs, dys, 0)
         else:
             m, f = gather_all(x, y, i, ident, r_w * r_w, kmax, knn, nbr, work)
         out.append((nbr[:m].copy(), np.sqrt(knn[:f])))

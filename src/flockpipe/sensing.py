@@ -27,14 +27,12 @@ _SIN = np.array([(-1.0) ** k / math.factorial(2 * k + 1) for k in range(7, -1, -
 
 
 @nb.njit(inline="always")
-def cos_sin(a):
-    """(cos a, sin a): Horner polynomials for |a| <= 0.5 (exact to rounding), libm beyond.
+def taylor_cos_sin(a):
+    """(cos a, sin a) by Horner polynomials, exact to rounding for |a| <= SMALL_ANGLE only.
 
-    Bearing errors are a few tenths of a radian at most, and the polynomials cost a third of
-    libm's cos and sin: the rotation of every reading is a hot spot of uM-A.
+    Branch-free, so a loop over readings that calls it can be vectorised; such a loop must
+    redo the readings with |a| > SMALL_ANGLE through :func:`cos_sin`.
     """
-    if abs(a) > SMALL_ANGLE:
-        return math.cos(a), math.sin(a)
     a2 = a * a
     c = 0.0
     sn = 0.0
@@ -45,18 +43,38 @@ def cos_sin(a):
 
 
 @nb.njit(inline="always")
+def cos_sin(a):
+    """(cos a, sin a): Horner polynomials for |a| <= 0.5 (exact to rounding), libm beyond.
+
+    Bearing errors are a few tenths of a radian at most, and the polynomials cost a third of
+    libm's cos and sin: the rotation of every reading is a hot spot of uM-A.
+    """
+    if abs(a) > SMALL_ANGLE:
+        return math.cos(a), math.sin(a)
+    return taylor_cos_sin(a)
+
+
+@nb.njit(inline="always")
+def noisy_rotation(dx, dy, n_range, sigma_range, c, sn):
+    """Offset (dx, dy) scaled by 1 + s_r n_range (clamped at 0) and rotated by the bearing error
+    whose cosine and sine are c, sn: the reading z' (cos b', sin b') of :func:`noisy_offset`."""
+    scale = 1.0 + sigma_range * n_range
+    if scale < 0.0:
+        scale = 0.0
+    c *= scale
+    sn *= scale
+    return c * dx - sn * dy, sn * dx + c * dy
+
+
+@nb.njit(inline="always")
 def noisy_offset(dx, dy, sigma_range, sigma_bearing, s):
     """Offset (dx, dy) seen with range noise z' = z (1 + s_r n1), bearing b' = b + s_b n2.
 
     n1, n2 are standard normal draws in that order; the scale 1 + s_r n1 is clamped at 0.
     """
-    scale = 1.0 + sigma_range * normal(s)
-    if scale < 0.0:
-        scale = 0.0
+    n_range = normal(s)
     c, sn = cos_sin(sigma_bearing * normal(s))
-    c *= scale
-    sn *= scale
-    return c * dx - sn * dy, sn * dx + c * dy
+    return noisy_rotation(dx, dy, n_range, sigma_range, c, sn)
 
 
 @nb.njit(inline="always")

@@ -7,7 +7,10 @@ one linear coefficient ``motor_gain`` (Section 3.2), calibrated against sub-uM. 
 in one numba kernel (parallel over runs when numba has more than one thread). Neighbours come
 from Verlet lists refreshed by an all-pairs pass every few steps or, for large flocks, from a
 cell list (``neighbours.py``), with bit-identical results: the cost of a step grows as O(N)
-instead of O(N^2).
+instead of O(N^2). A step takes the robots in blocks of a few hundred readings: neighbours
+first, then the block's normal draws in one go and its flocking terms in one vectorised pass,
+then each robot's move. The numbers are those of a robot-by-robot loop (same draws in the same
+order, same arithmetic), whatever the block size.
 """
 
 from __future__ import annotations
@@ -30,9 +33,9 @@ from flockpipe.neighbours import (
     scratch,
     verlet_lists,
 )
-from flockpipe.rng import kernel_states
+from flockpipe.rng import fill_normal, kernel_states
 from flockpipe.scenario import Scenario, initial_poses, reference_velocity
-from flockpipe.sensing import aggregated_reading
+from flockpipe.sensing import SMALL_ANGLE, cos_sin, noisy_rotation, taylor_cos_sin
 
 MODEL_NAMES = {True: "mma", False: "mma-nokin"}
 
@@ -46,43 +49,109 @@ CELL_LIST_MIN_N = 1500
 NEIGHBOUR_MODES = ("auto", "all", "cells")
 
 
-@nb.njit(inline="always")
-def _robot_update(i, x, y, th, cth, sth, nbr, m, state, kin, vrx, vry, prm):
-    """Sense the m neighbours nbr[:m] of robot i (in that order), run the controller, move it.
+# Readings gathered (robot by robot) before their noise and flocking terms are computed in one
+# pass; a block holds up to this many plus one robot's candidates (N - 1 at most).
+READING_BLOCK = 512
 
-    The aggregated sensor reads the common-frame offsets (a rotation by the bearing error
-    commutes with the rotation into the body frame) and the flocking vector is summed there;
-    it is rotated into the body frame once (``control.body_target``), with the robot's cos /
+
+@nb.njit(cache=True, error_model="numpy")
+def _flocking_terms(dxs, dys, nrm, count, sig_r, sig_b, D, z_min, tx, ty):
+    """Flocking terms u(z') r' / z' (eq. 2) of the noisy readings r' of the offsets dxs, dys.
+
+    Reading r uses the standard normals nrm[2 r] (range) and nrm[2 r + 1] (bearing), drawn in
+    that order as :func:`flockpipe.sensing.noisy_offset` draws them. The pass over all readings
+    is branch-free and vectorised (Taylor polynomials for the bearing rotation); the rare
+    readings with a bearing error beyond their range are then redone with libm, so every term
+    is the one ``flocking_term(noisy_offset(...))`` gives, to the last bit.
+    """
+    for r in range(count):
+        c, sn = taylor_cos_sin(sig_b * nrm[2 * r + 1])
+        rx, ry = noisy_rotation(dxs[r], dys[r], nrm[2 * r], sig_r, c, sn)
+        tx[r], ty[r] = flocking_term(rx, ry, math.sqrt(rx * rx + ry * ry), D, z_min)
+    for r in range(count):
+        a = sig_b * nrm[2 * r + 1]
+        if abs(a) > SMALL_ANGLE:
+            c, sn = cos_sin(a)
+            rx, ry = noisy_rotation(dxs[r], dys[r], nrm[2 * r], sig_r, c, sn)
+            tx[r], ty[r] = flocking_term(rx, ry, math.sqrt(rx * rx + ry * ry), D, z_min)
+
+
+@nb.njit(inline="always")
+def gather_block(
+    x, y, i0, block, use_cells, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
+    metrics, D, eps, mc, md,
+):  # fmt: skip
+    """Gather robots i0, i0 + 1, ... until the block holds ``block`` readings: their offsets go
+    to dxs, dys (robot i's from seg[i] to seg[i + 1]) and, with ``metrics``, their M_c,k and
+    M_d,k (eqs. 3, 4) are added to mc, md. Returns (first robot after the block, readings)."""
+    n = x.size
+    kmax = ks[-1] if ks.size else 0
+    count = 0
+    i1 = i0
+    while i1 < n and count < block:
+        seg[i1] = count
+        if use_cells:
+            m, filled = gather(x, y, i1, grid, range2, kmax, knn, nbr, work, dxs, dys, count)
+        else:
+            m, filled = gather_verlet(
+                x, y, i1, lists, range2, kmax, knn, nbr, work, dxs, dys, count
+            )
+        if metrics:
+            for q in range(filled):
+                knn[q] = math.sqrt(knn[q])
+            accumulate_knn(knn, ks, D, eps, mc, md)
+        count += m
+        i1 += 1
+    seg[i1] = count
+    return i1, count
+
+
+@nb.njit(inline="always")
+def _robot_move(i, x, y, th, cth, sth, fx, fy, kin, vrx, vry, prm):
+    """Controller and motion of robot i from its mean flocking vector (fx, fy), common frame.
+
+    It is rotated into the body frame once (``control.body_target``), with the robot's cos /
     sin of heading kept in cth, sth (heading 0 without kinematics). ``prm`` holds the
-    scenario's numbers (see :func:`_run`). Returns the new pose and cos / sin of heading.
+    scenario's numbers (see :func:`kernel_params`). Returns the new pose and cos / sin of heading.
     """
     D, z_min, k_u, k_w, k_mig, axle, v_max, gain, dt, sig_r, sig_b = prm
-    xi = x[i]
-    yi = y[i]
-    fx = 0.0
-    fy = 0.0
-    for q in range(m):
-        j = nbr[q]
-        rx, ry = aggregated_reading(x[j] - xi, y[j] - yi, sig_r, sig_b, state)
-        tx, ty = flocking_term(rx, ry, math.sqrt(rx * rx + ry * ry), D, z_min)
-        fx += tx
-        fy += ty
-    if m:
-        fx /= m
-        fy /= m
     if kin:
         c = cth[i]
         s = sth[i]
         xx, xy = body_target(fx, fy, c, s, vrx, vry, k_mig)
         vl, vr = wheel_speeds(xx, xy, k_u, k_w, axle, v_max)
-        return diff_drive_arc(xi, yi, th[i], c, s, gain * vl, gain * vr, axle, dt)
+        return diff_drive_arc(x[i], y[i], th[i], c, s, gain * vl, gain * vr, axle, dt)
     xx, xy = body_target(fx, fy, 1.0, 0.0, vrx, vry, k_mig)
     vx, vy = holonomic_velocity(xx, xy, k_u, v_max)
     nth = math.atan2(vy, vx) if vx != 0.0 or vy != 0.0 else th[i]
-    return xi + gain * vx * dt, yi + gain * vy * dt, nth, 1.0, 0.0
+    return x[i] + gain * vx * dt, y[i] + gain * vy * dt, nth, 1.0, 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(error_model="numpy")
+def move_block(
+    i0, i1, seg, tx, ty, fxs, fys, x, y, th, cth, sth, kin, vrx, vry, prm,
+    nx, ny, nth, ncth, nsth,
+):  # fmt: skip
+    """Robots i0 .. i1 - 1 of a block: each one's mean flocking term from its readings' terms
+    tx, ty (seg as from :func:`gather_block`), then its move (:func:`_robot_move`) into nx, ny,
+    nth, ncth, nsth. The sums are a pass of their own so that the robots' sums overlap (and
+    the function is not inlined: 3 to 5 % faster in whole runs of `flockpipe bench`)."""
+    for i in range(i0, i1):
+        fx = 0.0
+        fy = 0.0
+        for r in range(seg[i], seg[i + 1]):
+            fx += tx[r]
+            fy += ty[r]
+        m = seg[i + 1] - seg[i]
+        fxs[i] = fx / m if m else 0.0
+        fys[i] = fy / m if m else 0.0
+    for i in range(i0, i1):
+        nx[i], ny[i], nth[i], ncth[i], nsth[i] = _robot_move(
+            i, x, y, th, cth, sth, fxs[i], fys[i], kin, vrx, vry, prm
+        )
+
+
+@nb.njit(cache=True, error_model="numpy")
 def _run(
     pose0,
     state,
@@ -98,15 +167,22 @@ def _run(
     pose_out,
     record,
     use_cells,
+    block,
 ):
     """One run of uM-A: synchronous sense-control-move for n_steps periods, metrics every step.
 
-    One pass per robot and step finds its neighbours within R_w and its k nearest (Verlet lists,
-    or the cell list when ``use_cells``), adds its M_c,k and M_d,k (eqs. 3, 4) and computes its
-    move from the positions of the step: no N x N matrix is stored.
+    Robots are taken in blocks. For each robot of a block, one pass finds its neighbours within
+    R_w and its k nearest (Verlet lists, or the cell list when ``use_cells``), adds its M_c,k
+    and M_d,k (eqs. 3, 4) and appends its neighbour offsets to the block. Then the block's
+    normals are drawn in one go (two per reading, robot by robot, neighbours in index order:
+    the order a robot-by-robot loop draws them in), the flocking terms of all its readings are
+    computed in one vectorised pass (:func:`_flocking_terms`), and each robot sums its own and
+    moves. A block ends with the robot that brings it to ``block`` readings; the block size does
+    not change the numbers. No N x N matrix is stored.
     """
     traj_code, amp, period = traj
-    D, dt = prm[0], prm[8]
+    D, dt, sig_r, sig_b = prm[0], prm[8], prm[9], prm[10]
+    z_min = prm[1]
     n = pose0.shape[0]
     x = pose0[:, 0].copy()
     y = pose0[:, 1].copy()
@@ -122,6 +198,15 @@ def _run(
     work = scratch(n)
     kmax = ks[-1] if ks.size else 0
     knn = np.empty(max(kmax, 1))
+    cap = block + n
+    dxs = np.empty(cap)
+    dys = np.empty(cap)
+    nrm = np.empty(2 * cap)
+    tx = np.empty(cap)
+    ty = np.empty(cap)
+    seg = np.empty(n + 1, np.int64)
+    fxs = np.empty(n)
+    fys = np.empty(n)
     order = np.empty(n, np.int64)
     xs = np.empty(n)
     ys = np.empty(n)
@@ -143,19 +228,20 @@ def _run(
         mc[:] = 0.0
         md[:] = 0.0
         vrx, vry = reference_velocity(step * dt, traj_code, amp, period)
-        for i in range(n):
-            if use_cells:
-                m, filled = gather(x, y, i, grid, range2, kmax, knn, nbr, work)
-            else:
-                m, filled = gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work)
-            if kmax:
-                for q in range(filled):
-                    knn[q] = math.sqrt(knn[q])
-                accumulate_knn(knn, ks, D, eps, mc, md)
+        i0 = 0
+        while i0 < n:
+            i1, count = gather_block(
+                x, y, i0, block, use_cells, grid, lists, range2, ks, knn, nbr, work,
+                dxs, dys, seg, kmax > 0, D, eps, mc, md,
+            )  # fmt: skip
             if not last:
-                nx[i], ny[i], nth[i], ncth[i], nsth[i] = _robot_update(
-                    i, x, y, th, cth, sth, nbr, m, state, kin, vrx, vry, prm
-                )
+                fill_normal(state, nrm[: 2 * count])
+                _flocking_terms(dxs, dys, nrm, count, sig_r, sig_b, D, z_min, tx, ty)
+                move_block(
+                    i0, i1, seg, tx, ty, fxs, fys, x, y, th, cth, sth, kin, vrx, vry, prm,
+                    nx, ny, nth, ncth, nsth,
+                )  # fmt: skip
+            i0 = i1
         mc /= n
         md /= n
         if last:
@@ -169,7 +255,21 @@ def _run(
 
 @nb.njit(cache=True, parallel=True)
 def _run_batch(
-    poses0, states, n_steps, kin, traj, prm, range2, ks, eps, mc, md, poses, record, use_cells
+    poses0,
+    states,
+    n_steps,
+    kin,
+    traj,
+    prm,
+    range2,
+    ks,
+    eps,
+    mc,
+    md,
+    poses,
+    record,
+    use_cells,
+    block,
 ):
     """Independent runs of :func:`_run`, in parallel over runs when numba has several threads."""
     for r in nb.prange(poses0.shape[0]):
@@ -188,6 +288,7 @@ def _run_batch(
             poses[r],
             record,
             use_cells,
+            block,
         )
 
 
@@ -198,8 +299,14 @@ def use_cell_list(n_robots: int, neighbours: str = "auto") -> bool:
     return neighbours == "cells" or (neighbours == "auto" and n_robots >= CELL_LIST_MIN_N)
 
 
+def _check_block(block: int) -> int:
+    if isinstance(block, bool) or not isinstance(block, (int, np.integer)) or block < 1:
+        raise ValueError(f"block must be a positive number of readings, got {block!r}")
+    return int(block)
+
+
 def kernel_params(scenario: Scenario) -> tuple[float, ...]:
-    """The scenario's numbers in the order :func:`_robot_update` unpacks them."""
+    """The scenario's numbers in the order :func:`_robot_move` unpacks them."""
     c, r, se = scenario.controller, scenario.robot, scenario.sensing
     return (
         c.D,
@@ -224,11 +331,13 @@ def run_arrays(
     record_traj: bool = True,
     ks=None,
     neighbours: str = "auto",
+    block: int = READING_BLOCK,
 ):
     """Run the kernel from given initial poses (R, N, 3) and RNG states (R, 4).
 
     ``neighbours``: ``all`` (Verlet lists built from all pairs), ``cells`` (cell list) or
-    ``auto``; both give the same numbers (same neighbours, same noise draws in the same order).
+    ``auto``; both give the same numbers (same neighbours, same noise draws in the same order),
+    and so does any ``block`` (readings per block of robots, at least 1).
     Returns (mc, md, poses) with shapes (R, S+1, K), (R, S+1, K), (R, S+1, N, 3) (poses is None
     when not recorded). Used by :func:`simulate` and by callers that need their own placement.
     """
@@ -258,6 +367,7 @@ def run_arrays(
         poses,
         record_traj,
         use_cell_list(n_rob, neighbours),
+        _check_block(block),
     )
     return mc, md, (poses if record_traj else None)
 
