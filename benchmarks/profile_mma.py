@@ -92,21 +92,22 @@ def _replay(poses, level, use_cells, ks, state, range2, eps, prm):
 
 def stage_times(scenario: Scenario, poses: np.ndarray, use_cells: bool, repeat: int = 3):
     """Best seconds of each cumulative stage on recorded poses (S+1, N, 3) of one run (their
-    headings' cosines and sines computed beforehand, as the kernel keeps them)."""
+    headings' cosines and sines computed beforehand, as the kernel keeps them), over
+    ``repeat`` rounds of all stages."""
     frames = poses.transpose(0, 2, 1)
     frames = np.ascontiguousarray(
         np.concatenate([frames, np.cos(frames[:, 2:3]), np.sin(frames[:, 2:3])], axis=1)
     )
     ks = np.asarray(scenario.ks, dtype=np.int64)
     fixed = (scenario.sensing.range**2, scenario.eps, kernel_params(scenario))
-    out = {}
-    for level, name in enumerate(STAGES):
-        state = kernel_states(1, "profile", n_runs=1)[0].copy()
-        _replay(frames[:2], level, use_cells, ks, state, *fixed)
-        best = math.inf
-        for _ in range(repeat):
+    state = kernel_states(1, "profile", n_runs=1)[0].copy()
+    _replay(frames[:2], len(STAGES) - 1, use_cells, ks, state, *fixed)  # compile
+    # rounds outside, stages inside: the machine's speed drifts over seconds, and a slow spell
+    # then costs every stage of a round alike instead of one stage all its repeats
+    out = dict.fromkeys(STAGES, math.inf)
+    for _ in range(repeat):
+        for level, name in enumerate(STAGES):
             t0 = time.perf_counter()
             _replay(frames, level, use_cells, ks, state, *fixed)
-            best = min(best, time.perf_counter() - t0)
-        out[name] = best
+            out[name] = min(out[name], time.perf_counter() - t0)
     return out

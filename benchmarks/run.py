@@ -310,7 +310,7 @@ def section_profiles(cfg: dict, profile_n: int, big_n: int, steps: int, seed: in
         p0 = initial_poses(seed, "mma", "eight", n, 1, s.robot.diameter)
         states = absolute.kernel_states(seed, "mma", n, "eight", n_runs=1)
         poses = absolute.run_arrays(s, p0, states, True, True)[2][0]
-        t = profile_mma.stage_times(s, poses, cells, repeat=3 if n <= profile_n else 1)
+        t = profile_mma.stage_times(s, poses, cells, repeat=9 if n <= profile_n else 2)
         prev = 0.0
         for name in profile_mma.STAGES:
             stages.append(
@@ -622,7 +622,10 @@ def write_report(
         "the noisy readings, per robot one rotation into the body frame, atan2 of the wheel "
         "conversion and cos, sin of the arc, and the k nearest for M_c, M_d; uM-A finds its "
         "neighbours from Verlet lists (an all-pairs pass every few steps), which the limit does "
-        "not have. The stage profile below shows which of these costs what.",
+        "not have. It takes the robots in blocks of about 500 readings: neighbours and metrics "
+        "robot by robot, then the block's normals in one call and the flocking terms of all its "
+        "readings in one vectorised pass, then the moves (`absolute._run`). The stage profile "
+        "below shows which of these costs what.",
         "",
         md_table(
             lim,
