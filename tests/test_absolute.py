@@ -151,3 +151,13 @@ def test_one_step_is_the_robot_by_robot_sensor_and_controller(scenario):
         )[:3]
         assert tuple(poses[0, 1, i]) == expected
     assert big > 0  # the libm path of the rotation was taken
+
+
+@pytest.mark.parametrize("heading", [0.7, 2.0, 3.6, 4.0, 5.5, -2.5])
+def test_lone_robot_without_target_rests_whatever_its_heading(scenario, heading):
+    # no neighbour and a static reference: F + M = 0, whose body-frame rotation has signed
+    # zeros; atan2(+0, -0) = pi once made a robot heading into the third quadrant spin
+    scen = scenario.with_(kind="static", n_steps=50)
+    pose0 = np.array([[[0.5, -0.2, heading]]])
+    _, _, poses = absolute.run_arrays(scen, pose0, kernel_states(1, "t", n_runs=1), True, True, [])
+    np.testing.assert_array_equal(poses[0, :, 0, :], np.broadcast_to(pose0[0, 0], (51, 3)))

@@ -157,3 +157,8 @@ def test_arc_with_kept_cos_sin_is_the_arc(theta, vl, vr, x0):
     )
     assert (x1, y1, th1) == diff_drive_step(x0, 1.0, theta, vl, vr, AXLE, 0.05)
     assert (c1, s1) == (math.cos(th1), math.sin(th1))
+
+
+@pytest.mark.parametrize("xx, xy", [(0.0, 0.0), (-0.0, 0.0), (-0.0, -0.0), (0.0, -0.0)])
+def test_zero_target_gives_zero_wheel_speeds(xx, xy):
+    assert wheel_speeds(xx, xy, 0.6, 2.0, AXLE, VMAX) == (0.0, 0.0)

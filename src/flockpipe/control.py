@@ -90,9 +90,11 @@ def wheel_speeds(xx, xy, k_u, k_w, axle, v_max):
     alpha = atan2(X_y, X_x), v = K_u |X| cos(alpha), omega = K_w alpha,
     v_l,r = v -+ omega L / 2; if a wheel exceeds v_max both are scaled by the same factor,
     which keeps the curvature omega / v of the commanded arc. |X| cos(alpha) is X_x itself,
-    which is how v is computed (no hypot, no cosine).
+    which is how v is computed (no hypot, no cosine). A zero target (no neighbour and no
+    migration) gives alpha = 0, so the robot rests: atan2 of signed zeros is +-pi for
+    X = (-0, +-0), which a robot heading into the third quadrant gets from rotating F + M = 0.
     """
-    alpha = math.atan2(xy, xx)
+    alpha = math.atan2(xy, xx) if xx != 0.0 or xy != 0.0 else 0.0
     v = k_u * xx
     omega = k_w * alpha
     vl = v - 0.5 * omega * axle
