@@ -39,7 +39,7 @@ STAGES = ("neighbours", "metrics", "noise", "terms", "controller")
 
 @nb.njit(cache=True, error_model="numpy")
 def _replay(poses, level, use_cells, ks, state, range2, eps, prm):
-    D, z_min, sig_r, sig_b = prm[0], prm[1], prm[9], prm[10]
+    D = prm[0]
     n = poses.shape[2]
     nbr = np.empty(n, np.int64)
     work = scratch(n)
@@ -78,7 +78,7 @@ def _replay(poses, level, use_cells, ks, state, range2, eps, prm):
             if level >= 2:
                 fill_normal(state, nrm[: 2 * count])
             if level >= 3:
-                _flocking_terms(dxs, dys, nrm, count, sig_r, sig_b, D, z_min, tx, ty)
+                _flocking_terms(dxs, dys, nrm, count, prm, tx, ty)
             if level >= 4:
                 move_block(
                     i0, i1, seg, tx, ty, fxs, fys, x, y, th, cth, sth, True, 0.1, 0.1, prm,

@@ -54,26 +54,34 @@ NEIGHBOUR_MODES = ("auto", "all", "cells")
 READING_BLOCK = 512
 
 
+@nb.njit(inline="always")
+def _reading_term(dx, dy, n_range, sig_r, c, sn, D, z_min):
+    """Flocking term u(z') r' / z' (eq. 2) of the reading r' of offset (dx, dy) with range
+    normal n_range and the bearing error's cosine and sine c, sn."""
+    rx, ry = noisy_rotation(dx, dy, n_range, sig_r, c, sn)
+    return flocking_term(rx, ry, math.sqrt(rx * rx + ry * ry), D, z_min)
+
+
 @nb.njit(cache=True, error_model="numpy")
-def _flocking_terms(dxs, dys, nrm, count, sig_r, sig_b, D, z_min, tx, ty):
+def _flocking_terms(dxs, dys, nrm, count, prm, tx, ty):
     """Flocking terms u(z') r' / z' (eq. 2) of the noisy readings r' of the offsets dxs, dys.
 
     Reading r uses the standard normals nrm[2 r] (range) and nrm[2 r + 1] (bearing), drawn in
-    that order as :func:`flockpipe.sensing.noisy_offset` draws them. The pass over all readings
-    is branch-free and vectorised (Taylor polynomials for the bearing rotation); the rare
-    readings with a bearing error beyond their range are then redone with libm, so every term
-    is the one ``flocking_term(noisy_offset(...))`` gives, to the last bit.
+    that order as :func:`flockpipe.sensing.noisy_offset` draws them; ``prm`` as from
+    :func:`kernel_params`. The pass over all readings is branch-free and vectorised (Taylor
+    polynomials for the bearing rotation); the rare readings with a bearing error beyond their
+    range are then redone with libm, so every term is the one ``flocking_term(noisy_offset(...))``
+    gives, to the last bit.
     """
+    D, z_min, sig_r, sig_b = prm[0], prm[1], prm[9], prm[10]
     for r in range(count):
         c, sn = taylor_cos_sin(sig_b * nrm[2 * r + 1])
-        rx, ry = noisy_rotation(dxs[r], dys[r], nrm[2 * r], sig_r, c, sn)
-        tx[r], ty[r] = flocking_term(rx, ry, math.sqrt(rx * rx + ry * ry), D, z_min)
+        tx[r], ty[r] = _reading_term(dxs[r], dys[r], nrm[2 * r], sig_r, c, sn, D, z_min)
     for r in range(count):
         a = sig_b * nrm[2 * r + 1]
         if abs(a) > SMALL_ANGLE:
             c, sn = cos_sin(a)
-            rx, ry = noisy_rotation(dxs[r], dys[r], nrm[2 * r], sig_r, c, sn)
-            tx[r], ty[r] = flocking_term(rx, ry, math.sqrt(rx * rx + ry * ry), D, z_min)
+            tx[r], ty[r] = _reading_term(dxs[r], dys[r], nrm[2 * r], sig_r, c, sn, D, z_min)
 
 
 @nb.njit(inline="always")
@@ -181,8 +189,7 @@ def _run(
     not change the numbers. No N x N matrix is stored.
     """
     traj_code, amp, period = traj
-    D, dt, sig_r, sig_b = prm[0], prm[8], prm[9], prm[10]
-    z_min = prm[1]
+    D, dt = prm[0], prm[8]
     n = pose0.shape[0]
     x = pose0[:, 0].copy()
     y = pose0[:, 1].copy()
@@ -236,7 +243,7 @@ def _run(
             )  # fmt: skip
             if not last:
                 fill_normal(state, nrm[: 2 * count])
-                _flocking_terms(dxs, dys, nrm, count, sig_r, sig_b, D, z_min, tx, ty)
+                _flocking_terms(dxs, dys, nrm, count, prm, tx, ty)
                 move_block(
                     i0, i1, seg, tx, ty, fxs, fys, x, y, th, cth, sth, kin, vrx, vry, prm,
                     nx, ny, nth, ncth, nsth,
