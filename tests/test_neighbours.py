@@ -65,12 +65,13 @@ def test_cell_list_equals_all_pairs(n, spread, kmax, seed):
     assert_same(xy, min(kmax, n - 1))
 
 
-@pytest.mark.parametrize("seed", [0, 1])
-def test_verlet_lists_follow_a_moving_flock(seed):
+@pytest.mark.parametrize("seed, kmax", [(0, 3), (1, 3), (2, 1), (3, 4), (4, 6)])
+def test_verlet_lists_follow_a_moving_flock(seed, kmax):
     """Robots moving up to 0.04 m a step: the Verlet lists give the all-pairs answer every
-    step, are reused between rebuilds, and are rebuilt once someone moved skin / 2."""
+    step, are reused between rebuilds, and are rebuilt once someone moved skin / 2. kmax up
+    to KNN_IN_REGISTERS = 4 takes the kNN kept in registers, 6 the buffer in memory."""
     rng = np.random.default_rng(seed)
-    n, kmax = 60, 3
+    n = 60
     xy = rng.uniform(-3.0, 3.0, size=(n, 2))
     xy[:20] *= 0.2  # a dense core: more than the 32 candidates a robot gets at first
     lists = verlet_lists(n)

@@ -22,6 +22,7 @@ import math
 import numba as nb
 import numpy as np
 
+from flockpipe.indexing import ix
 from flockpipe.metrics import knn_insert
 
 # Cell side h = R_w times this factor: a robot of a cell two rings away is then strictly farther
@@ -123,24 +124,35 @@ def _rank_sort(src, dst, m):
 
 
 @nb.njit(inline="always")
+def _insert4(b0, b1, b2, b3, d):
+    """d carried through the sorted b0 <= b1 <= b2 <= b3 by min / max: branch-free insertion
+    (distances arrive in random order, so a branching insertion mispredicts often)."""
+    b0, d = min(b0, d), max(b0, d)
+    b1, d = min(b1, d), max(b1, d)
+    b2, d = min(b2, d), max(b2, d)
+    return b0, b1, b2, min(b3, d)
+
+
+@nb.njit(inline="always")
+def _store_knn(knn, kmax, b0, b1, b2, b3):
+    """The first kmax (<= KNN_IN_REGISTERS) of b0 .. b3 into knn."""
+    for p, b in enumerate((b0, b1, b2, b3)):
+        if p < kmax:
+            knn[p] = b
+
+
+@nb.njit(inline="always")
 def _knn_of_neighbours(nd2, m, knn, kmax):
     """The kmax nearest from the neighbours within R_w, which hold them whenever m >= kmax.
 
-    Branch-free insertion: each distance is carried through the sorted buffer by min / max
-    (the order of arrival is random, so a branching insertion mispredicts often). Up to
-    KNN_IN_REGISTERS nearest the buffer is four scalars instead of an array in memory.
+    Branch-free insertion (:func:`_insert4`); up to KNN_IN_REGISTERS nearest the buffer is four
+    scalars instead of an array in memory.
     """
     if kmax <= KNN_IN_REGISTERS:
         b0 = b1 = b2 = b3 = np.inf
         for q in range(m):
-            d = nd2[q]
-            b0, d = min(b0, d), max(b0, d)
-            b1, d = min(b1, d), max(b1, d)
-            b2, d = min(b2, d), max(b2, d)
-            b3 = min(b3, d)
-        for p, b in enumerate((b0, b1, b2, b3)):
-            if p < kmax:
-                knn[p] = b
+            b0, b1, b2, b3 = _insert4(b0, b1, b2, b3, nd2[q])
+        _store_knn(knn, kmax, b0, b1, b2, b3)
         return min(m, kmax)
     for p in range(kmax):
         knn[p] = np.inf
@@ -292,27 +304,41 @@ def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work, dxs, dys, off):
     xi = x[i]
     yi = y[i]
     m = 0
+    b0 = b1 = b2 = b3 = np.inf  # the KNN_IN_REGISTERS nearest within R_w, found on the way
     for k in range(start[i], start[i + 1]):
-        j = cand[k]
-        dx = x[j] - xi
-        dy = y[j] - yi
+        j = cand[ix(k)]
+        dx = x[ix(j)] - xi
+        dy = y[ix(j)] - yi
         d2 = dx * dx + dy * dy
-        nbr[m] = j
-        nd2[m] = d2
-        dxs[off + m] = dx
-        dys[off + m] = dy
-        m += d2 <= range2
-    if kmax == 0 or m >= kmax:
+        nbr[ix(m)] = j
+        nd2[ix(m)] = d2
+        dxs[ix(off + m)] = dx
+        dys[ix(off + m)] = dy
+        near = d2 <= range2
+        m += near
+        b0, b1, b2, b3 = _insert4(b0, b1, b2, b3, d2 if near else np.inf)
+    if m < kmax:
+        return m, _knn_of_all(x, y, i, knn, kmax)
+    if kmax > KNN_IN_REGISTERS:
         return m, _knn_of_neighbours(nd2, m, knn, kmax)
-    return m, _knn_of_all(x, y, i, knn, kmax)
+    _store_knn(knn, kmax, b0, b1, b2, b3)
+    return m, kmax
 
 
-@nb.njit(cache=True)
+@nb.njit(inline="always")
 def _knn_of_all(x, y, i, knn, kmax):
-    """The kmax nearest of robot i among all robots (fewer than kmax within R_w): kept out of
-    line, as the rare fallback inlined made the neighbour loop slower in a micro-benchmark
-    (3.8 against 3.3 ns per candidate)."""
-    return _knn_scan(x[i], y[i], i, 0, x.size, np.arange(x.size), x, y, knn, 0, kmax)
+    """The kmax nearest of robot i among all robots (fewer than kmax within R_w). Inlined: as
+    an out-of-line call, this rare fallback made the whole neighbour loop 45 % slower (28.1
+    against 18.9 ms for the 2400 steps of a 100-robot flock, session 4 micro-benchmark)."""
+    xi = x[i]
+    yi = y[i]
+    filled = 0
+    for j in range(x.size):
+        if j != i:
+            dx = x[j] - xi
+            dy = y[j] - yi
+            filled = knn_insert(knn, filled, kmax, dx * dx + dy * dy)
+    return filled
 
 
 def neighbours_of(x: np.ndarray, y: np.ndarray, r_w: float, kmax: int, cells: bool = True):

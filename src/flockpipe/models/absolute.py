@@ -7,7 +7,7 @@ one linear coefficient ``motor_gain`` (Section 3.2), calibrated against sub-uM. 
 in one numba kernel (parallel over runs when numba has more than one thread). Neighbours come
 from Verlet lists refreshed by an all-pairs pass every few steps or, for large flocks, from a
 cell list (``neighbours.py``), with bit-identical results: the cost of a step grows as O(N)
-instead of O(N^2). A step takes the robots in blocks of a few hundred readings: neighbours
+instead of O(N^2). A step takes the robots in blocks of a few thousand readings: neighbours
 first, then the block's normal draws in one go and its flocking terms in one vectorised pass,
 then each robot's move. The numbers are those of a robot-by-robot loop (same draws in the same
 order, same arithmetic), whatever the block size.
@@ -21,6 +21,7 @@ import numba as nb
 import numpy as np
 
 from flockpipe.control import body_target, flocking_term, holonomic_velocity, wheel_speeds
+from flockpipe.indexing import ix
 from flockpipe.kinematics import diff_drive_arc
 from flockpipe.metrics import accumulate_knn, check_ks
 from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
@@ -50,8 +51,10 @@ NEIGHBOUR_MODES = ("auto", "all", "cells")
 
 
 # Readings gathered (robot by robot) before their noise and flocking terms are computed in one
-# pass; a block holds up to this many plus one robot's candidates (N - 1 at most).
-READING_BLOCK = 512
+# pass; a block holds up to this many plus one robot's candidates (N - 1 at most). A step of a
+# 100-robot flock (about 1,800 readings) is one block: each block costs calls and loop set-ups,
+# and with blocks of 512 readings `flockpipe bench mma --n 100` was 4 % slower, with 128 20 %.
+READING_BLOCK = 4096
 
 
 @nb.njit(inline="always")
@@ -97,7 +100,7 @@ def gather_block(
     count = 0
     i1 = i0
     while i1 < n and count < block:
-        seg[i1] = count
+        seg[ix(i1)] = count
         if use_cells:
             m, filled = gather(x, y, i1, grid, range2, kmax, knn, nbr, work, dxs, dys, count)
         else:
@@ -110,7 +113,7 @@ def gather_block(
             accumulate_knn(knn, ks, D, eps, mc, md)
         count += m
         i1 += 1
-    seg[i1] = count
+    seg[ix(i1)] = count
     return i1, count
 
 
@@ -144,16 +147,18 @@ def move_block(
     tx, ty (seg as from :func:`gather_block`), then its move (:func:`_robot_move`) into nx, ny,
     nth, ncth, nsth. The sums are a pass of their own so that the robots' sums overlap (and
     the function is not inlined: 3 to 5 % faster in whole runs of `flockpipe bench`)."""
-    for i in range(i0, i1):
+    for q in range(i0, i1):
+        i = ix(q)
         fx = 0.0
         fy = 0.0
         for r in range(seg[i], seg[i + 1]):
-            fx += tx[r]
-            fy += ty[r]
+            fx += tx[ix(r)]
+            fy += ty[ix(r)]
         m = seg[i + 1] - seg[i]
         fxs[i] = fx / m if m else 0.0
         fys[i] = fy / m if m else 0.0
-    for i in range(i0, i1):
+    for q in range(i0, i1):
+        i = ix(q)
         nx[i], ny[i], nth[i], ncth[i], nsth[i] = _robot_move(
             i, x, y, th, cth, sth, fxs[i], fys[i], kin, vrx, vry, prm
         )

@@ -32,6 +32,7 @@ from flockpipe.geometry import (
     transition_zone_probabilities,
     zone_radii,
 )
+from flockpipe.indexing import ix
 from flockpipe.metrics import check_ks
 from flockpipe.models.base import Result, metrics_frame, provenance
 from flockpipe.rng import kernel_states, next_u64, uniform
@@ -262,7 +263,7 @@ def run_chains(n_chains, n_steps, fractions, table, md_table, state, md_out, sta
         for ik in range(n_k):
             acc = 0.0
             for c in range(n_chains):
-                acc += md_table[cur[c], ik]
+                acc += md_table[ix(cur[c]), ik]
             md_out[k, ik] = acc * inv
         if record:
             states_out[k, :] = cur
@@ -270,7 +271,7 @@ def run_chains(n_chains, n_steps, fractions, table, md_table, state, md_out, sta
             break
         u = np.uint64(0)
         for c in range(n_chains):  # one alias draw from 32 random bits; one 64-bit draw per pair
-            s = cur[c]
+            s = ix(cur[c])
             if rows[s, 1] < 0:
                 build_row(s, pmfs, sid, counts, rows, packed, scratch)
             if c & 1 == 0:
@@ -279,7 +280,7 @@ def run_chains(n_chains, n_steps, fractions, table, md_table, state, md_out, sta
             else:
                 v = u >> _S32
             prod = v * np.uint64(rows[s, 1])  # slot: high word; uniform fraction: low word
-            e = packed[rows[s, 0] + np.int64(prod >> _S32)]
+            e = packed[ix(rows[s, 0]) + (prod >> _S32)]
             keep = (prod & _U32) < (e >> _S32)
             cur[c] = np.int64((e >> _S16) & _U16) if keep else np.int64(e & _U16)
 
