@@ -285,7 +285,7 @@ def refresh_verlet(x, y, reach, skin, lists):
         for j in range(n):
             dx = x[j] - xi
             dy = y[j] - yi
-            cand[pos] = j
+            cand[ix(pos)] = j
             pos += (dx * dx + dy * dy <= reach2) & (j != i)
     start[n] = pos
     x_ref[:] = x
@@ -294,24 +294,29 @@ def refresh_verlet(x, y, reach, skin, lists):
 
 
 @nb.njit(inline="always")
-def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work, dxs, dys, off):
+def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work, dxs, dys, off, small_k=False):
     """:func:`gather` through the Verlet lists (same neighbours, offsets and kNN, same order).
 
-    dxs, dys need room for robot i's whole candidate list from off on (N - 1 at most).
+    dxs, dys need room for robot i's whole candidate list from off on (N - 1 at most). The
+    KNN_IN_REGISTERS nearest within R_w are kept on the way; a larger kmax takes the buffer
+    of :func:`_knn_of_neighbours`. A caller that knows kmax <= KNN_IN_REGISTERS passes a literal
+    ``small_k=True``: the compiled loop then holds no other kNN path (whose mere presence made
+    whole 100-robot runs 3 to 4 % slower) and keeps no squared distances in ``work``.
     """
     cand, start, _, _ = lists
     nd2 = work[0]
     xi = x[i]
     yi = y[i]
     m = 0
-    b0 = b1 = b2 = b3 = np.inf  # the KNN_IN_REGISTERS nearest within R_w, found on the way
+    b0 = b1 = b2 = b3 = np.inf
     for k in range(start[i], start[i + 1]):
         j = cand[ix(k)]
         dx = x[ix(j)] - xi
         dy = y[ix(j)] - yi
         d2 = dx * dx + dy * dy
         nbr[ix(m)] = j
-        nd2[ix(m)] = d2
+        if not small_k:
+            nd2[ix(m)] = d2
         dxs[ix(off + m)] = dx
         dys[ix(off + m)] = dy
         near = d2 <= range2
@@ -319,7 +324,7 @@ def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work, dxs, dys, off):
         b0, b1, b2, b3 = _insert4(b0, b1, b2, b3, d2 if near else np.inf)
     if m < kmax:
         return m, _knn_of_all(x, y, i, knn, kmax)
-    if kmax > KNN_IN_REGISTERS:
+    if not small_k and kmax > KNN_IN_REGISTERS:
         return m, _knn_of_neighbours(nd2, m, knn, kmax)
     _store_knn(knn, kmax, b0, b1, b2, b3)
     return m, kmax

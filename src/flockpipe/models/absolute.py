@@ -26,6 +26,7 @@ from flockpipe.kinematics import diff_drive_arc
 from flockpipe.metrics import accumulate_knn, check_ks
 from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
 from flockpipe.neighbours import (
+    KNN_IN_REGISTERS,
     VERLET_SKIN,
     build_grid,
     gather,
@@ -94,7 +95,28 @@ def gather_block(
 ):  # fmt: skip
     """Gather robots i0, i0 + 1, ... until the block holds ``block`` readings: their offsets go
     to dxs, dys (robot i's from seg[i] to seg[i + 1]) and, with ``metrics``, their M_c,k and
-    M_d,k (eqs. 3, 4) are added to mc, md. Returns (first robot after the block, readings)."""
+    M_d,k (eqs. 3, 4) are added to mc, md. Returns (first robot after the block, readings).
+
+    The robots' loop is compiled twice: for kmax <= KNN_IN_REGISTERS (the paper's k = 3)
+    without the kNN path of larger k (``small_k`` of :func:`flockpipe.neighbours.gather_verlet`).
+    """
+    if ks.size and ks[-1] > KNN_IN_REGISTERS:
+        return _gather_robots(
+            x, y, i0, block, use_cells, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
+            metrics, D, eps, mc, md, False,
+        )  # fmt: skip
+    return _gather_robots(
+        x, y, i0, block, use_cells, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
+        metrics, D, eps, mc, md, True,
+    )  # fmt: skip
+
+
+@nb.njit(inline="always")
+def _gather_robots(
+    x, y, i0, block, use_cells, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
+    metrics, D, eps, mc, md, small_k,
+):  # fmt: skip
+    """:func:`gather_block` for a literal ``small_k``."""
     n = x.size
     kmax = ks[-1] if ks.size else 0
     count = 0
@@ -105,7 +127,7 @@ def gather_block(
             m, filled = gather(x, y, i1, grid, range2, kmax, knn, nbr, work, dxs, dys, count)
         else:
             m, filled = gather_verlet(
-                x, y, i1, lists, range2, kmax, knn, nbr, work, dxs, dys, count
+                x, y, i1, lists, range2, kmax, knn, nbr, work, dxs, dys, count, small_k
             )
         if metrics:
             for q in range(filled):
