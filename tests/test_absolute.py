@@ -110,7 +110,8 @@ def test_one_step_is_the_robot_by_robot_sensor_and_controller(scenario):
     from flockpipe.control import body_target, flocking_term, wheel_speeds
     from flockpipe.kinematics import diff_drive_arc
     from flockpipe.rng import normal
-    from flockpipe.sensing import SMALL_ANGLE, noisy_offset
+    from flockpipe.sensing import noisy_offset
+    from flockpipe.trig import SMALL_ANGLE
 
     scen = scenario.with_(n_steps=1, bearing_noise=0.4)
     c, r, se = scen.controller, scen.robot, scen.sensing

@@ -11,6 +11,7 @@ from flockpipe.control import (
     action,
     action_np,
     controller_step,
+    flocking_term,
     flocking_vector,
     holonomic_velocity,
     migration_vector,
@@ -24,6 +25,17 @@ D, ZMIN, AXLE, VMAX = 0.6, 0.14, 0.1054, 0.81
 
 def test_action_zero_at_desired_distance():
     assert action(D, D, ZMIN) == pytest.approx(0.0, abs=1e-15)
+    assert flocking_term(D, 0.0, D, D, ZMIN) == (0.0, 0.0)  # exactly, in the one-division form
+
+
+@given(st.floats(1e-3, 3.0), st.floats(-math.pi, math.pi))
+def test_flocking_term_is_u_of_z_over_z_times_r(z, b):
+    """u(z) r / z with one division (clamp at z_min included) against eq. 2 as written."""
+    rx, ry = z * math.cos(b), z * math.sin(b)
+    tx, ty = flocking_term(rx, ry, z, D, ZMIN)
+    g = action(z, D, ZMIN) / z
+    scale = abs(g) * z + 1e-300
+    assert abs(tx - g * rx) <= 1e-14 * scale and abs(ty - g * ry) <= 1e-14 * scale
 
 
 @given(st.floats(min_value=0.15, max_value=0.599))
@@ -134,14 +146,14 @@ def test_controller_step_drives_towards_far_neighbour():
 
 @given(st.floats(-0.5, 0.5))
 def test_cos_sin_polynomials_agree_with_libm(a):
-    from flockpipe.sensing import cos_sin
+    from flockpipe.trig import cos_sin
 
     c, s = cos_sin(a)
     assert abs(c - math.cos(a)) <= 2.3e-16 and abs(s - math.sin(a)) <= 2.3e-16
 
 
 def test_cos_sin_beyond_the_polynomials_is_libm():
-    from flockpipe.sensing import SMALL_ANGLE, cos_sin
+    from flockpipe.trig import SMALL_ANGLE, cos_sin
 
     for a in (SMALL_ANGLE + 1e-9, -0.9, 3.0, -40.0):
         assert cos_sin(a) == (math.cos(a), math.sin(a))
@@ -149,14 +161,28 @@ def test_cos_sin_beyond_the_polynomials_is_libm():
 
 @given(st.floats(-5.0, 5.0), st.floats(-0.81, 0.81), st.floats(-0.81, 0.81), st.floats(-20.0, 20.0))
 def test_arc_with_kept_cos_sin_is_the_arc(theta, vl, vr, x0):
-    """diff_drive_arc (cos / sin of heading kept by the caller) moves like diff_drive_step."""
+    """diff_drive_arc (cos / sin of heading kept by the caller) moves like diff_drive_step,
+    and the cos / sin it returns (by angle addition) are those of the new heading."""
     from flockpipe.kinematics import diff_drive_arc
 
     x1, y1, th1, c1, s1 = diff_drive_arc(
         x0, 1.0, theta, math.cos(theta), math.sin(theta), vl, vr, AXLE, 0.05
     )
     assert (x1, y1, th1) == diff_drive_step(x0, 1.0, theta, vl, vr, AXLE, 0.05)
-    assert (c1, s1) == (math.cos(th1), math.sin(th1))
+    assert abs(c1 - math.cos(th1)) <= 7e-16 and abs(s1 - math.sin(th1)) <= 7e-16
+
+
+def test_kept_cos_sin_stay_on_the_heading_over_a_long_run():
+    """A kernel carries cos / sin of heading from arc to arc: after 10,000 turning periods
+    they are still those of the accumulated heading, and of norm 1."""
+    from flockpipe.kinematics import diff_drive_arc
+
+    x, y, th, c, s = 0.0, 0.0, 0.3, math.cos(0.3), math.sin(0.3)
+    rng = np.random.default_rng(2)
+    for vl, vr in rng.uniform(-0.81, 0.81, size=(10_000, 2)):
+        x, y, th, c, s = diff_drive_arc(x, y, th, c, s, vl, vr, AXLE, 0.05)
+    assert abs(c - math.cos(th)) < 1e-12 and abs(s - math.sin(th)) < 1e-12
+    assert abs(c * c + s * s - 1.0) < 1e-13
 
 
 @pytest.mark.parametrize("xx, xy", [(0.0, 0.0), (-0.0, 0.0), (-0.0, -0.0), (0.0, -0.0)])

@@ -60,10 +60,16 @@ def flocking_term(rx, ry, z, D, z_min):
     """One neighbour's term u(z) r / z of the flocking vector, r = (rx, ry) sensed at range z.
 
     z is |r|, passed in because a caller often knows it without a square root. z = 0 (no
-    bearing) gives a zero term.
+    bearing) gives a zero term. With z_c = max(z, z_min) (the clamp of :func:`action`),
+    u(z_c) / z = (z_c^7 - D^7) / (z_c^7 z): one division instead of two (D / z_c, then u / z),
+    which is what bounds a vectorised pass over readings.
     """
     if z > 0.0:
-        g = action(z, D, z_min) / z
+        zc = max(z, z_min)
+        zc2 = zc * zc
+        p7 = zc2 * zc2 * zc2 * zc
+        d2 = D * D
+        g = (p7 - d2 * d2 * d2 * D) / (p7 * z)
         return g * rx, g * ry
     return 0.0, 0.0
 

@@ -16,42 +16,7 @@ import numba as nb
 import numpy as np
 
 from flockpipe.rng import normal, uniform
-
-# Below this |angle| the Taylor polynomials of cos (to x^14) and sin (to x^15) are exact to double
-# rounding (the first term left out is below 1e-18); larger bearing errors use libm.
-SMALL_ANGLE = 0.5
-# Taylor coefficients in a^2, highest degree first: cos a = sum (-1)^k a^2k / (2k)!, and sin a =
-# a * sum (-1)^k a^2k / (2k + 1)!, k = 7 .. 0.
-_COS = np.array([(-1.0) ** k / math.factorial(2 * k) for k in range(7, -1, -1)])
-_SIN = np.array([(-1.0) ** k / math.factorial(2 * k + 1) for k in range(7, -1, -1)])
-
-
-@nb.njit(inline="always")
-def taylor_cos_sin(a):
-    """(cos a, sin a) by Horner polynomials, exact to rounding for |a| <= SMALL_ANGLE only.
-
-    Branch-free, so a loop over readings that calls it can be vectorised; such a loop must
-    redo the readings with |a| > SMALL_ANGLE through :func:`cos_sin`.
-    """
-    a2 = a * a
-    c = 0.0
-    sn = 0.0
-    for k in range(_COS.size):  # Horner, highest degree first
-        c = c * a2 + _COS[k]
-        sn = sn * a2 + _SIN[k]
-    return c, sn * a
-
-
-@nb.njit(inline="always")
-def cos_sin(a):
-    """(cos a, sin a): Horner polynomials for |a| <= 0.5 (exact to rounding), libm beyond.
-
-    Bearing errors are a few tenths of a radian at most, and the polynomials cost a third of
-    libm's cos and sin: the rotation of every reading is a hot spot of uM-A.
-    """
-    if abs(a) > SMALL_ANGLE:
-        return math.cos(a), math.sin(a)
-    return taylor_cos_sin(a)
+from flockpipe.trig import cos_sin
 
 
 @nb.njit(inline="always")

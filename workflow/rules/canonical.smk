@@ -82,7 +82,9 @@ rule perturbation_mma:
         runs=REPS["perturbation"],
         traj=MMC_TRAJ,
         ks=lambda wc: config["metrics"]["k"],
-        code=code_fingerprint(*CODE_CORE, "models/absolute.py", "calibration/sysid.py"),
+        code=code_fingerprint(
+            *CODE_CORE, "models/absolute.py", "neighbours.py", "calibration/sysid.py"
+        ),
     script:
         "../scripts/perturbation_runs.py"
 

@@ -16,6 +16,8 @@ CODE_CORE = [
     "metrics.py",
     "rng.py",
     "scenario.py",
+    "trig.py",
+    "indexing.py",
     "models/base.py",
 ]
 

@@ -37,7 +37,8 @@ from flockpipe.neighbours import (
 )
 from flockpipe.rng import fill_normal, kernel_states
 from flockpipe.scenario import Scenario, initial_poses, reference_velocity
-from flockpipe.sensing import SMALL_ANGLE, cos_sin, noisy_rotation, taylor_cos_sin
+from flockpipe.sensing import noisy_rotation
+from flockpipe.trig import SMALL_ANGLE, cos_sin, taylor_cos_sin
 
 MODEL_NAMES = {True: "mma", False: "mma-nokin"}
 
