@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 import time
 import types
 
@@ -29,14 +30,25 @@ from flockpipe.metrics import check_ks, metrics_of_positions
 from flockpipe.scenario import Scenario, initial_poses, reference_velocity
 
 
-def interpreted(module: types.ModuleType) -> types.SimpleNamespace:
-    """The module's numba functions as plain Python: same code, callees rebound to Python."""
-    ns = dict(vars(module))
-    for name, obj in vars(module).items():
+def _python_globals(module_name: str, done: dict[str, dict]) -> dict:
+    """The globals of a module with every numba function in them replaced by its Python source
+    function, itself running on the Python globals of the module that defines it (so a callee
+    imported from another module, e.g. ``trig.cos_sin`` in ``kinematics``, is Python too)."""
+    if module_name in done:
+        return done[module_name]
+    ns = dict(vars(sys.modules[module_name]))
+    done[module_name] = ns
+    for name, obj in list(ns.items()):
         func = getattr(obj, "py_func", None)
         if func is not None:
-            ns[name] = types.FunctionType(func.__code__, ns, name, func.__defaults__)
-    return types.SimpleNamespace(**ns)
+            home = _python_globals(func.__module__, done)
+            ns[name] = types.FunctionType(func.__code__, home, name, func.__defaults__)
+    return ns
+
+
+def interpreted(module: types.ModuleType) -> types.SimpleNamespace:
+    """The module's numba functions as plain Python: same code, callees rebound to Python."""
+    return types.SimpleNamespace(**_python_globals(module.__name__, {}))
 
 
 IMPLEMENTATIONS = {

@@ -11,6 +11,7 @@ The difference between consecutive stages is the cost of the stage added.
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 
@@ -37,57 +38,65 @@ from flockpipe.scenario import Scenario
 STAGES = ("neighbours", "metrics", "noise", "terms", "controller")
 
 
-@nb.njit(cache=True, error_model="numpy")
-def _replay(poses, level, use_cells, ks, state, range2, eps, prm):
-    D = prm[0]
-    n = poses.shape[2]
-    nbr = np.empty(n, np.int64)
-    work = scratch(n)
-    knn = np.empty(ks[-1])
-    cap = READING_BLOCK + n
-    dxs, dys, tx, ty = np.empty(cap), np.empty(cap), np.zeros(cap), np.zeros(cap)
-    nrm = np.zeros(2 * cap)
-    seg = np.empty(n + 1, np.int64)
-    fxs, fys = np.empty(n), np.empty(n)
-    nx, ny, nth, ncth, nsth = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    order = np.empty(n, np.int64)
-    xs = np.empty(n)
-    ys = np.empty(n)
-    r_w = math.sqrt(range2)
-    grid = build_grid(poses[0, 0], poses[0, 1], r_w, 1, order, xs, ys)
-    lists = verlet_lists(1 if use_cells else n)
-    mc = np.zeros(ks.size)
-    md = np.zeros(ks.size)
-    sink = 0.0
-    for step in range(poses.shape[0]):
-        x = poses[step, 0]
-        y = poses[step, 1]
-        th = poses[step, 2]
-        cth = poses[step, 3]  # the kernel keeps these from the previous step's arc
-        sth = poses[step, 4]
-        if use_cells:
-            grid = build_grid(x, y, r_w, 4 * n + 16, order, xs, ys)
-        else:
-            lists, _ = refresh_verlet(x, y, r_w + VERLET_SKIN, VERLET_SKIN, lists)
-        i0 = 0
-        while i0 < n:
-            i1, count = gather_block(
-                x, y, i0, READING_BLOCK, use_cells, grid, lists, range2, ks, knn, nbr, work,
-                dxs, dys, seg, level >= 1, D, eps, mc, md,
-            )  # fmt: skip
-            if level >= 2:
-                fill_normal(state, nrm[: 2 * count])
-            if level >= 3:
-                _flocking_terms(dxs, dys, nrm, count, prm, tx, ty)
-            if level >= 4:
-                move_block(
-                    i0, i1, seg, tx, ty, fxs, fys, x, y, th, cth, sth, True, 0.1, 0.1, prm,
-                    nx, ny, nth, ncth, nsth,
+@functools.cache
+def _replay(level: int):
+    """The step replayed up to stage ``level``, compiled for that stage: the level is a
+    constant of the compiled code (as a runtime flag it left every stage's code in the loop,
+    and the full replay of a 100-robot run took 30 % longer than the run itself)."""
+
+    @nb.njit(error_model="numpy")
+    def replay(poses, use_cells, ks, state, range2, eps, prm):
+        D = prm[0]
+        n = poses.shape[2]
+        nbr = np.empty(n, np.int64)
+        work = scratch(n)
+        knn = np.empty(ks[-1])
+        cap = READING_BLOCK + n
+        dxs, dys, tx, ty = np.empty(cap), np.empty(cap), np.zeros(cap), np.zeros(cap)
+        nrm = np.zeros(2 * cap)
+        seg = np.empty(n + 1, np.int64)
+        fxs, fys = np.empty(n), np.empty(n)
+        nx, ny, nth, ncth, nsth = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+        order = np.empty(n, np.int64)
+        xs = np.empty(n)
+        ys = np.empty(n)
+        r_w = math.sqrt(range2)
+        grid = build_grid(poses[0, 0], poses[0, 1], r_w, 1, order, xs, ys)
+        lists = verlet_lists(1 if use_cells else n)
+        mc = np.zeros(ks.size)
+        md = np.zeros(ks.size)
+        sink = 0.0
+        for step in range(poses.shape[0]):
+            x = poses[step, 0]
+            y = poses[step, 1]
+            th = poses[step, 2]
+            cth = poses[step, 3]  # the kernel keeps these from the previous step's arc
+            sth = poses[step, 4]
+            if use_cells:
+                grid = build_grid(x, y, r_w, 4 * n + 16, order, xs, ys)
+            else:
+                lists, _ = refresh_verlet(x, y, r_w + VERLET_SKIN, VERLET_SKIN, lists)
+            i0 = 0
+            while i0 < n:
+                i1, count = gather_block(
+                    x, y, i0, READING_BLOCK, use_cells, grid, lists, range2, ks, knn, nbr, work,
+                    dxs, dys, seg, level >= 1, D, eps, mc, md,
                 )  # fmt: skip
-                sink += nx[i0] + ny[i0] + nth[i0] + ncth[i0] + nsth[i0]
-            sink += count + nrm[0] + tx[0]
-            i0 = i1
-    return sink + mc[0] + md[0]
+                if level >= 2:
+                    fill_normal(state, nrm[: 2 * count])
+                if level >= 3:
+                    _flocking_terms(dxs, dys, nrm, count, prm, tx, ty)
+                if level >= 4:
+                    move_block(
+                        i0, i1, seg, tx, ty, fxs, fys, x, y, th, cth, sth, True, 0.1, 0.1, prm,
+                        nx, ny, nth, ncth, nsth,
+                    )  # fmt: skip
+                    sink += nx[i0] + ny[i0] + nth[i0] + ncth[i0] + nsth[i0]
+                sink += count + nrm[0] + tx[0]
+                i0 = i1
+        return sink + mc[0] + md[0]
+
+    return replay
 
 
 def stage_times(scenario: Scenario, poses: np.ndarray, use_cells: bool, repeat: int = 3):
@@ -101,13 +110,14 @@ def stage_times(scenario: Scenario, poses: np.ndarray, use_cells: bool, repeat: 
     ks = np.asarray(scenario.ks, dtype=np.int64)
     fixed = (scenario.sensing.range**2, scenario.eps, kernel_params(scenario))
     state = kernel_states(1, "profile", n_runs=1)[0].copy()
-    _replay(frames[:2], len(STAGES) - 1, use_cells, ks, state, *fixed)  # compile
+    for level in range(len(STAGES)):  # compile every stage's replay before timing any
+        _replay(level)(frames[:2], use_cells, ks, state, *fixed)
     # rounds outside, stages inside: the machine's speed drifts over seconds, and a slow spell
     # then costs every stage of a round alike instead of one stage all its repeats
     out = dict.fromkeys(STAGES, math.inf)
     for _ in range(repeat):
         for level, name in enumerate(STAGES):
             t0 = time.perf_counter()
-            _replay(frames, level, use_cells, ks, state, *fixed)
+            _replay(level)(frames, use_cells, ks, state, *fixed)
             out[name] = min(out[name], time.perf_counter() - t0)
     return out

@@ -110,6 +110,22 @@ def model_options(name: str) -> tuple[dict | None, str]:
     return None, f"skipped: needs {', '.join(missing)}"
 
 
+def bench_cli(model: str, n: int, config: str) -> dict:
+    """``flockpipe bench MODEL --n N --config CONFIG``, run in this process: the measurement the
+    issues name for their speed targets (best of at least 3 runs and 1 s of runs, fresh seeds);
+    its last line is parsed for the speed-up."""
+    import contextlib
+
+    from flockpipe import cli
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        cli.main(["bench", model, "--n", str(n), "--config", config])
+    text = buf.getvalue()
+    wall = float(re.search(r"wall per run \(best run, JIT excluded\): ([0-9.]+) s", text).group(1))
+    return {"model": model, "n": n, "wall_s": wall, "speedup": float(text.split()[-1])}
+
+
 MIN_TIMED_S = 0.5  # short runs are repeated until their wall times add up to this
 MAX_REPEAT = 2000
 
@@ -503,6 +519,7 @@ def write_report(
     prof,
     mma_ref,
     mma_cpu,
+    bench,
     wall_total: float,
     load_end,
 ) -> None:
@@ -552,16 +569,21 @@ def write_report(
     ratio_cpu = mesa_py["cpu_s"] / c100 if c100 else float("nan")
     lim100 = lim[lim["n"] == 100]
     lratio = float(lim100["ratio"].iloc[0]) if not lim100.empty else float("nan")
+
+    def bench_row(n: int, median_wall) -> str:
+        med = f"; median run of the table above {g(120.0 / median_wall)}x" if median_wall else ""
+        return f"`flockpipe bench mma --n {n}`: {g(bench[n]['speedup'])}x (best run){med}"
+
     targets = [
         (
-            "uM-A N = 100 >= 2,000x real time",
-            f"{g(120.0 / m100)}x (CPU seconds: {g(120.0 / c100)}x)" if m100 else "",
-            verdict(bool(m100) and 120.0 / m100 >= TARGETS["mma100"]),
+            "uM-A N = 100 >= 2,000x real time (`flockpipe bench`)",
+            bench_row(100, m100),
+            verdict(bench[100]["speedup"] >= TARGETS["mma100"]),
         ),
         (
-            "uM-A N = 4 >= 20,000x real time",
-            f"{g(120.0 / m4)}x (CPU seconds: {g(120.0 / mma_cpu[4])}x)" if m4 else "",
-            verdict(bool(m4) and 120.0 / m4 >= TARGETS["mma4"]),
+            "uM-A N = 4 >= 20,000x real time (`flockpipe bench`)",
+            bench_row(4, m4),
+            verdict(bench[4]["speedup"] >= TARGETS["mma4"]),
         ),
         (
             "uM-A >= 300x faster than Mesa at N = 100",
@@ -708,6 +730,8 @@ def main(argv: list[str] | None = None) -> int:
     sel = models[models["model"] == "mma"].set_index("n") if "wall_s" in models else None
     mma = {} if sel is None else sel["wall_s"].to_dict()
     mma_cpu = {} if sel is None else sel["cpu_s"].to_dict()
+    print("   flockpipe bench", flush=True)
+    bench = {n: bench_cli("mma", n, args.config) for n in (4, 100)}
     print("2. Mesa peer", flush=True)
     check, mesa_speed = section_mesa(
         scen, args.mesa_n, 6 if args.quick else 20, 240 if args.quick else 2400, args.seed
@@ -738,6 +762,7 @@ def main(argv: list[str] | None = None) -> int:
         prof,
         mma,
         mma_cpu,
+        bench,
         time.perf_counter() - t_start,
         os.getloadavg(),
     )
