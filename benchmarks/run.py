@@ -642,12 +642,14 @@ def write_report(
         "move: no noise, no heading, no wheels, no metrics. uM-A on top: two normal draws and a "
         "rotation per reading (Taylor polynomials of the bearing error), the flocking vector from "
         "the noisy readings, per robot one rotation into the body frame, atan2 of the wheel "
-        "conversion and cos, sin of the arc, and the k nearest for M_c, M_d; uM-A finds its "
-        "neighbours from Verlet lists (an all-pairs pass every few steps), which the limit does "
-        "not have. It takes the robots in blocks of about 500 readings: neighbours and metrics "
-        "robot by robot, then the block's normals in one call and the flocking terms of all its "
-        "readings in one vectorised pass, then the moves (`absolute._run`). The stage profile "
-        "below shows which of these costs what.",
+        "conversion, and the k nearest for M_c, M_d; uM-A finds its neighbours from Verlet "
+        "lists (an all-pairs pass every few steps), which the limit does not have. It takes the "
+        "robots in blocks of up to 4,096 readings (a whole step of a 100-robot flock): "
+        "neighbours and metrics robot by robot, then the block's normals in one call and the "
+        "flocking terms of all its readings in one vectorised pass, then the moves "
+        "(`absolute._run`). The ratio is taken from the median uM-A run (the runs of a 100-robot "
+        "flock differ by seed: 13 to 17 readings per robot and step, 55 to 67 ms). The stage "
+        "profile below shows which of these costs what.",
         "",
         md_table(
             lim,
@@ -680,7 +682,10 @@ def write_report(
         "## Where the time goes",
         "",
         "uM-A, its step replayed on the poses of one run, one stage added at a time "
-        "(`profile_mma.py`; added_s is the cost of the stage, share its part of the total):",
+        "(`profile_mma.py`, each stage's replay compiled on its own; added_s is the cost of the "
+        "stage, share its part of the total). The replay reads recorded poses instead of the "
+        "ones it computes, and its total is above the run's own time: the shares, not the "
+        "seconds, are what it tells.",
         "",
         md_table(stages, {"added_s": g, "share": lambda x: f"{100 * x:.0f} %"}),
         "",
