@@ -237,18 +237,24 @@ def section_mesa(scen: Scenario, stat_n: int, stat_runs: int, speed_steps: int, 
 
 
 def section_limit(scen: Scenario, ns: list[int], repeat: int, seed: int):
+    """The limit kernel (best run) against uM-A (median run, fresh seeds), timed in alternation,
+    one run of each per round: a slow spell of the machine then costs both alike (a block of
+    limit runs of its own once read 44 ms instead of the 29 ms of every other measurement)."""
     rows = []
     for n in ns:
-        lim = limit.time_limit(scen, n, seed, repeat)
-        t = time_model(
-            absolute.simulate, scen.with_(ks=(1,) if n < 4 else scen.ks), n, seed, repeat, 1e9
-        )
+        s = scen.with_(ks=(1,) if n < 4 else scen.ks)
+        absolute.simulate(s.with_(n_steps=3), n, 1, seed, record_traj=False)  # compile
+        lims, walls = [], []
+        for rep in range(max(repeat, 5) if n >= 40 else 40):
+            lims.append(limit.time_limit(scen, n, seed, 1))
+            walls.append(timed(absolute.simulate, s, n, 1, seed + 1 + rep, record_traj=False)[0])
+        lim, mma = min(lims), float(np.median(walls))
         rows.append(
             {
                 "n": n,
                 "limit_s": lim,
-                "mma_s": t["wall_s"],
-                "ratio": t["wall_s"] / lim,
+                "mma_s": mma,
+                "ratio": mma / lim,
                 "limit_robot_steps_per_s": n * scen.n_steps / lim,
             }
         )
