@@ -97,6 +97,11 @@ def test_probability_checks():
         check_probabilities([-0.1, 0.1, 0.1, 0.1])
     with pytest.raises(ValueError):
         check_probabilities([0.1, 0.1, 0.1])
+    for bad in (np.nan, np.inf, 1.5):
+        with pytest.raises(ValueError):
+            check_probabilities([0.1, 0.1, 0.1, bad])
+    ok = check_probabilities([0, 1, 0, 1])
+    assert ok.dtype == np.float64 and ok.tolist() == [0.0, 1.0, 0.0, 1.0]
 
 
 def test_sources_and_options():

@@ -2,8 +2,10 @@
 
 import itertools
 import math
+import os
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from flockpipe.geometry import initial_fractions
@@ -41,12 +43,34 @@ def multinomial_md(q, n, k):
     return total
 
 
-@pytest.mark.parametrize("n_ngb,k", [(3, 3), (9, 3), (19, 5), (23, 10)])
-def test_exact_md_is_the_multinomial_expectation(n_ngb, k):
-    q = np.array([0.15, 0.3, 0.55])
+@pytest.mark.parametrize("n_ngb,k", [(3, 3), (9, 3), (19, 5), (23, 10), (3, 5), (1, 1), (23, 23)])
+@pytest.mark.parametrize(
+    "q", [(0.15, 0.3, 0.55), (0.0, 0.4, 0.6), (0.3, 0.7, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0)]
+)
+def test_exact_md_is_the_multinomial_expectation(n_ngb, k, q):
+    """Also k > N_ngb (the sum stops at N_ngb) and empty or full zones (no 0 * inf)."""
+    q = np.array(q)
     counts, md = meanfield.expected_curves(P, n_ngb, q, 0, [k])
     assert md[0, 0] == pytest.approx(multinomial_md(q, n_ngb, k), abs=1e-12)
     np.testing.assert_allclose(counts[0], n_ngb * q)
+
+
+def test_every_k_of_one_call_equals_its_own_call():
+    q = np.array([0.2, 0.3, 0.5])
+    for md in meanfield.MD_MODES:
+        _, several = meanfield.expected_curves(P, 23, q, 40, [2, 3, 7], md)
+        for i, k in enumerate([2, 3, 7]):
+            _, one = meanfield.expected_curves(P, 23, q, 40, [k], md)
+            np.testing.assert_array_equal(several[:, i], one[:, 0])
+
+
+def test_exact_md_refuses_weights_that_overflow_and_no_k():
+    with pytest.raises(ValueError, match="at least one k"):
+        meanfield.expected_curves(P, 10, [0.2, 0.3, 0.5], 3, [])
+    with pytest.raises(ValueError, match="plugin"):
+        meanfield.expected_curves(P, 2000, [0.2, 0.3, 0.5], 3, [1000])
+    _, md = meanfield.expected_curves(P, 2000, [0.2, 0.3, 0.5], 3, [1000], md="plugin")
+    assert np.all((md >= 0) & (md <= 1))
 
 
 def test_plugin_md_uses_expected_counts():
@@ -56,10 +80,15 @@ def test_plugin_md_uses_expected_counts():
 
 
 def test_expected_counts_follow_the_linear_map():
+    """Every step, before and after the kernel switches to A^B on the step B back."""
     q0 = np.array([0.2, 0.3, 0.5])
-    counts, _ = meanfield.expected_curves(P, 10, q0, 5, [3])
+    steps = 5 * meanfield.POWER_BLOCK + 3
+    counts, _ = meanfield.expected_curves(P, 10, q0 / 2, steps, [3])  # fractions are normalised
     A = meanfield.transition_matrix(P)
-    np.testing.assert_allclose(counts[5], 10 * np.linalg.matrix_power(A, 5) @ q0)
+    for s in range(steps + 1):
+        np.testing.assert_allclose(counts[s], 10 * np.linalg.matrix_power(A, s) @ q0, rtol=1e-13)
+    np.testing.assert_allclose(counts.sum(axis=1), 10.0, rtol=1e-13)
+    assert np.all(counts >= 0)
 
 
 def test_stochastic_mean_converges_to_mean_field():
@@ -93,3 +122,53 @@ def test_simulate_is_one_deterministic_run():
     stat = meanfield.stationary_md(P, 9, [3])
     far = meanfield.simulate(Scenario().with_(n_steps=3000), 10, 1, 1, p=P)
     assert far.metrics["md"].iloc[-1] == pytest.approx(stat[0], abs=1e-6)
+
+
+def transitions_file(path, p_rf):
+    from flockpipe.calibration.transitions import TRANSITIONS
+    from flockpipe.io import write_table
+
+    p = dict(zip(TRANSITIONS, [p_rf, 0.1, 0.05, 0.03], strict=True))
+    rows = [
+        {
+            "traj": "eight",
+            "n": 10,
+            "source": s,
+            "target": t,
+            "count": 1,
+            "total": 10,
+            "p": p.get(f"{s}-{t}", 0.0),
+            "speed": 0.2,
+        }
+        for s in "RFA"
+        for t in "RFA"
+    ]
+    write_table(pd.DataFrame(rows), path, "transitions")
+    return str(path)
+
+
+def test_setup_memo_follows_the_calibration_file(tmp_path):
+    """A run's setup is memoised per argument set; a rewritten calibration file is read anew."""
+    scen = Scenario().with_(n_steps=50)
+    path = transitions_file(tmp_path / "t.parquet", 0.2)
+    first = meanfield.simulate(scen, 10, 1, 0, transitions=path)
+    again = meanfield.simulate(scen, 10, 1, 0, transitions=path)
+    direct = meanfield.simulate(scen, 10, 1, 0, p=[0.2, 0.1, 0.05, 0.03])
+    np.testing.assert_array_equal(first.metrics["md"], again.metrics["md"])
+    np.testing.assert_array_equal(first.metrics["md"], direct.metrics["md"])
+    assert again.metadata["p"] == [0.2, 0.1, 0.05, 0.03]
+    again.metadata["p"][0] = -1.0  # a caller's edit does not reach the memo
+    assert meanfield.simulate(scen, 10, 1, 0, transitions=path).metadata["p"][0] == 0.2
+    transitions_file(path, 0.3)
+    os.utime(path, ns=(1, 1))  # a new version even within the file system's time resolution
+    changed = meanfield.simulate(scen, 10, 1, 0, transitions=path)
+    assert changed.metadata["p"][0] == 0.3
+    assert not np.array_equal(changed.metrics["md"], first.metrics["md"])
+    equal_copy = Scenario().with_(n_steps=50)
+    same = meanfield.simulate(equal_copy, 10, 1, 0, transitions=path)
+    np.testing.assert_array_equal(same.metrics["md"], changed.metrics["md"])
+    table = pd.read_parquet(path)  # a table cannot be frozen: not memoised, same numbers
+    from_table = meanfield.simulate(scen, 10, 1, 0, transitions=table)
+    np.testing.assert_array_equal(from_table.metrics["md"], changed.metrics["md"])
+    with pytest.raises(ValueError, match="md mode"):
+        meanfield.simulate(scen, 10, 1, 0, transitions=path, md="other")

@@ -65,9 +65,11 @@ def time_one_run(
     warm = time.perf_counter() - t0
     best, best_cpu, total, rep = float("inf"), float("inf"), 0.0, 0
     while rep < max(1, repeat) or (total < min_time and rep < max_repeat):
-        t0, c0 = time.perf_counter(), time.process_time()
+        c0 = time.process_time()  # a system call: outside the wall-clock window
+        t0 = time.perf_counter()
         sim(scenario, n_robots, 1, seed + 1 + rep, **options)
-        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        wall = time.perf_counter() - t0
+        cpu = time.process_time() - c0
         best, best_cpu = min(best, wall), min(best_cpu, cpu)
         total, rep = total + wall, rep + 1
     return warm, best, best_cpu

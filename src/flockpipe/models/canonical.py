@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import copy
 import functools
+import math
 import os
 from functools import partial
 from typing import Any
@@ -314,11 +315,16 @@ def md_table(counts: np.ndarray, ks: np.ndarray) -> np.ndarray:
 
 
 def check_probabilities(p) -> np.ndarray:
-    """(p_R-F, p_F-R, p_F-A, p_A-F) as float64, each in [0, 1] and p_F-R + p_F-A <= 1."""
+    """(p_R-F, p_F-R, p_F-A, p_A-F) as float64, each in [0, 1] and p_F-R + p_F-A <= 1.
+
+    The checks run on Python floats: four values, where NumPy's reductions would cost
+    microseconds each (the mean-field model runs in about ten).
+    """
     arr = np.asarray(p, dtype=np.float64).reshape(-1)
-    if arr.size != 4 or not np.all(np.isfinite(arr)):
+    vals = arr.tolist()
+    if len(vals) != 4 or not all(math.isfinite(v) for v in vals):
         raise ValueError(f"need four finite probabilities (R-F, F-R, F-A, A-F), got {p!r}")
-    if np.any(arr < 0) or np.any(arr > 1) or arr[1] + arr[2] > 1 + 1e-12:
+    if not all(0.0 <= v <= 1.0 for v in vals) or vals[1] + vals[2] > 1 + 1e-12:
         raise ValueError(f"probabilities must lie in [0, 1] with p_F-R + p_F-A <= 1, got {arr}")
     return arr
 
@@ -337,7 +343,8 @@ def _calibration(obj: Any, kind: str, derive, *args):
     if isinstance(obj, (str, os.PathLike)):
         stat = os.stat(obj)
         key = (os.fspath(obj), kind, stat.st_mtime_ns, stat.st_size)
-        return copy.deepcopy(_from_file(*key, derive, *args))
+        value = _from_file(*key, derive, *args)
+        return value.copy() if isinstance(value, np.ndarray) else copy.deepcopy(value)
     return derive(obj, *args)
 
 
@@ -364,12 +371,11 @@ def chain_probabilities(
     if source == "recorded":
         if transitions is None:
             raise ValueError("uM-C recorded needs --option transitions=PATH (or p=[...])")
-        from flockpipe.calibration.transitions import recorded_probabilities
+        import flockpipe.calibration.transitions  # noqa: F401 (registers the table's schema)
 
-        rec = _calibration(
-            transitions, "transitions", recorded_probabilities, n_robots, scenario.trajectory.kind
+        return _calibration(
+            transitions, "transitions", _recorded_chain_p, n_robots, scenario.trajectory.kind
         )
-        return check_probabilities(np.where(np.isnan(rec), UNVISITED_P, rec))
     if source == "geometric":
         if gamma is None:
             raise ValueError("uM-C geometric needs --option gamma=PATH or gamma=[...] and speed=V")
@@ -381,6 +387,14 @@ def chain_probabilities(
             raise ValueError("uM-C geometric with an explicit gamma list also needs speed=V")
         return check_probabilities(geometric_probabilities(scenario, v, g, R_p))
     raise ValueError(f"unknown source {source!r}; choose from {SOURCES}")
+
+
+def _recorded_chain_p(table, n_robots: int, traj: str) -> np.ndarray:
+    """Checked Table 1 probabilities at N, a zone never visited given outflow UNVISITED_P."""
+    from flockpipe.calibration.transitions import recorded_probabilities
+
+    rec = recorded_probabilities(table, n_robots, traj)
+    return check_probabilities(np.where(np.isnan(rec), UNVISITED_P, rec))
 
 
 def geometric_probabilities(scenario: Scenario, speed: float, gamma, R_p: float | None = None):
@@ -398,8 +412,16 @@ def scenario_radii(scenario: Scenario) -> tuple[float, float, float]:
 
 def chain_start(scenario: Scenario, n_robots: int, init: str) -> tuple[int, np.ndarray]:
     """(N_ngb of eq. 18, initial zone fractions of eqs. 10-12) of a robot in a flock of N."""
-    n_ngb = n_neighbours(n_robots, scenario.controller.D, scenario.sensing.range)
-    return n_ngb, initial_fractions(*scenario_radii(scenario), mode=init)
+    c = scenario.controller
+    n_ngb, fractions = _chain_start(n_robots, c.D, scenario.eps, scenario.sensing.range, init)
+    return n_ngb, fractions.copy()
+
+
+@functools.lru_cache(maxsize=64)
+def _chain_start(n_robots: int, D: float, eps: float, R_w: float, init: str):
+    """:func:`chain_start` of the scalars it depends on, once per process and value."""
+    n_ngb = n_neighbours(n_robots, D, R_w)
+    return n_ngb, initial_fractions(*zone_radii(D, eps, R_w), mode=init)
 
 
 def run_metadata(
