@@ -60,6 +60,32 @@ def test_alias_rows_are_the_law_of_eq7(n_ngb):
         np.testing.assert_allclose(law, expected, atol=1e-9)
 
 
+@pytest.mark.parametrize("n_chains", [5, 6])
+def test_whole_and_lazily_built_tables_draw_the_same(n_chains):
+    """The table built whole (few states) and the one built on first visits give the same runs;
+    an odd number of chains takes the low word of one more draw."""
+    from flockpipe.models.canonical import md_table, run_chains, shared_table
+    from flockpipe.rng import kernel_states
+
+    n_ngb, steps = 9, 200
+    whole = shared_table(tuple(P.tolist()), n_ngb)
+    assert np.all(whole[3][:-1] != 0)
+    lazy = new_table(P, n_ngb)
+    fractions = np.array([0.3, 0.3, 0.4])
+    runs = []
+    for table in (whole, lazy):
+        state = kernel_states(3, "test", n_chains, n_runs=1)[0]
+        md = np.empty((steps + 1, 2))
+        rec = np.empty((steps + 1, n_chains), np.int64)
+        run_chains(
+            n_chains, steps, fractions, table, md_table(table[2], [2, 3]), state, md, rec, True
+        )
+        runs.append((md, rec, state))
+    for a, b in zip(*runs, strict=True):
+        np.testing.assert_array_equal(a, b)
+    assert np.any(lazy[3][:-1] == 0)  # a run visits few of the 55 states
+
+
 def test_md_from_counts_by_hand():
     assert md_from_counts(0.0, 5.0, 3) == 1.0
     assert md_from_counts(1.0, 2.0, 3) == pytest.approx(2 / 3)

@@ -79,7 +79,7 @@ rule measure_speedups:
         repeat=ANALYSIS["speedup_repeat"],
         min_time=ANALYSIS["speedup_min_time"],
         max_steps=ANALYSIS["speedup_max_steps"],
-        code=code_fingerprint(*CODE_CORE, "models", "speedups.py"),
+        code=code_fingerprint(*CODE_CORE, "models", "memo.py", "speedups.py"),
     script:
         "../scripts/measure_speedups.py"
 

@@ -15,6 +15,7 @@ CODE_MMC = [
     "models/base.py",
     "models/canonical.py",
     "models/meanfield.py",
+    "memo.py",
 ]
 MMC_CALIBRATION = {
     "mmc-recorded": {"transitions": "results/calibration/transitions.parquet"},

@@ -22,7 +22,7 @@ import functools
 import math
 import os
 from functools import partial
-from typing import Any
+from typing import Any, NamedTuple
 
 import numba as nb
 import numpy as np
@@ -34,6 +34,7 @@ from flockpipe.geometry import (
     zone_radii,
 )
 from flockpipe.indexing import ix
+from flockpipe.memo import SetupMemo
 from flockpipe.metrics import check_ks
 from flockpipe.models.base import Result, metrics_frame, provenance
 from flockpipe.rng import _step as xoshiro_step
@@ -51,6 +52,8 @@ _U32 = np.uint64(0xFFFFFFFF)
 _U16 = np.uint64(0xFFFF)
 _S32 = np.uint64(32)
 _S16 = np.uint64(16)
+_S24 = np.uint64(24)
+_LENGTH = np.uint64((1 << 24) - 1)  # length field of a row index (rows[s] of new_table)
 _FULL = np.uint64(0xFFFFFFFF)  # threshold of a slot that always keeps its own column
 
 
@@ -121,8 +124,9 @@ def new_table(p, n_ngb):
 
     Rows are built on a chain's first visit (:func:`build_row`): a run visits few of the S states.
     ``scratch`` is the work space of the row builder.
-    rows[s] = (offset, length) in ``packed``, length -1 while unbuilt; each slot of ``packed`` is
-    (threshold << 32) | (column << 16) | alias, column and alias being state indices.
+    rows[s] = (offset << 24) | length of row s in ``packed``, 0 while unbuilt (a built row has
+    length >= 1), and rows[S] the next free slot: one load finds a row. Each slot of ``packed``
+    is (threshold << 32) | (column << 16) | alias, column and alias being state indices.
     """
     sid, counts = state_tables(n_ngb)
     n_states = counts.shape[0]
@@ -131,18 +135,38 @@ def new_table(p, n_ngb):
     pmfs[1] = _binomial_pmfs(p[1], n_ngb)  # F -> R
     pmfs[2] = _binomial_pmfs(p[2] / (1.0 - p[1]) if p[1] < 1.0 else 0.0, n_ngb)  # F -> A | not R
     pmfs[3] = _binomial_pmfs(p[3], n_ngb)  # A -> F
-    rows = np.empty((n_states + 1, 2), dtype=np.int64)  # last row: (next free slot, unused)
-    rows[:, 0] = 0
-    rows[:, 1] = -1
+    if n_states > 0xFFFF:
+        raise ValueError("uM-C's alias slots hold state indices in 16 bits: N_ngb <= 360")
+    rows = np.zeros(n_states + 1, dtype=np.uint64)
     scratch = np.empty((n_ngb + 3) * (n_ngb + 1) + 6 * n_states)
     return pmfs, sid, counts, rows, np.empty(n_states * n_states, dtype=np.uint64), scratch
+
+
+EAGER_STATES = 2000  # tables with at most this many states are built whole (N_ngb <= 61)
 
 
 @functools.lru_cache(maxsize=8)
 def shared_table(p: tuple[float, ...], n_ngb: int):
     """:func:`new_table` of (p, N_ngb), one per process: the rows a run builds serve every later
-    run with the same law (a row is a function of p, N_ngb and its state only)."""
-    return new_table(np.asarray(p, dtype=np.float64), n_ngb)
+    run with the same law (a row is a function of p, N_ngb and its state only).
+
+    With at most EAGER_STATES states every row is built at once (N_ngb = 23: 300 rows, about
+    1 ms and 300 kB), so :func:`run_chains` needs no check for unbuilt rows; larger tables are
+    built on the chains' first visits. The draws are the same either way.
+    """
+    table = new_table(np.asarray(p, dtype=np.float64), n_ngb)
+    if table[2].shape[0] <= EAGER_STATES:
+        build_rows(table)
+    return table
+
+
+@nb.njit(cache=True)
+def build_rows(table):
+    """Build every row of an alias table (:func:`new_table`) not built yet."""
+    pmfs, sid, counts, rows, packed, scratch = table
+    for s in range(counts.shape[0]):
+        if rows[s] == 0:
+            build_row(s, pmfs, sid, counts, rows, packed, scratch)
 
 
 @nb.njit(cache=True)
@@ -210,22 +234,21 @@ def build_row(s, pmfs, sid, counts, rows, packed, scratch):
             nl -= 1
             small[ns] = g
             ns += 1
-    off = rows[n_states, 0]  # rows are packed back to back in the order they are built
+    off = rows[n_states]  # rows are packed back to back in the order they are built
     for j in range(m):
         packed[off + j] = (thresh[j] << _S32) | (np.uint64(cols[j]) << _S16) | np.uint64(alias[j])
-    rows[s, 0] = off
-    rows[s, 1] = m
-    rows[n_states, 0] = off + m
+    rows[s] = (off << _S24) | np.uint64(m)
+    rows[n_states] = off + np.uint64(m)
 
 
 @nb.njit(cache=True)
 def row_law(table, s):
     """The next-state probabilities of state s as the alias table encodes them (for tests)."""
     pmfs, sid, counts, rows, packed, scratch = table
-    if rows[s, 1] < 0:
+    if rows[s] == 0:
         build_row(s, pmfs, sid, counts, rows, packed, scratch)
     law = np.zeros(counts.shape[0])
-    off, m = rows[s, 0], rows[s, 1]
+    off, m = rows[s] >> _S24, np.int64(rows[s] & _LENGTH)
     for j in range(m):
         e = packed[off + j]
         keep = float(e >> _S32) / 4294967296.0 if (e >> _S32) != _FULL else 1.0
@@ -249,37 +272,83 @@ def _initial_state(n_ngb, fractions, sid, state):
 
 
 @nb.njit(inline="always")
-def _chain_means(cur, md_table, inv, out):
-    """out[ik] = the mean over the chains of md_table[state, ik], summed in chain order."""
-    for ik in range(md_table.shape[1]):
+def _chain_means(cur, md_rows, inv, out):
+    """out[ik] = the mean over the chains of md_rows[ik, state], summed in chain order."""
+    for ik in range(md_rows.shape[0]):
+        md_k = md_rows[ik]
         acc = 0.0
         for c in range(cur.size):
-            acc += md_table[ix(cur[c]), ik]
+            acc += md_k[ix(cur[c])]
         out[ik] = acc * inv
 
 
 @nb.njit(cache=True)
-def run_chains(n_chains, n_steps, fractions, table, md_table, state, md_out, states_out, record):
-    """One run: n_chains chains for n_steps steps; md_out[k] is the chain mean of md_table.
+def _build_rows_of(cur, c0, c1, table):
+    """Build the unbuilt rows of the states of chains c0 .. c1 - 1."""
+    pmfs, sid, counts, rows, packed, scratch = table
+    for c in range(c0, c1):
+        if rows[ix(cur[c])] == 0:
+            build_row(cur[c], pmfs, sid, counts, rows, packed, scratch)
+
+
+@nb.njit(inline="always")
+def _alias_draw(row, v, packed):
+    """The next state from row index ``row`` (:func:`new_table`) and 32 random bits v: the slot
+    from the high word of v * length, the uniform fraction that picks column or alias from the
+    low word."""
+    prod = v * (row & _LENGTH)
+    e = packed[(row >> _S24) + (prod >> _S32)]
+    keep = (prod & _U32) < (e >> _S32)
+    return np.int64((e >> _S16) & _U16) if keep else np.int64(e & _U16)
+
+
+@nb.njit(cache=True)
+def run_chains(n_chains, n_steps, fractions, table, md_rows, state, md_out, states_out, record):
+    """One run: n_chains chains for n_steps steps; md_out[k] is the chain mean of md_rows
+    (:func:`md_table`, one contiguous row per k).
 
     With ``record`` the state of every chain at every step goes to states_out (S+1, chains).
+    The loop is compiled twice: for a table whose rows are all built (:func:`shared_table`
+    builds them when there are few states) it holds no row check and no call of the row
+    builder, whose fifty arguments made the generator's state spill to memory.
+    """
+    rows = table[3]
+    for s in range(rows.size - 1):
+        if rows[s] == 0:
+            _run_chains(
+                n_chains, n_steps, fractions, table, md_rows, state, md_out, states_out, record,
+                True,
+            )  # fmt: skip
+            return
+    _run_chains(
+        n_chains, n_steps, fractions, table, md_rows, state, md_out, states_out, record, False
+    )
+
+
+@nb.njit(inline="always")
+def _run_chains(
+    n_chains, n_steps, fractions, table, md_rows, state, md_out, states_out, record, lazy
+):
+    """:func:`run_chains` for a literal ``lazy``: build a row on a chain's first visit to it.
+
     The generator's state is kept in registers for the run (through memory, each draw waited
-    for the stores of the one before: 6 % of a 100-chain run). With one k (the paper's), the
-    new states' M_d is summed in the transition loop itself, in chain order: the same sum as
-    a pass of its own, 4 % faster.
+    for the stores of the one before: 6 % of a 100-chain run); one 64-bit draw serves a pair
+    of chains (its low word the first). With one k (the paper's), the new states' M_d is summed
+    in the transition loop itself, in chain order: the same sum as a pass of its own, faster.
     """
     pmfs, sid, counts, rows, packed, scratch = table
     n_ngb = sid.shape[0] - 1
     cur = np.empty(n_chains, dtype=np.int64)
     for c in range(n_chains):
         cur[c] = _initial_state(n_ngb, fractions, sid, state)
-    n_k = md_table.shape[1]
+    n_k = md_rows.shape[0]
+    md_first = md_rows[0]
     inv = 1.0 / n_chains
     s0, s1, s2, s3 = state[0], state[1], state[2], state[3]
-    acc = 0.0  # sum of md_table[., 0] over the chains' current states (one k)
+    acc = 0.0  # sum of md_first over the chains' current states (one k)
     for k in range(n_steps + 1):
         if k == 0 or n_k > 1:
-            _chain_means(cur, md_table, inv, md_out[k])
+            _chain_means(cur, md_rows, inv, md_out[k])
         else:
             md_out[k, 0] = acc * inv
         if record:
@@ -287,31 +356,37 @@ def run_chains(n_chains, n_steps, fractions, table, md_table, state, md_out, sta
         if k == n_steps:
             break
         acc = 0.0
-        u = np.uint64(0)
-        for c in range(n_chains):  # one alias draw from 32 random bits; one 64-bit draw per pair
-            s = ix(cur[c])
-            if rows[s, 1] < 0:
-                build_row(s, pmfs, sid, counts, rows, packed, scratch)
-            if c & 1 == 0:
-                u, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
-                v = u & _U32
-            else:
-                v = u >> _S32
-            prod = v * np.uint64(rows[s, 1])  # slot: high word; uniform fraction: low word
-            e = packed[ix(rows[s, 0]) + (prod >> _S32)]
-            keep = (prod & _U32) < (e >> _S32)
-            nxt = np.int64((e >> _S16) & _U16) if keep else np.int64(e & _U16)
-            cur[c] = nxt
-            acc += md_table[ix(nxt), 0]
+        c = 0
+        while c + 1 < n_chains:  # pairs of chains; an odd last one below
+            row0 = rows[ix(cur[ix(c)])]
+            row1 = rows[ix(cur[ix(c + 1)])]
+            if lazy and (row0 == 0 or row1 == 0):
+                _build_rows_of(cur, c, c + 2, table)
+                continue
+            u, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
+            nxt = _alias_draw(row0, u & _U32, packed)
+            cur[ix(c)] = nxt
+            acc += md_first[ix(nxt)]
+            nxt = _alias_draw(row1, u >> _S32, packed)
+            cur[ix(c + 1)] = nxt
+            acc += md_first[ix(nxt)]
+            c += 2
+        if c < n_chains:
+            if lazy:
+                _build_rows_of(cur, c, c + 1, table)
+            u, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
+            nxt = _alias_draw(rows[ix(cur[ix(c)])], u & _U32, packed)
+            cur[ix(c)] = nxt
+            acc += md_first[ix(nxt)]
     state[0], state[1], state[2], state[3] = s0, s1, s2, s3
 
 
 def md_table(counts: np.ndarray, ks: np.ndarray) -> np.ndarray:
-    """M_d,k of every state (rows) and k (columns)."""
-    nr = counts[:, 0:1].astype(float)
-    nf = counts[:, 1:2].astype(float)
-    k = np.asarray(ks, dtype=float)[None, :]
-    return np.minimum(nf, np.maximum(0.0, k - nr)) / k
+    """M_d,k of every k (rows) and state (columns), each row contiguous."""
+    nr = counts[None, :, 0].astype(float)
+    nf = counts[None, :, 1].astype(float)
+    k = np.asarray(ks, dtype=float)[:, None]
+    return np.ascontiguousarray(np.minimum(nf, np.maximum(0.0, k - nr)) / k)
 
 
 def check_probabilities(p) -> np.ndarray:
@@ -466,22 +541,44 @@ def simulate(
     ``record_traj`` is accepted and ignored (the model is not spatial). ``options`` are those of
     :func:`chain_probabilities` (p, transitions, gamma, speed, R_p). With ``record_counts`` the
     metadata holds ``counts``, an int array (runs, steps + 1, chains, 3) of the zone counts.
+    The setup of a run set is memoised per argument set (:data:`setup`).
     """
-    karr = check_ks(scenario.ks if ks is None else ks, n_robots)
-    p = chain_probabilities(scenario, n_robots, source, **options)
-    n_ngb, fractions = chain_start(scenario, n_robots, init)
-    table = shared_table(tuple(p.tolist()), n_ngb)
-    mdt = md_table(table[2], karr)
-    model = MODEL_NAMES.get(source, "mmc")
-    states = kernel_states(seed, model, n_robots, scenario.trajectory.kind, n_runs=n_runs)
+    s = setup(scenario, n_robots, source, init, scenario.ks if ks is None else ks, **options)
+    states = kernel_states(seed, s.model, n_robots, scenario.trajectory.kind, n_runs=n_runs)
     steps = scenario.n_steps
-    md = np.empty((n_runs, steps + 1, karr.size))
+    md = np.empty((n_runs, steps + 1, s.ks.size))
     rec = np.empty((n_runs, steps + 1, n_robots) if record_counts else (n_runs, 1, 1), np.int64)
     for run in range(n_runs):
         run_chains(
-            n_robots, steps, fractions, table, mdt, states[run], md[run], rec[run], record_counts
-        )
-    meta = run_metadata(model, scenario, n_robots, seed, n_runs, p, n_ngb, init)
+            n_robots, steps, s.fractions, s.table, s.md_rows, states[run], md[run], rec[run],
+            record_counts,
+        )  # fmt: skip
+    meta = {**s.metadata, "seed": seed, "runs": n_runs, "p": list(s.metadata["p"])}
     if record_counts:
-        meta["counts"] = table[2][rec]
-    return Result(metrics=partial(metrics_frame, None, md, karr, scenario.dt), metadata=meta)
+        meta["counts"] = s.table[2][rec]
+    return Result(metrics=partial(metrics_frame, None, md, s.ks, scenario.dt), metadata=meta)
+
+
+class Setup(NamedTuple):
+    """What the runs of a uM-C run set share (:func:`simulate`)."""
+
+    model: str
+    ks: np.ndarray
+    fractions: np.ndarray
+    table: tuple
+    md_rows: np.ndarray
+    metadata: dict[str, Any]
+
+
+def new_setup(scenario: Scenario, n_robots: int, source: str, init: str, ks, **options) -> Setup:
+    """Checked k, probabilities, alias table, M_d of its states and provenance (seed None)."""
+    karr = check_ks(ks, n_robots)
+    p = chain_probabilities(scenario, n_robots, source, **options)
+    n_ngb, fractions = chain_start(scenario, n_robots, init)
+    table = shared_table(tuple(p.tolist()), n_ngb)
+    model = MODEL_NAMES.get(source, "mmc")
+    meta = run_metadata(model, scenario, n_robots, None, None, p, n_ngb, init)
+    return Setup(model, karr, fractions, table, md_table(table[2], karr), meta)
+
+
+setup = SetupMemo(new_setup)  # :func:`new_setup`, memoised per argument set

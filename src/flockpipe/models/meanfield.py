@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import functools
 import math
-import os
 from functools import partial
 from typing import Any, NamedTuple
 
@@ -25,6 +24,7 @@ import numba as nb
 import numpy as np
 
 from flockpipe.indexing import ix
+from flockpipe.memo import SetupMemo
 from flockpipe.metrics import check_ks
 from flockpipe.models.base import Result, metrics_frame
 from flockpipe.models.canonical import (
@@ -279,42 +279,17 @@ def simulate(
     ``n_runs``, ``seed`` and ``record_traj`` are accepted and ignored (nothing is random); the
     probabilities come from :func:`flockpipe.models.canonical.chain_probabilities` (``options``).
     The expected counts of every step are in ``metadata["counts"]`` (steps + 1, 3).
-    The run's setup is memoised per argument set (:func:`setup`): a run takes microseconds, and
-    without it the setup's Python work took twice as long as the run.
+    The run's setup is memoised per argument set (:data:`setup`): a run takes microseconds, and
+    without the memo the setup's Python work took as long as the run.
     """
-    s = setup(scenario, n_robots, source, init, md, scenario.ks if ks is None else ks, options)
+    s = setup(scenario, n_robots, source, init, md, scenario.ks if ks is None else ks, **options)
     counts, out = _curves(s.p, s.n_ngb, s.fractions, scenario.n_steps, s.terms)
     meta = {**s.metadata, "seed": seed, "p": list(s.metadata["p"]), "counts": counts}
     return Result(metrics=partial(metrics_frame, None, out[None], s.ks, scenario.dt), metadata=meta)
 
 
-_SETUPS: dict[tuple, tuple[Scenario, Setup]] = {}
-_SETUPS_KEPT = 64
-
-
-def setup(scenario: Scenario, n_robots: int, source: str, init: str, md: str, ks, options) -> Setup:
-    """The checked probabilities, N_ngb, fractions, k and provenance of a run (seed None).
-
-    Memoised per argument set: the scenario by identity (the memo holds it, so its id is not
-    reused; an equal copy only misses), a calibration file by path, modification time and
-    size, an array by its bytes; arguments that cannot be frozen (a DataFrame) are not memoised.
-    """
-    try:
-        key = (id(scenario), n_robots, source, init, md, _frozen(ks), _frozen(options))
-        found = _SETUPS.get(key)
-    except TypeError:
-        return _new_setup(scenario, n_robots, source, init, md, ks, options)
-    if found is not None and found[0] is scenario:
-        return found[1]
-    made = _new_setup(scenario, n_robots, source, init, md, ks, options)
-    if len(_SETUPS) >= _SETUPS_KEPT:
-        del _SETUPS[next(iter(_SETUPS))]
-    _SETUPS[key] = (scenario, made)
-    return made
-
-
-def _new_setup(scenario, n_robots, source, init, md, ks, options) -> Setup:
-    """:func:`setup` without the memo."""
+def new_setup(scenario: Scenario, n_robots: int, source: str, init: str, md: str, ks, **options):
+    """The checked probabilities, N_ngb, fractions, k and provenance (seed None) of a run."""
     if md not in MD_MODES:
         raise ValueError(f"unknown md mode {md!r}; choose from {MD_MODES}")
     karr = check_ks(ks, n_robots)
@@ -327,21 +302,4 @@ def _new_setup(scenario, n_robots, source, init, md, ks, options) -> Setup:
     return Setup(p, n_ngb, fractions, karr, terms, meta)
 
 
-def _frozen(value: Any) -> Any:
-    """A hashable stand-in for an argument of :func:`setup`; TypeError if there is none."""
-    if value is None or type(value) in (int, float, bool):
-        return value
-    if isinstance(value, str) or hasattr(value, "__fspath__"):
-        try:
-            st = os.stat(value)
-        except OSError:
-            return ("text", os.fspath(value))
-        return ("file", os.fspath(value), st.st_mtime_ns, st.st_size)
-    if isinstance(value, np.ndarray):
-        return ("array", value.dtype.str, value.shape, value.tobytes())
-    if isinstance(value, (list, tuple)):
-        return tuple(_frozen(v) for v in value)
-    if isinstance(value, dict):  # keyword order is part of the key: another order only misses
-        return tuple((k, _frozen(v)) for k, v in value.items())
-    hash(value)
-    return value
+setup = SetupMemo(new_setup)  # :func:`new_setup`, memoised per argument set
