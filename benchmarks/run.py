@@ -76,7 +76,12 @@ TARGETS = {
     "mma100": 2000.0,
     "mma4": 20000.0,
     "mma10k": 6.0,
+    "mmc100": 300_000.0,
+    "mmc4": 1e6,
+    "meanfield": 1e7,
 }
+# The ``flockpipe bench`` runs the Targets table judges on: (model, N).
+BENCH_RUNS = [(m, n) for m in ("mma", "mmc-recorded", "meanfield") for n in (4, 100)]
 
 
 def one_thread() -> None:
@@ -86,10 +91,13 @@ def one_thread() -> None:
 
 
 def timed(fn, *args, **kwargs) -> tuple[float, float]:
-    """(wall seconds, CPU seconds of this process) of one call."""
-    w0, c0 = time.perf_counter(), time.process_time()
+    """(wall seconds, CPU seconds of this process) of one call; the CPU clock (a system call)
+    is read outside the wall-clock window."""
+    c0 = time.process_time()
+    w0 = time.perf_counter()
     fn(*args, **kwargs)
-    return time.perf_counter() - w0, time.process_time() - c0
+    wall = time.perf_counter() - w0
+    return wall, time.process_time() - c0
 
 
 def model_options(name: str) -> tuple[dict | None, str]:
@@ -110,20 +118,27 @@ def model_options(name: str) -> tuple[dict | None, str]:
     return None, f"skipped: needs {', '.join(missing)}"
 
 
-def bench_cli(model: str, n: int, config: str) -> dict:
-    """``flockpipe bench MODEL --n N --config CONFIG``, run in this process: the measurement the
-    issues name for their speed targets (best of at least 3 runs and 1 s of runs, fresh seeds);
-    its last line is parsed for the speed-up."""
+def bench_cli(model: str, n: int, config: str, options: dict | None = None) -> dict:
+    """``flockpipe bench MODEL --n N --config CONFIG [--option K=V ...]``, run in this process:
+    the measurement the issues name for their speed targets (best of at least 3 runs and 1 s
+    of runs, fresh seeds); its last line is parsed for the speed-up."""
     import contextlib
 
     from flockpipe import cli
 
+    argv = ["bench", model, "--n", str(n), "--config", config]
+    for key, value in (options or {}).items():
+        argv += ["--option", f"{key}={value}"]
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):
-        cli.main(["bench", model, "--n", str(n), "--config", config])
+        cli.main(argv)
     text = buf.getvalue()
     wall = float(re.search(r"wall per run \(best run, JIT excluded\): ([0-9.]+) s", text).group(1))
-    return {"model": model, "n": n, "wall_s": wall, "speedup": float(text.split()[-1])}
+    command = f"flockpipe bench {model} --n {n}" + "".join(
+        f" --option {key}={os.path.relpath(v, ROOT) if os.path.isabs(str(v)) else v}"
+        for key, v in (options or {}).items()
+    )
+    return {"command": command, "wall_s": wall, "speedup": float(text.split()[-1])}
 
 
 MIN_TIMED_S = 0.5  # short runs are repeated until their wall times add up to this
@@ -532,7 +547,6 @@ def write_report(
     v = info["versions"]
     ver = ", ".join(f"{k} {x}" for k, x in v.items())
     m100 = mma_ref.get(100)
-    m4 = mma_ref.get(4)
     c100 = mma_cpu.get(100)
     out = [
         "# BENCHMARKS",
@@ -576,21 +590,27 @@ def write_report(
     lim100 = lim[lim["n"] == 100]
     lratio = float(lim100["ratio"].iloc[0]) if not lim100.empty else float("nan")
 
-    def bench_row(n: int, median_wall) -> str:
-        med = f"; median run of the table above {g(120.0 / median_wall)}x" if median_wall else ""
-        return f"`flockpipe bench mma --n {n}`: {g(bench[n]['speedup'])}x (best run){med}"
+    def median_wall(model: str, n: int):
+        sel = models[(models["model"] == model) & (models["n"] == n)] if "n" in models else None
+        return None if sel is None or sel.empty else float(sel["wall_s"].iloc[0])
+
+    def bench_row(model: str, n: int) -> str:
+        b = bench[model, n]
+        wall = median_wall(model, n)
+        med = f"; median run of the table above {g(120.0 / wall)}x" if wall else ""
+        note = f" ({b['note']})" if b.get("note") else ""
+        return f"`{b['command']}`: {g(b['speedup'])}x (best run){med}{note}"
+
+    def bench_target(text: str, model: str, n: int, target: str) -> tuple[str, str, str]:
+        return (text, bench_row(model, n), verdict(bench[model, n]["speedup"] >= TARGETS[target]))
 
     targets = [
-        (
-            "uM-A N = 100 >= 2,000x real time (`flockpipe bench`)",
-            bench_row(100, m100),
-            verdict(bench[100]["speedup"] >= TARGETS["mma100"]),
-        ),
-        (
-            "uM-A N = 4 >= 20,000x real time (`flockpipe bench`)",
-            bench_row(4, m4),
-            verdict(bench[4]["speedup"] >= TARGETS["mma4"]),
-        ),
+        bench_target("uM-A N = 100 >= 2,000x real time (`flockpipe bench`)", "mma", 100, "mma100"),
+        bench_target("uM-A N = 4 >= 20,000x real time (`flockpipe bench`)", "mma", 4, "mma4"),
+        bench_target("uM-C N = 100 >= 300,000x real time", "mmc-recorded", 100, "mmc100"),
+        bench_target("uM-C N = 4 >= 10^6 x real time", "mmc-recorded", 4, "mmc4"),
+        bench_target("mean field N = 100 >= 10^7 x real time", "meanfield", 100, "meanfield"),
+        bench_target("mean field N = 4 >= 10^7 x real time", "meanfield", 4, "meanfield"),
         (
             "uM-A >= 300x faster than Mesa at N = 100",
             f"{g(ratio)}x (CPU seconds: {g(ratio_cpu)}x)",
@@ -742,7 +762,10 @@ def main(argv: list[str] | None = None) -> int:
     mma = {} if sel is None else sel["wall_s"].to_dict()
     mma_cpu = {} if sel is None else sel["cpu_s"].to_dict()
     print("   flockpipe bench", flush=True)
-    bench = {n: bench_cli("mma", n, args.config) for n in (4, 100)}
+    bench = {}
+    for model, n in BENCH_RUNS:
+        opts, note = model_options(model)
+        bench[model, n] = bench_cli(model, n, args.config, opts) | {"note": note}
     print("2. Mesa peer", flush=True)
     check, mesa_speed = section_mesa(
         scen, args.mesa_n, 6 if args.quick else 20, 240 if args.quick else 2400, args.seed

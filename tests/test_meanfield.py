@@ -165,6 +165,7 @@ def test_setup_memo_follows_the_calibration_file(tmp_path):
     assert changed.metadata["p"][0] == 0.3
     assert not np.array_equal(changed.metrics["md"], first.metrics["md"])
     equal_copy = Scenario().with_(n_steps=50)
+    assert equal_copy == scen and equal_copy is not scen
     same = meanfield.simulate(equal_copy, 10, 1, 0, transitions=path)
     np.testing.assert_array_equal(same.metrics["md"], changed.metrics["md"])
     table = pd.read_parquet(path)  # a table cannot be frozen: not memoised, same numbers

@@ -38,11 +38,14 @@ def test_setup_memo_builds_once_per_argument_set():
     assert scen == other and scen is not other
     assert memo(scen, 4, p=[0.1]) == 1
     assert memo(scen, 4, p=[0.1]) == 1
+    assert memo(other, 4, p=[0.1]) == 1  # found by value
     assert memo(scen, 4, p=[0.2]) == 2
-    assert memo(other, 4, p=[0.1]) == 3  # keyed by identity: an equal copy misses
+    assert memo(scen, 5, p=[0.2]) == 3
     assert memo(scen, 4, p=[0.1]) == 4  # the oldest went out (kept = 2)
     table = pd.DataFrame({"p": [0.1]})
     assert memo(scen, 4, transitions=table) == 5  # cannot be frozen: built every time
     assert memo(scen, 4, transitions=table) == 6
+    assert memo([1], 4) == 7  # nor can an unhashable scenario
+    assert memo([1], 4) == 8
     memo.clear()
-    assert memo(scen, 4, p=[0.2]) == 7
+    assert memo(scen, 4, p=[0.2]) == 9
