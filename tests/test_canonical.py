@@ -86,6 +86,12 @@ def test_whole_and_lazily_built_tables_draw_the_same(n_chains):
     assert np.any(lazy[3][:-1] == 0)  # a run visits few of the 55 states
 
 
+def test_alias_slots_refuse_state_indices_beyond_16_bits():
+    """N_ngb = 361 has 65,703 count vectors; a slot holds column and alias in 16 bits each."""
+    with pytest.raises(ValueError, match="16 bits"):
+        new_table(P, 361)
+
+
 def test_md_from_counts_by_hand():
     assert md_from_counts(0.0, 5.0, 3) == 1.0
     assert md_from_counts(1.0, 2.0, 3) == pytest.approx(2 / 3)

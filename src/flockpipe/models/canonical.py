@@ -12,7 +12,9 @@ of eq. 7 (the convolution of the four binomials) is tabulated once per run set, 
 chain is one draw from Walker's alias table of its row: 32 random bits per chain-step instead of
 N_ngb Bernoulli trials, with the same distribution up to terms below 1e-15 (dropped) and the
 32-bit resolution of the draw (slot from the high word of bits * row length, acceptance from the
-low word: an error below row length / 2^32, about 3e-8, per slot).
+low word: an error below row length / 2^32, about 3e-8, per slot). A table of up to
+EAGER_STATES states (N_ngb <= 61; the paper's 23 has 300) is built whole once per process, so
+the chains' loop holds no check for rows still to build; larger ones are built on first visits.
 """
 
 from __future__ import annotations
@@ -310,7 +312,8 @@ def run_chains(n_chains, n_steps, fractions, table, md_rows, state, md_out, stat
     With ``record`` the state of every chain at every step goes to states_out (S+1, chains).
     The loop is compiled twice: for a table whose rows are all built (:func:`shared_table`
     builds them when there are few states) it holds no row check and no call of the row
-    builder, whose fifty arguments made the generator's state spill to memory.
+    builder. That call passes the table's six arrays (about forty machine words), and with it
+    in the loop the generator's state was spilled to memory: 12 % of a 100-chain run.
     """
     rows = table[3]
     for s in range(rows.size - 1):
