@@ -584,4 +584,5 @@ def new_setup(scenario: Scenario, n_robots: int, source: str, init: str, ks, **o
     return Setup(model, karr, fractions, table, md_table(table[2], karr), meta)
 
 
-setup = SetupMemo(new_setup)  # :func:`new_setup`, memoised per argument set
+# :func:`new_setup`, memoised per argument set; as many as :func:`shared_table` keeps tables
+setup = SetupMemo(new_setup, kept=8)
