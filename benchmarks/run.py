@@ -159,11 +159,10 @@ def time_model(
         steps = min(steps, scen.n_steps)
     walls, cpus = [], []
     rep = 0
+    timed_scen = scen.with_(n_steps=steps)  # one scenario for all runs, as a workflow job has
     # at least ``repeat`` runs, and for short runs as many as fill MIN_TIMED_S (median kept)
     while rep < repeat or (sum(walls) < MIN_TIMED_S and rep < MAX_REPEAT):
-        w, c = timed(
-            sim, scen.with_(n_steps=steps), n, 1, seed + 1 + rep, record_traj=False, **opts
-        )
+        w, c = timed(sim, timed_scen, n, 1, seed + 1 + rep, record_traj=False, **opts)
         walls.append(w * scen.n_steps / steps)
         cpus.append(c * scen.n_steps / steps)
         rep += 1
