@@ -527,6 +527,12 @@ def run_metadata(
     )
 
 
+def with_run_fields(memoised: dict[str, Any], **fields: Any) -> dict[str, Any]:
+    """A run set's provenance from the memoised one (seed None) and this run set's ``fields``;
+    ``p`` is copied, so a caller's edit of the metadata does not reach the memo."""
+    return {**memoised, **fields, "p": list(memoised["p"])}
+
+
 def simulate(
     scenario: Scenario,
     n_robots: int,
@@ -556,7 +562,7 @@ def simulate(
             n_robots, steps, s.fractions, s.table, s.md_rows, states[run], md[run], rec[run],
             record_counts,
         )  # fmt: skip
-    meta = {**s.metadata, "seed": seed, "runs": n_runs, "p": list(s.metadata["p"])}
+    meta = with_run_fields(s.metadata, seed=seed, runs=n_runs)
     if record_counts:
         meta["counts"] = s.table[2][rec]
     return Result(metrics=partial(metrics_frame, None, md, s.ks, scenario.dt), metadata=meta)

@@ -33,6 +33,7 @@ from flockpipe.models.canonical import (
     check_probabilities,
     md_from_counts,
     run_metadata,
+    with_run_fields,
 )
 from flockpipe.scenario import Scenario
 
@@ -218,25 +219,30 @@ def expected_curves(p, n_ngb: int, fractions, n_steps: int, ks, md: str = "exact
 
     ``counts`` is a transposed view of the (3, S+1) array the kernel fills.
     """
-    if md not in MD_MODES:
-        raise ValueError(f"unknown md mode {md!r}; choose from {MD_MODES}")
-    terms = [_terms(int(n_ngb), int(k), md) for k in np.asarray(ks).reshape(-1).tolist()]
-    if not terms:
-        raise ValueError("the mean-field curves need at least one k")
+    terms = _kernel_terms(int(n_ngb), ks, md)
     return _curves(
         check_probabilities(p), int(n_ngb), np.asarray(fractions, np.float64), n_steps, terms
     )
 
 
-def _terms(n_ngb: int, k: int, md: str) -> tuple:
-    """The (k, bits, weights, exact) arguments of the kernels for one k."""
+def _kernel_terms(n_ngb: int, ks, md: str) -> list[tuple]:
+    """The (k, bits, weights, exact) arguments of the kernels, one tuple per k."""
+    _check_md(md)
+    ks = np.asarray(ks).reshape(-1).tolist()
+    if not ks:
+        raise ValueError("the mean-field curves need at least one k")
     if md == "exact":
-        return (k, *md_terms(n_ngb, k), True)
-    return (k, (1,), (1.0,), False)
+        return [(int(k), *md_terms(n_ngb, int(k)), True) for k in ks]
+    return [(int(k), (1,), (1.0,), False) for k in ks]
+
+
+def _check_md(md: str) -> None:
+    if md not in MD_MODES:
+        raise ValueError(f"unknown md mode {md!r}; choose from {MD_MODES}")
 
 
 def _curves(p, n_ngb: int, fractions, n_steps: int, terms: list[tuple]):
-    """:func:`expected_curves` of checked arguments and the :func:`_terms` of each k."""
+    """:func:`expected_curves` of checked arguments and the :func:`_kernel_terms` of the k."""
     zones = np.empty((3, n_steps + 1))
     out = np.empty((len(terms), n_steps + 1))
     expected_counts(p, n_ngb, fractions, zones, *terms[0], out[0])
@@ -284,18 +290,17 @@ def simulate(
     """
     s = setup(scenario, n_robots, source, init, md, scenario.ks if ks is None else ks, **options)
     counts, out = _curves(s.p, s.n_ngb, s.fractions, scenario.n_steps, s.terms)
-    meta = {**s.metadata, "seed": seed, "p": list(s.metadata["p"]), "counts": counts}
+    meta = with_run_fields(s.metadata, seed=seed, counts=counts)
     return Result(metrics=partial(metrics_frame, None, out[None], s.ks, scenario.dt), metadata=meta)
 
 
 def new_setup(scenario: Scenario, n_robots: int, source: str, init: str, md: str, ks, **options):
     """The checked probabilities, N_ngb, fractions, k and provenance (seed None) of a run."""
-    if md not in MD_MODES:
-        raise ValueError(f"unknown md mode {md!r}; choose from {MD_MODES}")
+    _check_md(md)  # before the calibration is read
     karr = check_ks(ks, n_robots)
     p = chain_probabilities(scenario, n_robots, source, **options)
     n_ngb, fractions = chain_start(scenario, n_robots, init)
-    terms = [_terms(n_ngb, k, md) for k in karr.tolist()]
+    terms = _kernel_terms(n_ngb, karr, md)
     meta = run_metadata(
         "meanfield", scenario, n_robots, None, 1, p, n_ngb, init, md=md, source=source
     )
