@@ -31,7 +31,7 @@ _CELL_MARGIN = 1.0 + 1e-9
 # Neighbour lists longer than this are sorted by quicksort instead of by rank.
 RANK_SORT_MAX = 64
 # Up to this many nearest neighbours (the paper's k = 3) the kNN buffer lives in registers.
-KNN_IN_REGISTERS = 4
+KNN_IN_REGISTERS = 3
 
 
 @nb.njit(cache=True)
@@ -124,19 +124,19 @@ def _rank_sort(src, dst, m):
 
 
 @nb.njit(inline="always")
-def _insert4(b0, b1, b2, b3, d):
-    """d carried through the sorted b0 <= b1 <= b2 <= b3 by min / max: branch-free insertion
-    (distances arrive in random order, so a branching insertion mispredicts often)."""
+def _insert3(b0, b1, b2, d):
+    """d carried through the sorted b0 <= b1 <= b2 by min / max: branch-free insertion
+    (distances arrive in random order, so a branching insertion mispredicts often). Three
+    registers, not four: each one costs two of the loop's instructions per candidate."""
     b0, d = min(b0, d), max(b0, d)
     b1, d = min(b1, d), max(b1, d)
-    b2, d = min(b2, d), max(b2, d)
-    return b0, b1, b2, min(b3, d)
+    return b0, b1, min(b2, d)
 
 
 @nb.njit(inline="always")
-def _store_knn(knn, kmax, b0, b1, b2, b3):
-    """The first kmax (<= KNN_IN_REGISTERS) of b0 .. b3 into knn."""
-    for p, b in enumerate((b0, b1, b2, b3)):
+def _store_knn(knn, kmax, b0, b1, b2):
+    """The first kmax (<= KNN_IN_REGISTERS) of b0 .. b2 into knn."""
+    for p, b in enumerate((b0, b1, b2)):
         if p < kmax:
             knn[p] = b
 
@@ -145,14 +145,14 @@ def _store_knn(knn, kmax, b0, b1, b2, b3):
 def _knn_of_neighbours(nd2, m, knn, kmax):
     """The kmax nearest from the neighbours within R_w, which hold them whenever m >= kmax.
 
-    Branch-free insertion (:func:`_insert4`); up to KNN_IN_REGISTERS nearest the buffer is four
-    scalars instead of an array in memory.
+    Branch-free insertion (:func:`_insert3`); up to KNN_IN_REGISTERS nearest the buffer is
+    three scalars instead of an array in memory.
     """
     if kmax <= KNN_IN_REGISTERS:
-        b0 = b1 = b2 = b3 = np.inf
+        b0 = b1 = b2 = np.inf
         for q in range(m):
-            b0, b1, b2, b3 = _insert4(b0, b1, b2, b3, nd2[q])
-        _store_knn(knn, kmax, b0, b1, b2, b3)
+            b0, b1, b2 = _insert3(b0, b1, b2, nd2[q])
+        _store_knn(knn, kmax, b0, b1, b2)
         return min(m, kmax)
     for p in range(kmax):
         knn[p] = np.inf
@@ -308,7 +308,7 @@ def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work, dxs, dys, off, s
     xi = x[i]
     yi = y[i]
     m = 0
-    b0 = b1 = b2 = b3 = np.inf
+    b0 = b1 = b2 = np.inf
     for k in range(start[i], start[i + 1]):
         j = cand[ix(k)]
         dx = x[ix(j)] - xi
@@ -321,12 +321,12 @@ def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work, dxs, dys, off, s
         dys[ix(off + m)] = dy
         near = d2 <= range2
         m += near
-        b0, b1, b2, b3 = _insert4(b0, b1, b2, b3, d2 if near else np.inf)
+        b0, b1, b2 = _insert3(b0, b1, b2, d2 if near else np.inf)
     if m < kmax:
         return m, _knn_of_all(x, y, i, knn, kmax)
     if not small_k and kmax > KNN_IN_REGISTERS:
         return m, _knn_of_neighbours(nd2, m, knn, kmax)
-    _store_knn(knn, kmax, b0, b1, b2, b3)
+    _store_knn(knn, kmax, b0, b1, b2)
     return m, kmax
 
 
