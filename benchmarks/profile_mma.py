@@ -21,6 +21,7 @@ import numpy as np
 from flockpipe.models.absolute import (
     READING_BLOCK,
     _flocking_terms,
+    _move_work,
     gather_block,
     kernel_params,
     move_block,
@@ -55,7 +56,7 @@ def _replay(level: int):
         dxs, dys, tx, ty = np.empty(cap), np.empty(cap), np.zeros(cap), np.zeros(cap)
         nrm = np.zeros(2 * cap)
         seg = np.empty(n + 1, np.int64)
-        fxs, fys = np.empty(n), np.empty(n)
+        ctl = _move_work(n)
         nx, ny, nth, ncth, nsth = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
         order = np.empty(n, np.int64)
         xs = np.empty(n)
@@ -88,7 +89,7 @@ def _replay(level: int):
                     _flocking_terms(dxs, dys, nrm, count, prm, tx, ty)
                 if level >= 4:
                     move_block(
-                        i0, i1, seg, tx, ty, fxs, fys, x, y, th, cth, sth, True, 0.1, 0.1, prm,
+                        i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, True, 0.1, 0.1, prm,
                         nx, ny, nth, ncth, nsth,
                     )  # fmt: skip
                     sink += nx[i0] + ny[i0] + nth[i0] + ncth[i0] + nsth[i0]

@@ -162,3 +162,36 @@ def test_lone_robot_without_target_rests_whatever_its_heading(scenario, heading)
     pose0 = np.array([[[0.5, -0.2, heading]]])
     _, _, poses = absolute.run_arrays(scen, pose0, kernel_states(1, "t", n_runs=1), True, True, [])
     np.testing.assert_array_equal(poses[0, :, 0, :], np.broadcast_to(pose0[0, 0], (51, 3)))
+
+
+@pytest.mark.parametrize("kinematics", [True, False])
+def test_move_block_moves_every_robot_as_robot_move(scenario, kinematics):
+    """The vectorised passes of move_block (bearings, then wheel speeds and arcs with Taylor
+    cosines, then the sharp turns redone) move each robot exactly as _robot_move does, for
+    targets from gentle to turn-in-place; a stiff heading gain makes some turns exceed
+    SMALL_ANGLE (with the paper's gains a period's turn stays below 0.32 rad)."""
+    from flockpipe.trig import SMALL_ANGLE
+
+    scenario = scenario.with_(k_w=8.0)
+    rng = np.random.default_rng(4)
+    n, m = 64, 5
+    seg = np.arange(0, (n + 1) * m, m, dtype=np.int64)
+    seg[10:] -= m  # robot 9 sees nobody
+    scale = np.repeat(np.geomspace(1e-3, 3.0, n), m)[: seg[-1]]
+    tx, ty = rng.normal(0.0, 1.0, (2, seg[-1])) * scale
+    x, y = rng.uniform(-2.0, 2.0, (2, n))
+    th = rng.uniform(-math.pi, math.pi, n)
+    cth, sth = np.cos(th), np.sin(th)
+    prm = absolute.kernel_params(scenario)
+    vrx, vry = 0.03, -0.02
+    out = [np.empty(n) for _ in range(5)]
+    ctl = absolute._move_work(n)
+    absolute.move_block(0, n, seg, tx, ty, ctl, x, y, th, cth, sth, kinematics, vrx, vry, prm, *out)
+    fxs, fys, _, dths = ctl
+    for i in range(n):
+        want = absolute._robot_move.py_func(
+            i, x, y, th, cth, sth, fxs[i], fys[i], kinematics, vrx, vry, prm
+        )
+        assert tuple(o[i] for o in out) == want
+    if kinematics:
+        assert (np.abs(dths) > SMALL_ANGLE).any() and (np.abs(dths) <= SMALL_ANGLE).any()

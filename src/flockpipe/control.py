@@ -100,7 +100,19 @@ def wheel_speeds(xx, xy, k_u, k_w, axle, v_max):
     migration) gives alpha = 0, so the robot rests: atan2 of signed zeros is +-pi for
     X = (-0, +-0), which a robot heading into the third quadrant gets from rotating F + M = 0.
     """
-    alpha = math.atan2(xy, xx) if xx != 0.0 or xy != 0.0 else 0.0
+    return wheel_speeds_at(xx, target_bearing(xx, xy), k_u, k_w, axle, v_max)
+
+
+@nb.njit(inline="always")
+def target_bearing(xx, xy):
+    """alpha = atan2(X_y, X_x) of a body-frame target, 0 for X = 0 (see :func:`wheel_speeds`)."""
+    return math.atan2(xy, xx) if xx != 0.0 or xy != 0.0 else 0.0
+
+
+@nb.njit(inline="always")
+def wheel_speeds_at(xx, alpha, k_u, k_w, axle, v_max):
+    """:func:`wheel_speeds` given the target's bearing alpha: branch-free, so a loop over robots
+    that has their bearings is vectorised (atan2, a libm call, is not)."""
     v = k_u * xx
     omega = k_w * alpha
     vl = v - 0.5 * omega * axle

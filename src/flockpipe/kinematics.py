@@ -32,11 +32,24 @@ def diff_drive_arc(x, y, theta, cos_th, sin_th, vl, vr, axle, dt):
     equal to them within a few units in the last place per step (a kernel that carries them
     over 2400 steps drifts by about 1e-14 from cos and sin of its heading).
     """
-    v = 0.5 * (vl + vr)
+    cd, sd = cos_sin(turn(vl, vr, axle, dt)[1])
+    return arc_turned(x, y, theta, cos_th, sin_th, vl, vr, axle, dt, cd, sd)
+
+
+@nb.njit(inline="always")
+def turn(vl, vr, axle, dt):
+    """Turn rate omega = (v_r - v_l) / L and heading change dth = omega dt of one period."""
     omega = (vr - vl) / axle
-    dth = omega * dt
+    return omega, omega * dt
+
+
+@nb.njit(inline="always")
+def arc_turned(x, y, theta, cos_th, sin_th, vl, vr, axle, dt, cd, sd):
+    """:func:`diff_drive_arc` given cd, sd = cos, sin of the turn dth (:func:`turn`): branch-free
+    once inlined, so a loop over robots that has the cosines and sines is vectorised."""
+    v = 0.5 * (vl + vr)
+    omega, dth = turn(vl, vr, axle, dt)
     th1 = theta + dth
-    cd, sd = cos_sin(dth)
     c1 = cos_th * cd - sin_th * sd
     s1 = sin_th * cd + cos_th * sd
     if abs(dth) < 1e-9:

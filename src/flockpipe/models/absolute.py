@@ -20,9 +20,16 @@ import math
 import numba as nb
 import numpy as np
 
-from flockpipe.control import body_target, flocking_term, holonomic_velocity, wheel_speeds
+from flockpipe.control import (
+    body_target,
+    flocking_term,
+    holonomic_velocity,
+    target_bearing,
+    wheel_speeds,
+    wheel_speeds_at,
+)
 from flockpipe.indexing import ix
-from flockpipe.kinematics import diff_drive_arc
+from flockpipe.kinematics import arc_turned, diff_drive_arc, turn
 from flockpipe.metrics import accumulate_knn, check_ks
 from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
 from flockpipe.neighbours import (
@@ -163,13 +170,20 @@ def _robot_move(i, x, y, th, cth, sth, fx, fy, kin, vrx, vry, prm):
 
 @nb.njit(error_model="numpy")
 def move_block(
-    i0, i1, seg, tx, ty, fxs, fys, x, y, th, cth, sth, kin, vrx, vry, prm,
-    nx, ny, nth, ncth, nsth,
+    i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, kin, vrx, vry, prm, nx, ny, nth, ncth, nsth,
 ):  # fmt: skip
     """Robots i0 .. i1 - 1 of a block: each one's mean flocking term from its readings' terms
     tx, ty (seg as from :func:`gather_block`), then its move (:func:`_robot_move`) into nx, ny,
-    nth, ncth, nsth. The sums are a pass of their own so that the robots' sums overlap (and
-    the function is not inlined: 3 to 5 % faster in whole runs of `flockpipe bench`)."""
+    nth, ncth, nsth; ``ctl`` holds four work arrays of N (:func:`_move_work`).
+
+    Each stage is a pass over the block's robots of its own: the sums, so that the robots' sums
+    overlap (and the function is not inlined: 3 to 5 % faster in whole runs of `flockpipe
+    bench`); with kinematics the bearings of the targets (atan2, a libm call), then the wheel
+    speeds and arcs in one vectorised pass (Taylor polynomials for the cosine and sine of the
+    turn), then the rare robots that turned by more than SMALL_ANGLE redone by
+    :func:`_robot_move`: every robot moves as :func:`_robot_move` moves it, to the last bit.
+    """
+    fxs, fys, als, dths = ctl
     for q in range(i0, i1):
         i = ix(q)
         fx = 0.0
@@ -180,11 +194,45 @@ def move_block(
         m = seg[i + 1] - seg[i]
         fxs[i] = fx / m if m else 0.0
         fys[i] = fy / m if m else 0.0
+    if not kin:
+        for q in range(i0, i1):
+            i = ix(q)
+            nx[i], ny[i], nth[i], ncth[i], nsth[i] = _robot_move(
+                i, x, y, th, cth, sth, fxs[i], fys[i], kin, vrx, vry, prm
+            )
+        return
+    k_u, k_w, k_mig, axle, v_max, gain, dt = prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8]
     for q in range(i0, i1):
         i = ix(q)
-        nx[i], ny[i], nth[i], ncth[i], nsth[i] = _robot_move(
-            i, x, y, th, cth, sth, fxs[i], fys[i], kin, vrx, vry, prm
+        xx, xy = body_target(fxs[i], fys[i], cth[i], sth[i], vrx, vry, k_mig)
+        als[i] = target_bearing(xx, xy)
+    for q in range(i0, i1):
+        i = ix(q)
+        c = cth[i]
+        s = sth[i]
+        xx, _ = body_target(fxs[i], fys[i], c, s, vrx, vry, k_mig)
+        vl, vr = wheel_speeds_at(xx, als[i], k_u, k_w, axle, v_max)
+        vl *= gain
+        vr *= gain
+        dth = turn(vl, vr, axle, dt)[1]
+        dths[i] = dth
+        cd, sd = taylor_cos_sin(dth)
+        nx[i], ny[i], nth[i], ncth[i], nsth[i] = arc_turned(
+            x[i], y[i], th[i], c, s, vl, vr, axle, dt, cd, sd
         )
+    for q in range(i0, i1):
+        i = ix(q)
+        if abs(dths[i]) > SMALL_ANGLE:
+            nx[i], ny[i], nth[i], ncth[i], nsth[i] = _robot_move(
+                i, x, y, th, cth, sth, fxs[i], fys[i], kin, vrx, vry, prm
+            )
+
+
+@nb.njit(cache=True)
+def _move_work(n):
+    """Work arrays of :func:`move_block` for n robots: flocking vectors F (x, y), bearings of
+    the targets and turns."""
+    return np.empty(n), np.empty(n), np.empty(n), np.empty(n)
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -240,8 +288,7 @@ def _run(
     tx = np.empty(cap)
     ty = np.empty(cap)
     seg = np.empty(n + 1, np.int64)
-    fxs = np.empty(n)
-    fys = np.empty(n)
+    ctl = _move_work(n)
     order = np.empty(n, np.int64)
     xs = np.empty(n)
     ys = np.empty(n)
@@ -273,7 +320,7 @@ def _run(
                 fill_normal(state, nrm[: 2 * count])
                 _flocking_terms(dxs, dys, nrm, count, prm, tx, ty)
                 move_block(
-                    i0, i1, seg, tx, ty, fxs, fys, x, y, th, cth, sth, kin, vrx, vry, prm,
+                    i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, kin, vrx, vry, prm,
                     nx, ny, nth, ncth, nsth,
                 )  # fmt: skip
             i0 = i1
