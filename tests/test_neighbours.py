@@ -142,16 +142,24 @@ def test_mma_cells_bit_identical_to_all_pairs(kinematics):
     assert a.traj.equals(b.traj)
 
 
-def test_mma_metrics_match_positions():
-    """The per-step metrics of the fused kernel equal metrics_of_positions of the recorded poses."""
-    scen = Scenario().with_(n_steps=20, ks=(3, 5))
+@pytest.mark.parametrize("mode", ["all", "cells"])
+@pytest.mark.parametrize("ks", [(3,), (3, 5)])
+@pytest.mark.parametrize("spread", [3.0, 6.0])
+def test_mma_metrics_match_positions(mode, ks, spread):
+    """The per-step metrics of the fused kernel equal metrics_of_positions of the recorded poses,
+    for the kNN kept in registers (k = 3) and in memory (k = 5), and for sparse flocks whose
+    robots have fewer than k neighbours within R_w (the kNN completed from all robots)."""
+    scen = Scenario().with_(n_steps=20, ks=ks)
     n = 30
-    poses0 = np.random.default_rng(0).uniform(-3, 3, size=(1, n, 3))
+    poses0 = np.random.default_rng(0).uniform(-spread, spread, size=(1, n, 3))
+    xy = poses0[0, :, :2]
+    within = np.hypot(*(xy[:, None] - xy[None]).transpose(2, 0, 1)) <= R_W
+    assert (within.sum(axis=1) - 1 < 3).any()  # some robot completes its kNN from all robots
     mc, md, poses = run_arrays(
-        scen, poses0, kernel_states(1, "t", n_runs=1), True, True, neighbours="cells"
+        scen, poses0, kernel_states(1, "t", n_runs=1), True, True, neighbours=mode
     )
     for step in (0, 7, 20):
-        emc, emd = metrics_of_positions(poses[0, step, :, :2], (3, 5), 0.6, scen.eps)
+        emc, emd = metrics_of_positions(poses[0, step, :, :2], ks, 0.6, scen.eps)
         np.testing.assert_allclose(mc[0, step], emc, rtol=1e-12)
         np.testing.assert_allclose(md[0, step], emd, rtol=1e-12)
 

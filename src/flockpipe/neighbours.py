@@ -10,7 +10,7 @@ sort), and :func:`gather` returns the neighbours within R_w sorted by index, wit
 appended to the caller's block of readings in that order, so a caller that draws noise per
 neighbour in that order draws the same numbers as an all-pairs loop.
 
-The Verlet lists (:func:`refresh_verlet`, :func:`gather_verlet`) keep, per robot, the robots
+The Verlet lists (:func:`refresh_verlet`, :func:`verlet_scan`) keep, per robot, the robots
 within R_w plus a skin, in index order, rebuilt by an all-pairs pass only when some robot has
 moved half the skin: the same neighbours, in the same order, as :func:`gather_all`.
 """
@@ -294,17 +294,19 @@ def refresh_verlet(x, y, reach, skin, lists):
 
 
 @nb.njit(inline="always")
-def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work, dxs, dys, off, small_k=False):
-    """:func:`gather` through the Verlet lists (same neighbours, offsets and kNN, same order).
+def verlet_scan(x, y, i, cand, start, range2, kmax, knn, nbr, nd2, dxs, dys, off, small_k):
+    """Robot i's Verlet candidates cand[start[i]:start[i + 1]]: its neighbours within R_w in
+    index order into nbr, their offsets into dxs, dys from off on (room for the whole list),
+    and the KNN_IN_REGISTERS nearest of them into knn; unless ``small_k`` (a literal: a caller
+    that knows kmax <= KNN_IN_REGISTERS compiles a loop without the store) also their squared
+    distances into nd2. Returns the number of neighbours m.
 
-    dxs, dys need room for robot i's whole candidate list from off on (N - 1 at most). The
-    KNN_IN_REGISTERS nearest within R_w are kept on the way; a larger kmax takes the buffer
-    of :func:`_knn_of_neighbours`. A caller that knows kmax <= KNN_IN_REGISTERS passes a literal
-    ``small_k=True``: the compiled loop then holds no other kNN path (whose mere presence made
-    whole 100-robot runs 3 to 4 % slower) and keeps no squared distances in ``work``.
+    The kNN are complete when :func:`knn_done`; otherwise :func:`knn_rest` completes them.
+    That branch belongs to the caller's loop over robots, not to this inlined function: inside
+    it, the out-of-line call kept numba from pruning the reference counts of the arrays passed
+    in, six atomic updates per robot that made the neighbour loop of a 100-robot flock take
+    21.4 instead of 14.8 ms (2400 steps, session 6 micro-benchmark).
     """
-    cand, start, _, _ = lists
-    nd2 = work[0]
     xi = x[i]
     yi = y[i]
     m = 0
@@ -322,19 +324,39 @@ def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work, dxs, dys, off, s
         near = d2 <= range2
         m += near
         b0, b1, b2 = _insert3(b0, b1, b2, d2 if near else np.inf)
+    _store_knn(knn, min(kmax, KNN_IN_REGISTERS), b0, b1, b2)
+    return m
+
+
+@nb.njit(inline="always")
+def knn_done(m, kmax):
+    """Whether :func:`verlet_scan` of a robot with m neighbours left its kmax nearest in knn."""
+    return kmax <= m and kmax <= KNN_IN_REGISTERS
+
+
+@nb.njit
+def knn_rest(x, y, i, m, kmax, knn, nd2):
+    """The kmax nearest of robot i that :func:`verlet_scan` did not give: from all robots when
+    fewer than kmax are within R_w, else from the squared distances it kept in nd2. Returns
+    how many it filled. Out of line: it is rare (crowds beyond R_w, or k > 3)."""
     if m < kmax:
-        return m, _knn_of_all(x, y, i, knn, kmax)
-    if not small_k and kmax > KNN_IN_REGISTERS:
-        return m, _knn_of_neighbours(nd2, m, knn, kmax)
-    _store_knn(knn, kmax, b0, b1, b2)
-    return m, kmax
+        return _knn_of_all(x, y, i, knn, kmax)
+    return _knn_of_neighbours(nd2, m, knn, kmax)
+
+
+@nb.njit
+def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work, dxs, dys, off):
+    """:func:`gather` through the Verlet lists (same neighbours, offsets and kNN, same order):
+    :func:`verlet_scan`, then :func:`knn_rest` where needed. dxs, dys need room for robot i's
+    whole candidate list from off on (N - 1 at most). Returns (neighbours, kNN filled)."""
+    cand, start, _, _ = lists
+    m = verlet_scan(x, y, i, cand, start, range2, kmax, knn, nbr, work[0], dxs, dys, off, False)
+    return m, (kmax if knn_done(m, kmax) else knn_rest(x, y, i, m, kmax, knn, work[0]))
 
 
 @nb.njit(inline="always")
 def _knn_of_all(x, y, i, knn, kmax):
-    """The kmax nearest of robot i among all robots (fewer than kmax within R_w). Inlined: as
-    an out-of-line call, this rare fallback made the whole neighbour loop 45 % slower (28.1
-    against 18.9 ms for the 2400 steps of a 100-robot flock, session 4 micro-benchmark)."""
+    """The kmax nearest of robot i among all robots (fewer than kmax within R_w)."""
     xi = x[i]
     yi = y[i]
     filled = 0

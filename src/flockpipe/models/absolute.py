@@ -37,10 +37,12 @@ from flockpipe.neighbours import (
     VERLET_SKIN,
     build_grid,
     gather,
-    gather_verlet,
+    knn_done,
+    knn_rest,
     refresh_verlet,
     scratch,
     verlet_lists,
+    verlet_scan,
 )
 from flockpipe.rng import fill_normal, kernel_states
 from flockpipe.scenario import Scenario, initial_poses, reference_velocity
@@ -106,7 +108,7 @@ def gather_block(
     M_d,k (eqs. 3, 4) are added to mc, md. Returns (first robot after the block, readings).
 
     The robots' loop is compiled twice: for kmax <= KNN_IN_REGISTERS (the paper's k = 3)
-    without the kNN path of larger k (``small_k`` of :func:`flockpipe.neighbours.gather_verlet`).
+    without the kNN path of larger k (``small_k`` of :func:`flockpipe.neighbours.verlet_scan`).
     """
     if ks.size and ks[-1] > KNN_IN_REGISTERS:
         return _gather_robots(
@@ -127,6 +129,8 @@ def _gather_robots(
     """:func:`gather_block` for a literal ``small_k``."""
     n = x.size
     kmax = ks[-1] if ks.size else 0
+    cand, start, _, _ = lists
+    nd2 = work[0]
     count = 0
     i1 = i0
     while i1 < n and count < block:
@@ -134,9 +138,12 @@ def _gather_robots(
         if use_cells:
             m, filled = gather(x, y, i1, grid, range2, kmax, knn, nbr, work, dxs, dys, count)
         else:
-            m, filled = gather_verlet(
-                x, y, i1, lists, range2, kmax, knn, nbr, work, dxs, dys, count, small_k
+            m = verlet_scan(
+                x, y, i1, cand, start, range2, kmax, knn, nbr, nd2, dxs, dys, count, small_k
             )
+            filled = kmax
+            if not knn_done(m, kmax):
+                filled = knn_rest(x, y, i1, m, kmax, knn, nd2)
         if metrics:
             for q in range(filled):
                 knn[q] = math.sqrt(knn[q])
