@@ -36,9 +36,11 @@ from flockpipe.neighbours import (
     KNN_IN_REGISTERS,
     VERLET_SKIN,
     build_grid,
-    gather,
+    cell_scan,
     knn_done,
+    knn_of_neighbours,
     knn_rest,
+    knn_ring,
     refresh_verlet,
     scratch,
     verlet_lists,
@@ -107,36 +109,52 @@ def gather_block(
     to dxs, dys (robot i's from seg[i] to seg[i + 1]) and, with ``metrics``, their M_c,k and
     M_d,k (eqs. 3, 4) are added to mc, md. Returns (first robot after the block, readings).
 
-    The robots' loop is compiled twice: for kmax <= KNN_IN_REGISTERS (the paper's k = 3)
-    without the kNN path of larger k (``small_k`` of :func:`flockpipe.neighbours.verlet_scan`).
+    The robots' loop is compiled three times: for the cell list, and for the Verlet lists with
+    kmax <= KNN_IN_REGISTERS (the paper's k = 3) without the kNN path of larger k (``small_k``
+    of :func:`flockpipe.neighbours.verlet_scan`) or with it. Each copy holds one neighbour
+    search only: the cell list's code in the Verlet loop made whole 100-robot runs 8 % slower.
     """
+    if use_cells:
+        return _gather_robots(
+            x, y, i0, block, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
+            metrics, D, eps, mc, md, True, False,
+        )  # fmt: skip
     if ks.size and ks[-1] > KNN_IN_REGISTERS:
         return _gather_robots(
-            x, y, i0, block, use_cells, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
-            metrics, D, eps, mc, md, False,
+            x, y, i0, block, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
+            metrics, D, eps, mc, md, False, False,
         )  # fmt: skip
     return _gather_robots(
-        x, y, i0, block, use_cells, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
-        metrics, D, eps, mc, md, True,
+        x, y, i0, block, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
+        metrics, D, eps, mc, md, False, True,
     )  # fmt: skip
 
 
 @nb.njit(inline="always")
 def _gather_robots(
-    x, y, i0, block, use_cells, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
-    metrics, D, eps, mc, md, small_k,
+    x, y, i0, block, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
+    metrics, D, eps, mc, md, cells, small_k,
 ):  # fmt: skip
-    """:func:`gather_block` for a literal ``small_k``."""
+    """:func:`gather_block` for literal ``cells`` (the cell list, else the Verlet lists) and
+    ``small_k``."""
     n = x.size
     kmax = ks[-1] if ks.size else 0
     cand, start, _, _ = lists
-    nd2 = work[0]
+    cell, ncx, ncy, h, cstart, order, xs, ys = grid
+    nd2, d2buf, found = work
     count = 0
     i1 = i0
     while i1 < n and count < block:
         seg[ix(i1)] = count
-        if use_cells:
-            m, filled = gather(x, y, i1, grid, range2, kmax, knn, nbr, work, dxs, dys, count)
+        if cells:
+            m = cell_scan(
+                x, y, i1, cell, ncx, ncy, cstart, order, xs, ys, range2, nbr, nd2, d2buf, found,
+                dxs, dys, count,
+            )  # fmt: skip
+            if kmax <= m:
+                filled = knn_of_neighbours(nd2, m, knn, kmax)
+            else:
+                filled = knn_ring(x, y, i1, cell, ncx, ncy, h, cstart, order, xs, ys, kmax, knn)
         else:
             m = verlet_scan(
                 x, y, i1, cand, start, range2, kmax, knn, nbr, nd2, dxs, dys, count, small_k
