@@ -190,7 +190,7 @@ def test_move_block_moves_every_robot_as_robot_move(scenario, kinematics):
     fxs, fys, _, dths = ctl
     for i in range(n):
         want = absolute._robot_move.py_func(
-            i, x, y, th, cth, sth, fxs[i], fys[i], kinematics, vrx, vry, prm
+            x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kinematics, vrx, vry, prm
         )
         assert tuple(o[i] for o in out) == want
     if kinematics:

@@ -173,24 +173,24 @@ def _gather_robots(
 
 
 @nb.njit(inline="always")
-def _robot_move(i, x, y, th, cth, sth, fx, fy, kin, vrx, vry, prm):
-    """Controller and motion of robot i from its mean flocking vector (fx, fy), common frame.
+def _robot_move(x, y, th, c, s, fx, fy, kin, vrx, vry, prm):
+    """Controller and motion of a robot at pose (x, y, th), with c, s = cos, sin of its heading
+    (1, 0 without kinematics), from its mean flocking vector (fx, fy), common frame.
 
-    It is rotated into the body frame once (``control.body_target``), with the robot's cos /
-    sin of heading kept in cth, sth (heading 0 without kinematics). ``prm`` holds the
+    It is rotated into the body frame once (``control.body_target``). ``prm`` holds the
     scenario's numbers (see :func:`kernel_params`). Returns the new pose and cos / sin of heading.
+    Scalars only: arrays passed to an inlined function cost atomic reference-count updates
+    per call wherever numba cannot prune them (see :func:`flockpipe.neighbours.verlet_scan`).
     """
     D, z_min, k_u, k_w, k_mig, axle, v_max, gain, dt, sig_r, sig_b = prm
     if kin:
-        c = cth[i]
-        s = sth[i]
         xx, xy = body_target(fx, fy, c, s, vrx, vry, k_mig)
         vl, vr = wheel_speeds(xx, xy, k_u, k_w, axle, v_max)
-        return diff_drive_arc(x[i], y[i], th[i], c, s, gain * vl, gain * vr, axle, dt)
+        return diff_drive_arc(x, y, th, c, s, gain * vl, gain * vr, axle, dt)
     xx, xy = body_target(fx, fy, 1.0, 0.0, vrx, vry, k_mig)
     vx, vy = holonomic_velocity(xx, xy, k_u, v_max)
-    nth = math.atan2(vy, vx) if vx != 0.0 or vy != 0.0 else th[i]
-    return x[i] + gain * vx * dt, y[i] + gain * vy * dt, nth, 1.0, 0.0
+    nth = math.atan2(vy, vx) if vx != 0.0 or vy != 0.0 else th
+    return x + gain * vx * dt, y + gain * vy * dt, nth, 1.0, 0.0
 
 
 @nb.njit(error_model="numpy")
@@ -223,7 +223,7 @@ def move_block(
         for q in range(i0, i1):
             i = ix(q)
             nx[i], ny[i], nth[i], ncth[i], nsth[i] = _robot_move(
-                i, x, y, th, cth, sth, fxs[i], fys[i], kin, vrx, vry, prm
+                x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kin, vrx, vry, prm
             )
         return
     k_u, k_w, k_mig, axle, v_max, gain, dt = prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8]
@@ -249,7 +249,7 @@ def move_block(
         i = ix(q)
         if abs(dths[i]) > SMALL_ANGLE:
             nx[i], ny[i], nth[i], ncth[i], nsth[i] = _robot_move(
-                i, x, y, th, cth, sth, fxs[i], fys[i], kin, vrx, vry, prm
+                x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kin, vrx, vry, prm
             )
 
 
