@@ -33,7 +33,7 @@ from flockpipe.neighbours import (
     scratch,
     verlet_lists,
 )
-from flockpipe.rng import fill_normal, kernel_states
+from flockpipe.rng import fill_normal_pairs, kernel_states
 from flockpipe.scenario import Scenario
 
 STAGES = ("neighbours", "metrics", "noise", "terms", "controller")
@@ -84,7 +84,7 @@ def _replay(level: int):
                     dxs, dys, seg, level >= 1, D, eps, mc, md,
                 )  # fmt: skip
                 if level >= 2:
-                    fill_normal(state, nrm[: 2 * count])
+                    fill_normal_pairs(state, nrm[: 2 * count])
                 if level >= 3:
                     _flocking_terms(dxs, dys, nrm, count, prm, tx, ty)
                 if level >= 4:

@@ -109,7 +109,7 @@ def test_one_step_is_the_robot_by_robot_sensor_and_controller(scenario):
     each robot in turn, with a bearing noise large enough that some readings take libm."""
     from flockpipe.control import body_target, flocking_term, wheel_speeds
     from flockpipe.kinematics import diff_drive_arc
-    from flockpipe.rng import normal
+    from flockpipe.rng import normal_pair
     from flockpipe.sensing import noisy_offset
     from flockpipe.trig import SMALL_ANGLE
 
@@ -129,8 +129,7 @@ def test_one_step_is_the_robot_by_robot_sensor_and_controller(scenario):
             if j == i or dx * dx + dy * dy > se.range**2:
                 continue
             probe = s.copy()  # the bearing error this reading will draw: its second normal
-            normal(probe)
-            big += abs(se.bearing_noise * normal(probe)) > SMALL_ANGLE
+            big += abs(se.bearing_noise * normal_pair(probe)[1]) > SMALL_ANGLE
             rx, ry = noisy_offset(dx, dy, se.range_noise, se.bearing_noise, s)
             tx, ty = flocking_term(rx, ry, math.sqrt(rx * rx + ry * ry), c.D, c.z_min)
             fx, fy, m = fx + tx, fy + ty, m + 1

@@ -6,31 +6,55 @@ import pytest
 from scipy import stats
 
 from flockpipe import io
-from flockpipe.rng import fill_normal, generator, kernel_states, uniform
+from flockpipe.rng import fill_normal_pairs, generator, kernel_states, uniform
 from flockpipe.scenario import Scenario, Trajectory, initial_positions
 
 
 def test_normal_draws_are_standard_normal():
     s = kernel_states(3, "test", n_runs=1)[0].copy()
-    out = np.empty(200_000)
-    fill_normal(s, out)
+    out = np.empty(400_000)
+    fill_normal_pairs(s, out)
     assert abs(out.mean()) < 0.01 and abs(out.std() - 1) < 0.01
     assert stats.kstest(out, "norm").pvalue > 1e-3
     assert abs(stats.kurtosis(out)) < 0.05
+    # the two halves of one 64-bit draw are independent normals, each on its own
+    first, second = out[0::2], out[1::2]
+    for half in (first, second):
+        assert stats.kstest(half, "norm").pvalue > 1e-3
+    assert abs(stats.pearsonr(first, second)[0]) < 0.01
+    assert abs(stats.spearmanr(np.abs(first), np.abs(second))[0]) < 0.01
+    # tail beyond the base layer (3.44): two-sided probability 5.76e-4, about 230 draws
+    expected = 2 * stats.norm.sf(3.442620) * out.size
+    assert abs((np.abs(out) > 3.442620).sum() - expected) < 5 * np.sqrt(expected)
+
+
+def test_normal_values_resolve_2e7():
+    """A 25-bit value per normal: draws are multiples of their layer's width / 2^24."""
+    from flockpipe.rng import _WN
+
+    assert _WN.max() < 2.3e-7
+    s = kernel_states(5, "res", n_runs=1)[0].copy()
+    out = np.empty(200_000)
+    fill_normal_pairs(s, out)
+    assert np.unique(out).size > 0.99 * out.size
 
 
 def test_batched_normals_are_the_single_draws():
-    """fill_normal (state kept in registers) continues the very stream normal() draws."""
-    from flockpipe.rng import normal
+    """fill_normal_pairs (state kept in registers) continues the very stream normal_pair()
+    draws, pair by pair."""
+    from flockpipe.rng import normal_pair
 
     a = kernel_states(4, "batch", n_runs=1)[0].copy()
     b = a.copy()
-    out = np.empty(20_000)
-    fill_normal(a, out)
-    np.testing.assert_array_equal(out, [normal(b) for _ in range(out.size)])
+    out = np.empty(40_000)
+    fill_normal_pairs(a, out[:10_000])
+    fill_normal_pairs(a, out[10_000:])
+    np.testing.assert_array_equal(out, np.ravel([normal_pair(b) for _ in range(out.size // 2)]))
     np.testing.assert_array_equal(a, b)
     # the tail (|x| > 3.44) and wedge paths are among them
     assert (np.abs(out) > 3.44).any()
+    with pytest.raises(ValueError, match="even"):
+        fill_normal_pairs(a, np.empty(3))
 
 
 def test_uniform_in_open_interval():

@@ -3,8 +3,9 @@
 Every stream is derived from ``numpy.random.SeedSequence(seed, spawn_key=(model, N, traj, run))``
 (DESIGN.md, Reproducibility), so a run's numbers do not depend on job order, ``-j`` or the executor.
 Inside kernels each run owns a xoshiro256** state (Blackman & Vigna) seeded from that sequence, and
-Gaussian draws use the Marsaglia-Tsang ziggurat: numba's own ``np.random`` has one global state per
-thread and a slow normal sampler, which would dominate the uM-A step.
+Gaussian draws use the Marsaglia-Tsang ziggurat, two normals per 64-bit draw (one sensor reading's
+range and bearing errors): numba's own ``np.random`` has one global state per thread and a slow
+normal sampler, which would dominate the uM-A step.
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ import numba as nb
 import numpy as np
 
 _U64 = np.uint64
-_MASK_LAYER = np.uint64(127)
 
 
 def stream_key(*parts: object) -> tuple[int, ...]:
@@ -90,9 +90,10 @@ def uniform(s):
     return _uniform_of(next_u64(s))
 
 
-def _ziggurat_tables(layers: int = 128):
-    """Marsaglia & Tsang (2000) tables for 128 layers of the standard normal density."""
-    m1 = 2147483648.0
+def _ziggurat_tables(layers: int = 128, value_bits: int = 24):
+    """Marsaglia & Tsang (2000) tables for 128 layers of the standard normal density, for
+    signed values of ``value_bits`` magnitude bits (their 32-bit generator: 31)."""
+    m1 = float(2**value_bits)
     dn = 3.442619855899
     tn = dn
     vn = 9.91256303526217e-3
@@ -117,23 +118,26 @@ def _ziggurat_tables(layers: int = 128):
 
 _KN, _WN, _FN = _ziggurat_tables()
 _R_TAIL = 3.442620
+_LOW32 = np.uint64(0xFFFFFFFF)
 
 
 @nb.njit(inline="always")
-def _layer(u):
-    """Layer (the low 7 bits) and signed 32-bit value (the high 32) of a ziggurat draw."""
-    return np.int64(u & _MASK_LAYER), np.int64(np.int32(np.uint32(u >> _U64(32))))
+def _half(w):
+    """Layer (bits 0-6) and signed 25-bit value (bits 7-31) of the 32 random bits in the low
+    half of w: layer and value on separate bits, unlike Marsaglia & Tsang's RNOR, whose layer
+    bits are also the value's lowest."""
+    w32 = np.uint32(w & _LOW32)
+    return np.int64(w32 & np.uint32(127)), np.int64(np.int32(w32)) >> np.int64(7)
 
 
 @nb.njit(inline="never")
-def _rejected(u, s0, s1, s2, s3):
-    """The rest of a ziggurat draw whose first 64 bits u fell outside their layer's rectangle:
-    the wedge or tail test, and new draws until one is accepted. Out of line, so that the loop
-    around the common case (98.8 % of the draws) stays small: 9 % faster in :func:`fill_normal`."""
+def _beyond(iz, hz, s0, s1, s2, s3):
+    """The rest of a ziggurat draw whose candidate (layer iz, value hz) fell outside its
+    layer's rectangle: the tail (layer 0) or the wedge test, then new candidates (the low half
+    of a new 64-bit draw) until one is accepted. Out of line, so that the loop around the
+    common case (97.2 % of the candidates: 128 layers, layer 1 without a rectangle) stays
+    small."""
     while True:
-        iz, hz = _layer(u)
-        if abs(hz) < _KN[iz]:
-            return hz * _WN[iz], s0, s1, s2, s3
         x = hz * _WN[iz]
         if iz == 0:
             while True:
@@ -148,32 +152,56 @@ def _rejected(u, s0, s1, s2, s3):
         if _FN[iz] + _uniform_of(u) * (_FN[iz - 1] - _FN[iz]) < np.exp(-0.5 * x * x):
             return x, s0, s1, s2, s3
         u, s0, s1, s2, s3 = _step(s0, s1, s2, s3)
+        iz, hz = _half(u)
+        if abs(hz) < _KN[iz]:
+            return hz * _WN[iz], s0, s1, s2, s3
 
 
 @nb.njit(inline="always")
-def _normal_of(s0, s1, s2, s3):
-    """Standard normal draw (ziggurat; layer from the low 7 bits, value from the high 32) on a
-    state held in scalars: (draw, new state)."""
+def _pair_of(s0, s1, s2, s3):
+    """Two independent standard normal draws from one 64-bit draw, on a state held in scalars:
+    (first, second, new state). The low and the high 32 bits each make one ziggurat candidate
+    (:func:`_half`): values are multiples of 2^-24 of their layer's width (at most 2.2e-7), the
+    resolution of the classic 32-bit ziggurat, at half the generator steps of one draw per
+    normal (1.87 against 2.15 ns per normal, filling 3,600 at a time).
+    Rejected candidates go on with further draws, the first one's first."""
     u, s0, s1, s2, s3 = _step(s0, s1, s2, s3)
-    iz, hz = _layer(u)
-    if abs(hz) < _KN[iz]:
-        return hz * _WN[iz], s0, s1, s2, s3
-    return _rejected(u, s0, s1, s2, s3)
+    iz, hz = _half(u)
+    jz, gz = _half(u >> _U64(32))
+    if (abs(hz) < _KN[iz]) & (abs(gz) < _KN[jz]):
+        return hz * _WN[iz], gz * _WN[jz], s0, s1, s2, s3
+    return _pair_beyond(iz, hz, jz, gz, s0, s1, s2, s3)
+
+
+@nb.njit(inline="never")
+def _pair_beyond(iz, hz, jz, gz, s0, s1, s2, s3):
+    """:func:`_pair_of` when one of its candidates or both fell outside their rectangle (5.4 %
+    of the pairs): :func:`_beyond` for each such, the first one's first; out of line."""
+    a = hz * _WN[iz]
+    b = gz * _WN[jz]
+    if abs(hz) >= _KN[iz]:
+        a, s0, s1, s2, s3 = _beyond(iz, hz, s0, s1, s2, s3)
+    if abs(gz) >= _KN[jz]:
+        b, s0, s1, s2, s3 = _beyond(jz, gz, s0, s1, s2, s3)
+    return a, b, s0, s1, s2, s3
 
 
 @nb.njit(inline="always")
-def normal(s):
-    """Standard normal draw with state ``s`` (uint64[4], updated in place)."""
-    x, s[0], s[1], s[2], s[3] = _normal_of(s[0], s[1], s[2], s[3])
-    return x
+def normal_pair(s):
+    """Two standard normal draws (:func:`_pair_of`) with state ``s`` (uint64[4], updated in
+    place): the range and bearing errors of one sensor reading."""
+    a, b, s[0], s[1], s[2], s[3] = _pair_of(s[0], s[1], s[2], s[3])
+    return a, b
 
 
 @nb.njit
-def fill_normal(s, out):
-    """Fill ``out`` with standard normal draws, the same as out.size calls of :func:`normal`,
-    with the state kept in registers for the whole loop (stores to ``out`` cannot force it back
-    to memory)."""
+def fill_normal_pairs(s, out):
+    """Fill ``out`` (of even size) with standard normal draws, the same as out.size / 2 calls
+    of :func:`normal_pair`, with the state kept in registers for the whole loop (stores to
+    ``out`` cannot force it back to memory)."""
+    if out.size % 2:
+        raise ValueError("fill_normal_pairs needs an even number of draws")
     s0, s1, s2, s3 = s[0], s[1], s[2], s[3]
-    for i in range(out.size):
-        out[i], s0, s1, s2, s3 = _normal_of(s0, s1, s2, s3)
+    for r in range(out.size // 2):
+        out[2 * r], out[2 * r + 1], s0, s1, s2, s3 = _pair_of(s0, s1, s2, s3)
     s[0], s[1], s[2], s[3] = s0, s1, s2, s3

@@ -15,7 +15,7 @@ import math
 import numba as nb
 import numpy as np
 
-from flockpipe.rng import normal, uniform
+from flockpipe.rng import normal_pair, uniform
 from flockpipe.trig import cos_sin
 
 
@@ -35,10 +35,11 @@ def noisy_rotation(dx, dy, n_range, sigma_range, c, sn):
 def noisy_offset(dx, dy, sigma_range, sigma_bearing, s):
     """Offset (dx, dy) seen with range noise z' = z (1 + s_r n1), bearing b' = b + s_b n2.
 
-    n1, n2 are standard normal draws in that order; the scale 1 + s_r n1 is clamped at 0.
+    n1, n2 are the standard normal pair of one draw (:func:`flockpipe.rng.normal_pair`); the
+    scale 1 + s_r n1 is clamped at 0.
     """
-    n_range = normal(s)
-    c, sn = cos_sin(sigma_bearing * normal(s))
+    n_range, n_bearing = normal_pair(s)
+    c, sn = cos_sin(sigma_bearing * n_bearing)
     return noisy_rotation(dx, dy, n_range, sigma_range, c, sn)
 
 

@@ -46,7 +46,7 @@ from flockpipe.neighbours import (
     verlet_lists,
     verlet_scan,
 )
-from flockpipe.rng import fill_normal, kernel_states
+from flockpipe.rng import fill_normal_pairs, kernel_states
 from flockpipe.scenario import Scenario, initial_poses, reference_velocity
 from flockpipe.sensing import noisy_rotation
 from flockpipe.trig import SMALL_ANGLE, cos_sin, taylor_cos_sin
@@ -342,7 +342,7 @@ def _run(
                 dxs, dys, seg, kmax > 0, D, eps, mc, md,
             )  # fmt: skip
             if not last:
-                fill_normal(state, nrm[: 2 * count])
+                fill_normal_pairs(state, nrm[: 2 * count])
                 _flocking_terms(dxs, dys, nrm, count, prm, tx, ty)
                 move_block(
                     i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, kin, vrx, vry, prm,
