@@ -660,21 +660,24 @@ def write_report(
             },
         ),
         "",
+        mesa_gap(mesa_py, m100, lim100, stages),
+        "",
         "## The limit",
         "",
         "`benchmarks/limit.py`: per step and robot the distance to every other robot and, within "
         "R_w, u(z) (eq. 2, `control.action`) summed into the flocking vector, then a holonomic "
-        "move: no noise, no heading, no wheels, no metrics. uM-A on top: two normal draws and a "
-        "rotation per reading (Taylor polynomials of the bearing error), the flocking vector from "
-        "the noisy readings, per robot one rotation into the body frame, atan2 of the wheel "
-        "conversion, and the k nearest for M_c, M_d; uM-A finds its neighbours from Verlet "
-        "lists (an all-pairs pass every few steps), which the limit does not have. It takes the "
-        "robots in blocks of up to 4,096 readings (a whole step of a 100-robot flock): "
-        "neighbours and metrics robot by robot, then the block's normals in one call and the "
-        "flocking terms of all its readings in one vectorised pass, then the moves "
-        "(`absolute._run`). The ratio is taken from the median uM-A run (the runs of a 100-robot "
-        "flock differ by seed: 13 to 17 readings per robot and step, 55 to 67 ms). The stage "
-        "profile below shows which of these costs what.",
+        "move: no noise, no heading, no wheels, no metrics. uM-A on top: two normal draws (one "
+        "64-bit draw) and a rotation per reading (Taylor polynomials of the bearing error), the "
+        "flocking vector from the noisy readings, per robot one rotation into the body frame, "
+        "atan2 of the wheel conversion and the differential-drive arc, and the k nearest for "
+        "M_c, M_d; uM-A finds its neighbours from Verlet lists (an all-pairs pass every few "
+        "steps), which the limit does not have. It takes the robots in blocks of up to 4,096 "
+        "readings (a whole step of a 100-robot flock): neighbours and metrics robot by robot, "
+        "then the block's normals in one call and the flocking terms of all its readings in one "
+        "vectorised pass, then the moves: the bearings (atan2) robot by robot, the wheel speeds "
+        "and arcs in one vectorised pass (`absolute._run`). The ratio is taken from the median "
+        "uM-A run (the runs of a 100-robot flock differ by seed: 13 to 18 readings per robot and "
+        "step). The stage profile below shows which of these costs what.",
         "",
         md_table(
             lim,
@@ -731,6 +734,24 @@ def write_report(
         ]
     out += [lead_block(path), ""]
     path.write_text("\n".join(out))
+
+
+def mesa_gap(mesa_py, m100: float, lim100: pd.DataFrame, stages: pd.DataFrame) -> str:
+    """What uM-A at N = 100 would have to do to be TARGETS["mesa_ratio"] times Mesa's speed."""
+    need = mesa_py["wall_s"] / TARGETS["mesa_ratio"]
+    share = stages[stages["n"] == 100].set_index("stage")["share"]
+    noise_terms = share.get("noise", float("nan")) + share.get("terms", float("nan"))
+    lim_s = float(lim100["limit_s"].iloc[0]) if not lim100.empty else float("nan")
+    return (
+        f"{g(TARGETS['mesa_ratio'])}x would take one uM-A run of 2400 steps in "
+        f"{need * 1e3:.1f} ms, {g(m100 / need)} times as fast as the median run above, and "
+        f"{g(need / lim_s)} times the limit kernel's own time ({lim_s * 1e3:.1f} ms: all pairs, "
+        "no noise, no metrics, no heading; next section). The sensor noise and the flocking "
+        f"terms alone are {100 * noise_terms:.0f} % of uM-A's step (stage profile below: "
+        f"{noise_terms * m100 * 1e3:.1f} ms of the median run): two normal draws per reading "
+        "from a scalar ziggurat, whose table lookups LLVM does not vectorise on this CPU, and "
+        "per reading a square root and a division, vectorised four wide."
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
