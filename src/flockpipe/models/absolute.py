@@ -56,10 +56,11 @@ MODEL_NAMES = {True: "mma", False: "mma-nokin"}
 
 # Flocks of at least this many robots use the cell list (neighbours.py) by default; smaller ones
 # use Verlet lists refreshed by an all-pairs pass every few steps, which are cheaper over a whole
-# run up to here (CPU seconds of 2400 steps on the figure eight: N = 800 Verlet 1.18 s, cells
-# 1.41 s; N = 1200 1.97 s against 2.16 s; N = 2000 3.52 s against 3.38 s). The Verlet lists hold
-# N (N - 1) indices at most (18 MB at N = 1500).
-CELL_LIST_MIN_N = 1500
+# run up to here (CPU seconds of 2400 steps on the figure eight, seed 0, session 6: N = 1500
+# Verlet 1.30 s, cells 1.77 s; N = 2000 2.03 s against 2.23 s; N = 2500 2.96 s against 2.93 s;
+# N = 3000 3.76 s against 3.42 s). The Verlet lists hold N (N - 1) indices at most (50 MB at
+# N = 2500), a few dozen per robot in a flock.
+CELL_LIST_MIN_N = 2500
 NEIGHBOUR_MODES = ("auto", "all", "cells")
 
 
