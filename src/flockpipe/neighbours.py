@@ -1,5 +1,6 @@
-"""Neighbour search of uM-A: Verlet lists for flocks up to a thousand or so, and for larger flocks
-a uniform cell list (grid of square cells of side h >= R_w).
+"""Neighbour search of uM-A: Verlet lists for flocks up to a few thousand robots
+(``absolute.CELL_LIST_MIN_N``), and for larger flocks a uniform cell list (grid of square cells
+of side h >= R_w).
 
 Every robot within R_w of robot i lies in the 3 x 3 block of cells around i's cell, so a step of
 uM-A costs O(N) instead of O(N^2) once the flock is larger than a few cells. The k nearest
