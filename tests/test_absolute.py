@@ -186,7 +186,7 @@ def test_move_block_moves_every_robot_as_robot_move(scenario, kinematics):
     out = [np.empty(n) for _ in range(5)]
     ctl = absolute._move_work(n)
     absolute.move_block(0, n, seg, tx, ty, ctl, x, y, th, cth, sth, kinematics, vrx, vry, prm, *out)
-    fxs, fys, _, dths = ctl
+    fxs, fys, _, _, dths = ctl
     for i in range(n):
         want = absolute._robot_move.py_func(
             x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kinematics, vrx, vry, prm

@@ -180,10 +180,10 @@ def cell_scan(x, y, i, cell, ncx, ncy, start, order, xs, ys, range2, nbr, nd2, d
     distances into nd2 and their offsets into dxs, dys from off on. Returns their number m.
 
     The kNN follow from nd2 when m >= kmax (:func:`knn_of_neighbours`), else from
-    :func:`knn_ring` (:func:`cell_gather`). The grid comes as its arrays: a caller's loop over
-    robots unpacks it once, as unpacking it per robot (as ``gather`` did) costs atomic
-    reference-count updates (see :func:`verlet_scan`); without them a step of a 10,000-robot
-    flock on the cell list is 15 % faster.
+    :func:`knn_ring`, as in :func:`gather`. The grid comes as its arrays: a caller's loop over
+    robots unpacks it once, as unpacking it per robot (as :func:`gather`, for one robot, does)
+    costs atomic reference-count updates (see :func:`verlet_scan`); without them a step of a
+    10,000-robot flock on the cell list is 15 % faster.
     """
     xi = x[i]
     yi = y[i]
@@ -240,30 +240,20 @@ def knn_ring(x, y, i, cell, ncx, ncy, h, start, order, xs, ys, kmax, knn):
     return filled
 
 
-@nb.njit
-def cell_gather(x, y, i, cell, ncx, ncy, h, start, order, xs, ys, range2, kmax, knn, nbr, nd2,
-                d2buf, found, dxs, dys, off):  # fmt: skip
-    """:func:`gather` on the grid's and the scratch arrays passed one by one: :func:`cell_scan`,
-    then the kNN from the neighbours or, with fewer than kmax, :func:`knn_ring`. A caller that
-    takes many robots unpacks the grid once (unpacking it costs atomic reference-count updates)
-    and calls this, out of line, per robot."""
+@nb.njit(cache=True)
+def gather(x, y, i, grid, range2, kmax, knn, nbr, work, dxs, dys, off):
+    """Neighbours of robot i within R_w, sorted by index, into nbr, their offsets x_j - x_i,
+    y_j - y_i into dxs, dys from index off on, and the sorted squared distances of its kmax
+    nearest robots into knn (``grid`` from :func:`build_grid`, ``work`` from :func:`scratch`):
+    :func:`cell_scan`, then the kNN from the neighbours or, with fewer than kmax within R_w,
+    :func:`knn_ring`; the kNN are exact. Returns (neighbours, kNN filled)."""
+    cell, ncx, ncy, h, start, order, xs, ys = grid
+    nd2, d2buf, found = work
     m = cell_scan(x, y, i, cell, ncx, ncy, start, order, xs, ys, range2, nbr, nd2, d2buf, found,
                   dxs, dys, off)  # fmt: skip
     if kmax <= m:
         return m, knn_of_neighbours(nd2, m, knn, kmax)
     return m, knn_ring(x, y, i, cell, ncx, ncy, h, start, order, xs, ys, kmax, knn)
-
-
-@nb.njit(cache=True)
-def gather(x, y, i, grid, range2, kmax, knn, nbr, work, dxs, dys, off):
-    """Neighbours of robot i within R_w, sorted by index, into nbr, their offsets x_j - x_i,
-    y_j - y_i into dxs, dys from index off on, and the sorted squared distances of its kmax
-    nearest robots into knn (``grid`` from :func:`build_grid`, ``work`` from :func:`scratch`);
-    the kNN are exact (:func:`cell_gather`). Returns (neighbours, kNN filled)."""
-    cell, ncx, ncy, h, start, order, xs, ys = grid
-    nd2, d2buf, found = work
-    return cell_gather(x, y, i, cell, ncx, ncy, h, start, order, xs, ys, range2, kmax, knn, nbr,
-                       nd2, d2buf, found, dxs, dys, off)  # fmt: skip
 
 
 @nb.njit(cache=True)

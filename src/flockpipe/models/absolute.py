@@ -200,7 +200,7 @@ def move_block(
 ):  # fmt: skip
     """Robots i0 .. i1 - 1 of a block: each one's mean flocking term from its readings' terms
     tx, ty (seg as from :func:`gather_block`), then its move (:func:`_robot_move`) into nx, ny,
-    nth, ncth, nsth; ``ctl`` holds four work arrays of N (:func:`_move_work`).
+    nth, ncth, nsth; ``ctl`` holds five work arrays of N (:func:`_move_work`).
 
     Each stage is a pass over the block's robots of its own: the sums, so that the robots' sums
     overlap (and the function is not inlined: 3 to 5 % faster in whole runs of `flockpipe
@@ -209,7 +209,7 @@ def move_block(
     turn), then the rare robots that turned by more than SMALL_ANGLE redone by
     :func:`_robot_move`: every robot moves as :func:`_robot_move` moves it, to the last bit.
     """
-    fxs, fys, als, dths = ctl
+    fxs, fys, xxs, als, dths = ctl
     for q in range(i0, i1):
         i = ix(q)
         fx = 0.0
@@ -227,24 +227,22 @@ def move_block(
                 x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kin, vrx, vry, prm
             )
         return
-    k_u, k_w, k_mig, axle, v_max, gain, dt = prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8]
+    _, _, k_u, k_w, k_mig, axle, v_max, gain, dt, _, _ = prm
     for q in range(i0, i1):
         i = ix(q)
         xx, xy = body_target(fxs[i], fys[i], cth[i], sth[i], vrx, vry, k_mig)
+        xxs[i] = xx
         als[i] = target_bearing(xx, xy)
     for q in range(i0, i1):
         i = ix(q)
-        c = cth[i]
-        s = sth[i]
-        xx, _ = body_target(fxs[i], fys[i], c, s, vrx, vry, k_mig)
-        vl, vr = wheel_speeds_at(xx, als[i], k_u, k_w, axle, v_max)
+        vl, vr = wheel_speeds_at(xxs[i], als[i], k_u, k_w, axle, v_max)
         vl *= gain
         vr *= gain
         dth = turn(vl, vr, axle, dt)[1]
         dths[i] = dth
         cd, sd = taylor_cos_sin(dth)
         nx[i], ny[i], nth[i], ncth[i], nsth[i] = arc_turned(
-            x[i], y[i], th[i], c, s, vl, vr, axle, dt, cd, sd
+            x[i], y[i], th[i], cth[i], sth[i], vl, vr, axle, dt, cd, sd
         )
     for q in range(i0, i1):
         i = ix(q)
@@ -256,9 +254,9 @@ def move_block(
 
 @nb.njit(cache=True)
 def _move_work(n):
-    """Work arrays of :func:`move_block` for n robots: flocking vectors F (x, y), bearings of
-    the targets and turns."""
-    return np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    """Work arrays of :func:`move_block` for n robots: flocking vectors F (x, y), the targets'
+    body-frame x and bearings, and the turns."""
+    return np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
 
 
 @nb.njit(cache=True, error_model="numpy")
