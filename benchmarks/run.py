@@ -51,7 +51,7 @@ import profile_mma  # noqa: E402
 from flockpipe.models import absolute  # noqa: E402
 from flockpipe.registry import MODELS, model_function  # noqa: E402
 from flockpipe.scenario import Scenario, initial_poses  # noqa: E402
-from flockpipe.speedups import paper_speedup, speedup  # noqa: E402
+from flockpipe.speedups import paper_speedup, speedup, timed  # noqa: E402
 
 LEAD_BEGIN = "<!-- lead:begin -->"
 LEAD_END = "<!-- lead:end -->"
@@ -88,16 +88,6 @@ def one_thread() -> None:
     import numba
 
     numba.set_num_threads(1)
-
-
-def timed(fn, *args, **kwargs) -> tuple[float, float]:
-    """(wall seconds, CPU seconds of this process) of one call; the CPU clock (a system call)
-    is read outside the wall-clock window."""
-    c0 = time.process_time()
-    w0 = time.perf_counter()
-    fn(*args, **kwargs)
-    wall = time.perf_counter() - w0
-    return wall, time.process_time() - c0
 
 
 def model_options(name: str) -> tuple[dict | None, str]:

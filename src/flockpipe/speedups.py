@@ -40,6 +40,16 @@ SPEEDUP_COLUMNS: dict[str, pa.DataType] = {
 register_schema("speedups", SPEEDUP_COLUMNS)
 
 
+def timed(fn: Callable, *args, **kwargs) -> tuple[float, float]:
+    """(wall seconds, CPU seconds of this process) of one call of ``fn``; the CPU clock (a
+    system call) is read outside the wall-clock window."""
+    c0 = time.process_time()
+    w0 = time.perf_counter()
+    fn(*args, **kwargs)
+    wall = time.perf_counter() - w0
+    return wall, time.process_time() - c0
+
+
 def time_one_run(
     sim: Callable,
     scenario: Scenario,
@@ -65,11 +75,7 @@ def time_one_run(
     warm = time.perf_counter() - t0
     best, best_cpu, total, rep = float("inf"), float("inf"), 0.0, 0
     while rep < max(1, repeat) or (total < min_time and rep < max_repeat):
-        c0 = time.process_time()  # a system call: outside the wall-clock window
-        t0 = time.perf_counter()
-        sim(scenario, n_robots, 1, seed + 1 + rep, **options)
-        wall = time.perf_counter() - t0
-        cpu = time.process_time() - c0
+        wall, cpu = timed(sim, scenario, n_robots, 1, seed + 1 + rep, **options)
         best, best_cpu = min(best, wall), min(best_cpu, cpu)
         total, rep = total + wall, rep + 1
     return warm, best, best_cpu
