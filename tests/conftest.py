@@ -1,5 +1,8 @@
-"""Shared fixtures: the paper's config, a scenario built from it, the repository root."""
+"""Shared fixtures: the paper's config, a scenario built from it, the repository root, and one
+complete run of the workflow at the test settings (config/test.yaml), read by several files."""
 
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -24,3 +27,26 @@ def config() -> dict:
 @pytest.fixture(scope="session")
 def scenario(config) -> Scenario:
     return Scenario.from_config(config, traj="eight")
+
+
+def snakemake_on_small_run(
+    work: Path, *args: str, snakefile: Path = ROOT / "Snakefile", check=True
+):
+    """``snakemake ARGS`` on the workdir of :func:`small_run`, at its config (test.yaml)."""
+    cmd = [
+        sys.executable, "-m", "snakemake", "--nocolor", *args,
+        "--configfile", str(ROOT / "config" / "test.yaml"),
+        "--directory", str(work), "-s", str(snakefile),
+    ]  # fmt: skip
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+@pytest.fixture(scope="session")
+def small_run(tmp_path_factory) -> Path:
+    """A workdir where ``snakemake -j2 all`` ran to completion with config/test.yaml."""
+    work = tmp_path_factory.mktemp("wf")
+    snakemake_on_small_run(work, "-j2", "all")
+    return work

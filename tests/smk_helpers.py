@@ -1,8 +1,8 @@
 """Helpers of the workflow tests: a scratch copy of the workflow, running snakemake, artifacts.
 
-Each test runs the workflow in its own copy (Snakefile, workflow/, config/, profiles/) under a
-temporary directory, so that it never touches the repository's results/ and tests can run side by
-side. The config is config/config.yaml with config/test.yaml and the test's overrides on top.
+Each test runs the workflow in its own copy (Snakefile, workflow/, config/, profiles/ and the
+library in src/, which the copy runs) under a temporary directory, so that it never touches the
+repository's results/ and tests can run side by side. The config is config/config.yaml with config/test.yaml and the test's overrides on top.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ import pyarrow.parquet as pq
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
-WORKFLOW_PARTS = ("Snakefile", "workflow", "config", "profiles")
+WORKFLOW_PARTS = ("Snakefile", "workflow", "config", "profiles", "src")
 
 # The stage of the DAG the fault-tolerance and SLURM tests run: every uM-A simulation of the test
 # config and the per-run summaries (and whatever those need, e.g. the kernel warm-up).

@@ -54,25 +54,6 @@ def test_dry_run_of_the_full_paper_dag(tmp_path):
         assert f"N{n}.metrics.parquet" in text
 
 
-@pytest.fixture(scope="module")
-def small_run(tmp_path_factory):
-    work = tmp_path_factory.mktemp("wf")
-    run(
-        [
-            *SNAKEMAKE,
-            "-j2",
-            "all",
-            "--configfile",
-            str(ROOT / "config" / "test.yaml"),
-            "--directory",
-            str(work),
-            "-s",
-            str(ROOT / "Snakefile"),
-        ]
-    )
-    return work
-
-
 def test_small_real_run_writes_valid_artifacts(small_run):
     cfg = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())
     for n in cfg["experiment"]["n_robots"]:

@@ -1,9 +1,12 @@
-"""Parquet artifacts: schema-checked reads, provenance metadata, atomic writes (DESIGN.md).
+"""Parquet artifacts: schema-checked reads, provenance metadata, atomic writes.
 
 Every table kind has a schema (column -> Arrow type). ``write_table`` casts to it, stores the
-provenance under the ``flockpipe`` metadata key and writes to a temporary file that is renamed
-into place, so a killed job never leaves a file that looks complete. ``read_table`` refuses a
-file that is not Parquet, is truncated, or lacks a column, and names the file in the error.
+provenance under the ``flockpipe`` metadata key (the caller's keys, the code version and the
+values of the table's ``model``, ``traj``, ``n`` and ``k`` columns) and writes to a temporary
+file that is renamed into place, so a killed job never leaves a file that looks complete; the
+file gets the permissions the umask gives. ``read_table`` refuses a file that is not Parquet,
+is truncated, or lacks a column, and names the file in the error; ``read_checked`` also refuses
+one whose recorded parameters contradict its consumer's.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from flockpipe import __version__
+from flockpipe.provenance import check_params, code_version
 
 META_KEY = b"flockpipe"
 
@@ -49,6 +52,11 @@ SCHEMAS: dict[str, dict[str, pa.DataType]] = {
         "md": pa.float64(),
     },
 }
+
+
+# Columns whose values an artifact's metadata lists under "rows" (and that a scalar metadata key
+# of the same name must agree with): what a reader needs to know the file covers.
+ROW_KEYS = ("model", "traj", "n", "k")
 
 
 class ArtifactError(ValueError):
@@ -82,18 +90,43 @@ def write_table(df: pd.DataFrame, path: str | os.PathLike, kind: str, **metadata
         else list(schema)
     )
     table = pa.Table.from_pandas(df[list(full.names)], schema=full, preserve_index=False)
-    meta = {"flockpipe_version": __version__, "kind": kind, **metadata}
+    meta = {**code_version(), "kind": kind, **metadata, "rows": _row_values(df, metadata, path)}
     table = table.replace_schema_metadata({META_KEY: json.dumps(meta, default=str).encode()})
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     os.close(fd)
     try:
         pq.write_table(table, tmp, compression="zstd")
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp made it 0600, and rename keeps the mode
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _row_values(df: pd.DataFrame, metadata: dict[str, Any], path: Path) -> dict[str, Any]:
+    """``{column: sorted distinct values}`` of the ROW_KEYS columns of ``df``, and the row
+    count; a scalar metadata key that names such a column must be its only value."""
+    rows: dict[str, Any] = {"count": len(df)}
+    for col in ROW_KEYS:
+        if col not in df.columns:
+            continue
+        values = sorted(pd.unique(df[col]).tolist())
+        rows[col] = values
+        if col in metadata and not isinstance(metadata[col], (list, tuple, dict)):
+            if values and values != [metadata[col]]:
+                raise ArtifactError(
+                    f"{path}: metadata says {col} = {metadata[col]!r}, but the rows hold "
+                    f"{col} in {values}"
+                )
+    return rows
 
 
 def read_metadata(path: str | os.PathLike) -> dict[str, Any]:
@@ -137,3 +170,14 @@ def read_table(
     except (OSError, pa.ArrowInvalid) as exc:
         raise ArtifactError(f"{path}: cannot read data ({exc})") from exc
     return table.to_pandas()
+
+
+def read_checked(
+    path: str | os.PathLike, kind: str, own: dict[str, Any], consumer: str | os.PathLike
+) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """Read a ``kind`` table and its metadata, refusing it when the parameters it records
+    contradict ``own``, the flat parameters (Scenario.flat_params keys) of the job that writes
+    ``consumer``: e.g. transitions recorded at another D or eps."""
+    meta = read_metadata(path)
+    check_params(meta, path, own, consumer)
+    return read_table(path, kind), meta

@@ -1,7 +1,9 @@
 """Typed parameters of the experiment, built from the validated config, and reference trajectories.
 
-Library code receives these objects, never the config file (DESIGN.md). ``Scenario.from_config``
-takes the dict that Snakemake validated against ``workflow/schemas/config.schema.yaml``.
+Library code receives these objects, never the config file. ``Scenario.from_config`` takes the
+dict that Snakemake validated against ``workflow/schemas/config.schema.yaml``, or the part of it
+that :func:`scenario_config` selects: the workflow passes exactly that part to every job that
+builds a scenario, as a rule ``params`` value, so that Snakemake reruns the job when it changes.
 """
 
 from __future__ import annotations
@@ -121,7 +123,8 @@ class Scenario:
 
     @classmethod
     def from_config(cls, config: dict[str, Any], traj: str = "eight", **overrides: Any) -> Scenario:
-        """Build from the validated config dict (keys as in config/config.yaml)."""
+        """Build from the validated config dict (keys as in config/config.yaml), whole or as
+        selected by :func:`scenario_config`."""
         rb = config["robot"]
         se = config["sensing"]
         board = se["board"]
@@ -196,6 +199,45 @@ class Scenario:
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
+
+    def flat_params(self) -> dict[str, Any]:
+        """Every parameter as ``{"controller.D": 0.6, "eps": 0.15, ...}`` (dotted for the
+        sub-objects, ``ks`` as a list): the resolved values an artifact's metadata records."""
+        flat: dict[str, Any] = {}
+        for key, value in asdict(self).items():
+            if isinstance(value, dict):
+                flat.update({f"{key}.{sub}": v for sub, v in value.items()})
+            else:
+                flat[key] = list(value) if isinstance(value, tuple) else value
+        return flat
+
+
+# The config keys Scenario.from_config reads: section -> keys (None: the whole section).
+SCENARIO_KEYS: dict[str, tuple[str, ...] | None] = {
+    "robot": None,
+    "sensing": None,
+    "controller": None,
+    "trajectory": ("amplitude", "period"),
+    "experiment": ("n_steps", "k_start"),
+    "metrics": ("eps", "k"),
+    "mma": ("motor_gain",),
+}
+
+
+def scenario_config(config: dict[str, Any]) -> dict[str, Any]:
+    """The part of the validated config that :meth:`Scenario.from_config` reads, as plain
+    dicts with sorted keys (its ``repr`` is what Snakemake compares to decide a rerun)."""
+
+    def plain(node: Any) -> Any:
+        if isinstance(node, dict):
+            return {k: plain(node[k]) for k in sorted(node)}
+        return list(node) if isinstance(node, (list, tuple)) else node
+
+    out = {}
+    for section, keys in SCENARIO_KEYS.items():
+        part = config[section]
+        out[section] = plain(dict(part) if keys is None else {k: part[k] for k in keys})
+    return out
 
 
 def _typed(name: str, old: Any, new: Any) -> Any:

@@ -6,7 +6,6 @@ MMA_MODELS = ["mma", "mma-nokin"]
 rule simulate_mma:
     input:
         calibration=motor_calibration,
-        kernels=ancient(rules.warm_kernels.output),
     output:
         metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
         traj="results/sim/{model}/{traj}/N{n}.traj.parquet",
@@ -23,9 +22,10 @@ rule simulate_mma:
         mem_mb=lambda wc: 500 + int(wc.n) * 40,
         runtime=10,
     params:
+        scenario=SCENARIO,
+        seed=SEED,
         runs=REPS["mma"],
         ks=lambda wc: metric_ks(wc.n),
-        code=code_fingerprint(*CODE_CORE, "models/absolute.py", "neighbours.py"),
     script:
         "../scripts/simulate_model.py"
 
@@ -33,8 +33,6 @@ rule simulate_mma:
 rule simulate_mma_uncalibrated:
     """uM-A with coefficient 1 and the nominal sensor sigmas, no sub-uM calibration: the
     baseline against which calibration is judged (calibration_effect)."""
-    input:
-        kernels=ancient(rules.warm_kernels.output),
     output:
         metrics="results/sim/{model}-uncal/{traj}/N{n}.metrics.parquet",
     log:
@@ -50,9 +48,10 @@ rule simulate_mma_uncalibrated:
         mem_mb=lambda wc: 500 + int(wc.n) * 40,
         runtime=10,
     params:
+        scenario=SCENARIO,
+        seed=SEED,
         runs=REPS["mma"],
         ks=lambda wc: metric_ks(wc.n),
-        code=code_fingerprint(*CODE_CORE, "models/absolute.py", "neighbours.py"),
     script:
         "../scripts/simulate_model.py"
 
@@ -82,7 +81,6 @@ rule calibration_effect:
         cases=[[t, n] for t in TRAJS for n in N_ROBOTS],
         k_start=config["experiment"]["k_start"],
         k=min(config["metrics"]["k"]),
-        code=code_fingerprint("calibration/effect.py", "metrics.py"),
     script:
         "../scripts/calibration_effect.py"
 

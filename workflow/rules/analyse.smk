@@ -42,7 +42,6 @@ rule model_statistics:
         k=MAIN_K,
         sens_n=SENS_N,
         sens_k=SENS_K,
-        code=code_fingerprint("stats.py", "io.py"),
     script:
         "../scripts/statistics.py"
 
@@ -59,7 +58,6 @@ rule measure_speedups:
                 for p in call["inputs"].values()
             }
         ),
-        kernels=ancient(rules.warm_kernels.output),
     output:
         "results/speedups/{model}.parquet",
     log:
@@ -75,11 +73,12 @@ rule measure_speedups:
         mem_mb=4000,
         runtime=20,
     params:
+        scenario=SCENARIO,
+        seed=SEED,
         calls=lambda wc: SPEEDUP_CALLS[wc.model],
         repeat=ANALYSIS["speedup_repeat"],
         min_time=ANALYSIS["speedup_min_time"],
         max_steps=ANALYSIS["speedup_max_steps"],
-        code=code_fingerprint(*CODE_CORE, "models", "memo.py", "speedups.py"),
     script:
         "../scripts/measure_speedups.py"
 
@@ -100,8 +99,6 @@ rule table3:
         "logs/table3/table3.log",
     conda:
         CONDA_ENV
-    params:
-        code=code_fingerprint("speedups.py", "summary.py"),
     script:
         "../scripts/table3.py"
 

@@ -7,16 +7,6 @@ SYSID = lookup(dpath="mmc/sysid", within=config)
 MMC_MODELS = ["mmc-recorded", "mmc-geometric", "meanfield"]
 MMC_TRAJ = "eight"  # the trajectory of Table 1, Table 2 and Figures 7, 8
 MMC_SIM_N = sorted(set(MMC_N) | set(N_ROBOTS))
-CODE_MMC = [
-    "geometry.py",
-    "metrics.py",
-    "rng.py",
-    "scenario.py",
-    "models/base.py",
-    "models/canonical.py",
-    "models/meanfield.py",
-    "memo.py",
-]
 MMC_CALIBRATION = {
     "mmc-recorded": {"transitions": "results/calibration/transitions.parquet"},
     "mmc-geometric": {"gamma": "results/calibration/gamma.parquet"},
@@ -55,7 +45,6 @@ rule extract_transitions:
         k_start=config["experiment"]["k_start"],
         dt=config["sensing"]["control_period"],
         main_traj=MMC_TRAJ,
-        code=code_fingerprint("calibration/transitions.py", "models/base.py"),
     script:
         "../scripts/extract_transitions.py"
 
@@ -65,7 +54,6 @@ rule perturbation_mma:
     with the same motor calibration as the other uM-A runs."""
     input:
         calibration=motor_calibration,
-        kernels=ancient(rules.warm_kernels.output),
     output:
         metrics=PERT_METRICS,
         speed=PERT_SPEED,
@@ -80,12 +68,11 @@ rule perturbation_mma:
         mem_mb=lambda wc: 800 + int(wc.n) * 60,
         runtime=15,
     params:
+        scenario=SCENARIO,
+        seed=SEED,
         runs=REPS["perturbation"],
         traj=MMC_TRAJ,
         ks=lambda wc: config["metrics"]["k"],
-        code=code_fingerprint(
-            *CODE_CORE, "models/absolute.py", "neighbours.py", "calibration/sysid.py"
-        ),
     script:
         "../scripts/perturbation_runs.py"
 
@@ -113,6 +100,7 @@ rule fit_gamma:
         mem_mb=2000,
         runtime=15,
     params:
+        scenario=SCENARIO,
         traj=MMC_TRAJ,
         k=min(config["metrics"]["k"]),
         gamma0=SYSID["gamma0"],
@@ -120,7 +108,6 @@ rule fit_gamma:
         tolerance=SYSID["tolerance"],
         init=config["mmc"]["init"],
         R_p=config["mmc"]["R_p"],
-        code=code_fingerprint(*CODE_MMC, "calibration/sysid.py"),
     script:
         "../scripts/fit_gamma.py"
 
@@ -129,7 +116,6 @@ rule simulate_mmc:
     """uM-C (recorded or geometric) and the mean-field model at one N and trajectory."""
     input:
         calibration_table=lambda wc: list(MMC_CALIBRATION[wc.model].values()),
-        kernels=ancient(rules.warm_kernels.output),
     output:
         metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
     log:
@@ -145,11 +131,12 @@ rule simulate_mmc:
         mem_mb=1000,
         runtime=5,
     params:
+        scenario=SCENARIO,
+        seed=SEED,
         runs=REPS["mmc"],
         ks=lambda wc: metric_ks(wc.n),
         options={"init": config["mmc"]["init"], "R_p": config["mmc"]["R_p"]},
         calibration_inputs=lambda wc: MMC_CALIBRATION[wc.model],
-        code=code_fingerprint(*CODE_MMC),
     script:
         "../scripts/simulate_model.py"
 
@@ -193,7 +180,6 @@ rule figure_mmc:
         k=min(config["metrics"]["k"]),
         k_start=config["experiment"]["k_start"],
         curve_n=min(MMC_N, key=lambda n: abs(n - 20)),
-        code=code_fingerprint("plots.py", "metrics.py"),
     script:
         "../scripts/figure_mmc.py"
 

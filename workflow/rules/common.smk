@@ -1,25 +1,67 @@
 # Shared helpers: config checks, wildcard constraints, paths, target lists.
 import os
+import subprocess
 import sys
 
 from flockpipe.configcheck import check_config
-from flockpipe.jobs import code_fingerprint
+from flockpipe.provenance import code_fingerprint
+from flockpipe.scenario import scenario_config
 
 check_config(config)
 
-# Code that every simulation depends on. Rules pass code_fingerprint(...) of the modules they
-# run as a param: Snakemake's params rerun trigger then reruns a job when that code changes.
-CODE_CORE = [
-    "control.py",
-    "kinematics.py",
-    "sensing.py",
-    "metrics.py",
-    "rng.py",
-    "scenario.py",
-    "trig.py",
-    "indexing.py",
-    "models/base.py",
-]
+# What every job that builds a Scenario receives as its `scenario` param (the config sections
+# Scenario.from_config reads), and the seed of every stochastic job: as params, so that a change
+# of either reruns the jobs that read it.
+SCENARIO = scenario_config(config)
+SEED = config["seed"]
+
+# Rules whose jobs run numba kernels: when a call will run any of them, onstart compiles every
+# model's kernels once first (flockpipe.warm), so parallel jobs read the cache.
+KERNEL_RULES = {
+    "simulate_submicro",
+    "simulate_mma",
+    "simulate_mma_uncalibrated",
+    "perturbation_mma",
+    "simulate_mmc",
+    "simulate_mmr",
+    "measure_speedups",
+    "simulate_scale",
+}
+
+
+def warm_kernels():
+    """Compile the kernels before the jobs of this call, when any of them runs kernels."""
+    pending = {job.rule.name for job in workflow.dag.needrun_jobs()}
+    if not pending & KERNEL_RULES:
+        return
+    os.makedirs("logs/warm_kernels", exist_ok=True)
+    with open("logs/warm_kernels/warm.log", "w") as log:
+        subprocess.run(
+            [sys.executable, "-m", "flockpipe.warm"], stdout=log, stderr=log, check=True
+        )
+
+
+def script_path(rule):
+    return os.path.join(
+        workflow.basedir, "workflow", "scripts", os.path.basename(rule.script)
+    )
+
+
+def add_code_fingerprints(rules):
+    """Add a `code` param to each of the rules that run a script, the fingerprint of the
+    library modules its script imports, transitively (flockpipe.provenance). Scripts that run
+    a registry model by name depend on that model's module too, through the `model` wildcard.
+    """
+    for rule_ in rules:
+        if not rule_.script:
+            continue
+        script = script_path(rule_)
+        if "model" in rule_.wildcard_names:
+            rule_.set_params(
+                code=lambda wc, script=script: code_fingerprint(script, [wc.model])
+            )
+        else:
+            rule_.set_params(code=code_fingerprint(script))
 
 
 wildcard_constraints:
@@ -35,7 +77,6 @@ CONDA_ENV = "../envs/flockpipe.yaml"
 N_ROBOTS = lookup(dpath="experiment/n_robots", within=config)
 TRAJS = lookup(dpath="trajectory/kinds", within=config)
 REPS = lookup(dpath="experiment/repetitions", within=config)
-SEED = config["seed"]
 # Models with trajectories (their summaries flag flocks that broke apart).
 SPATIAL_MODELS = ["mma", "mma-nokin", "submicro", "submicro-kin"]
 

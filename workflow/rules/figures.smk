@@ -43,7 +43,6 @@ rule figure_potential:
     conda:
         CONDA_ENV
     params:
-        code=code_fingerprint("plots.py"),
         D=config["controller"]["D"],
         eps=config["metrics"]["eps"],
         z_min=config["controller"]["z_min"],
@@ -78,7 +77,7 @@ rule figure_snapshot:
     conda:
         CONDA_ENV
     params:
-        code=code_fingerprint("plots.py"),
+        scenario=SCENARIO,
         model=lambda wc: wc.model,
         number=lambda wc: paper_number(wc.num),
         n=SNAP_N,
@@ -107,7 +106,6 @@ rule figure_models:
     conda:
         CONDA_ENV
     params:
-        code=code_fingerprint("plots.py"),
         number=lambda wc: paper_number(wc.fig),
         metric=lambda wc: MODEL_FIGURES[wc.fig][0],
         models=lambda wc: figure_models(wc.fig),
@@ -137,7 +135,6 @@ rule figure_kinematics:
     conda:
         CONDA_ENV
     params:
-        code=code_fingerprint("plots.py"),
         traj=MAIN_TRAJ,
         k=MAIN_K,
     script:
@@ -161,7 +158,6 @@ rule figure_zones:
     conda:
         CONDA_ENV
     params:
-        code=code_fingerprint("plots.py"),
         D=config["controller"]["D"],
         eps=config["metrics"]["eps"],
         R_S=config["sensing"]["range"],

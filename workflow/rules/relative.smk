@@ -3,12 +3,6 @@
 
 MMR_MODELS = ["mmr-gmm", "mmr-lattice"]
 MMR = config["mmr"]
-MMR_CODE = [
-    *CODE_CORE,
-    "geometry.py",
-    "calibration/neighbourhood.py",
-    "models/relative.py",
-]
 # Figures 9 and 10 show the smallest flock (N = 4 in the paper).
 MMR_FIG_N = min(N_ROBOTS)
 MMR_GMM = "results/calibration/gmm.parquet"
@@ -36,7 +30,6 @@ rule neighbour_pdfs:
         k_start=config["experiment"]["k_start"],
         radius=config["sensing"]["range"],
         bin_width=MMR["pdf"]["bin_width"],
-        code=code_fingerprint("calibration/neighbourhood.py"),
     script:
         "../scripts/neighbour_pdfs.py"
 
@@ -66,7 +59,6 @@ rule fit_gmm:
         max_iter=MMR["gmm"]["max_iter"],
         subsample=MMR["gmm"]["subsample"],
         silhouette_sample=MMR["gmm"]["silhouette_sample"],
-        code=code_fingerprint("geometry.py", "calibration/neighbourhood.py"),
     script:
         "../scripts/fit_gmm.py"
 
@@ -98,7 +90,6 @@ rule lattice_geometry:
         D=config["controller"]["D"],
         radius=config["sensing"]["range"],
         d0=MMR["lattice"]["d0"],
-        code=code_fingerprint("geometry.py", "calibration/neighbourhood.py"),
     script:
         "../scripts/lattice_geometry.py"
 
@@ -108,7 +99,6 @@ rule simulate_mmr:
     input:
         unpack(lambda wc: MMR_TABLES[wc.model]),
         calibration=motor_calibration,
-        kernels=ancient(rules.warm_kernels.output),
     output:
         metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
     log:
@@ -124,11 +114,12 @@ rule simulate_mmr:
         mem_mb=1000,
         runtime=5,
     params:
+        scenario=SCENARIO,
+        seed=SEED,
         runs=REPS["mmr"],
         ks=lambda wc: metric_ks(wc.n),
         options={"lattice_noise": MMR["lattice"]["noise"], "d0": MMR["lattice"]["d0"]},
         calibration_inputs=lambda wc: MMR_TABLES[wc.model],
-        code=code_fingerprint(*MMR_CODE),
     script:
         "../scripts/simulate_model.py"
 

@@ -57,7 +57,6 @@ rule summary:
         tol=ANALYSIS["tolerance"],
         traj=MAIN_TRAJ,
         k=MAIN_K,
-        code=code_fingerprint("summary.py"),
     script:
         "../scripts/summary.py"
 

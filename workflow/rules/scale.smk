@@ -7,7 +7,6 @@ SCALE_N = lookup(dpath="scale/n_robots", within=config)
 rule simulate_scale:
     input:
         calibration=motor_calibration,
-        kernels=ancient(rules.warm_kernels.output),
     output:
         metrics="results/scale/{model}/{traj}/N{n}.metrics.parquet",
     log:
@@ -24,9 +23,10 @@ rule simulate_scale:
         mem_mb=lambda wc: 1000 + int(wc.n) // 10,
         runtime=lambda wc: 10 + int(wc.n) // 200,
     params:
+        scenario=SCENARIO,
+        seed=SEED,
         runs=lookup(dpath="scale/runs", within=config),
         ks=config["metrics"]["k"],
-        code=code_fingerprint(*CODE_CORE, "models/absolute.py", "neighbours.py"),
     script:
         "../scripts/simulate_model.py"
 

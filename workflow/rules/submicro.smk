@@ -14,8 +14,6 @@ SUBMICRO_PHYSICS = [
 
 rule simulate_submicro:
     """REPS['submicro'] runs of one N and trajectory, spread over the job's threads as processes."""
-    input:
-        kernels=ancient(rules.warm_kernels.output),
     output:
         metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
         traj="results/sim/{model}/{traj}/N{n}.traj.parquet",
@@ -33,10 +31,11 @@ rule simulate_submicro:
         mem_mb=lambda wc, threads: 600 * threads + int(wc.n) * 60,
         runtime=lambda wc: 5 + int(wc.n) // 2,
     params:
+        scenario=SCENARIO,
+        seed=SEED,
         runs=REPS["submicro"],
         ks=lambda wc: metric_ks(wc.n),
         physics={k: config["submicro"][k] for k in SUBMICRO_PHYSICS},
-        code=code_fingerprint(*CODE_CORE, "models/submicro.py"),
     script:
         "../scripts/simulate_submicro.py"
 
@@ -56,12 +55,13 @@ rule calibrate_motor:
         mem_mb=2000,
         runtime=5,
     params:
+        scenario=SCENARIO,
+        seed=SEED,
         k_start=config["experiment"]["k_start"],
         protocol=config["mma"]["motor_protocol"],
         hold=config["mma"]["motor_hold"],
         levels=config["mma"]["motor_levels"],
         physics={k: config["submicro"][k] for k in SUBMICRO_PHYSICS},
-        code=code_fingerprint(*CODE_CORE, "calibration/motor.py", "models/submicro.py"),
     script:
         "../scripts/calibrate_motor.py"
 

@@ -8,26 +8,28 @@ from flockpipe.calibration.motor import (
     fit_open_loop_gain,
     step_commands,
 )
-from flockpipe.io import read_metadata, read_table, write_table
+from flockpipe.io import read_checked, write_table
 from flockpipe.jobs import job
 from flockpipe.models.submicro import LOG_KIND, Physics, open_loop
+from flockpipe.provenance import shared_params
 from flockpipe.scenario import Scenario
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0]) as log:
-    frames = []
+    own = Scenario.from_config(sm.params.scenario).flat_params()
+    frames, metas = [], []
     for path in sm.input:
-        meta = read_metadata(path)
-        frame = read_table(path, LOG_KIND)
+        frame, meta = read_checked(path, LOG_KIND, own, sm.output[0])
         frame["n"] = int(meta["n"])
         frame["traj"] = meta["traj"]
         frames.append(frame)
+        metas.append(meta)
     logs = pd.concat(frames, ignore_index=True)
     gain = None
     if sm.params.protocol == "open_loop":
-        scen = Scenario.from_config(sm.config)
+        scen = Scenario.from_config(sm.params.scenario)
         cmd = step_commands(
-            scen.robot.max_wheel_speed, sm.params.levels, sm.params.hold, scen.dt, sm.config["seed"]
+            scen.robot.max_wheel_speed, sm.params.levels, sm.params.hold, scen.dt, sm.params.seed
         )
         ph = dict(sm.params.physics)
         physics = Physics(ph.pop("physics_timestep"), **ph)
@@ -39,5 +41,15 @@ with job(sm.log[0]) as log:
     )
     log.info("fitted from %d logs:\n%s", len(frames), table.to_string(index=False))
     write_table(
-        table, sm.output[0], KIND, k_start=sm.params.k_start, sources=[str(p) for p in sm.input]
+        table,
+        sm.output[0],
+        KIND,
+        k_start=sm.params.k_start,
+        protocol=sm.params.protocol,
+        hold=sm.params.hold,
+        levels=sm.params.levels,
+        physics=dict(sm.params.physics),
+        seed=sm.params.seed,
+        params=shared_params(metas),
+        sources=[str(p) for p in sm.input],
     )

@@ -11,7 +11,7 @@ from flockpipe.scenario import Scenario
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0]) as log:
-    scen = Scenario.from_config(sm.config, traj="eight")
+    scen = Scenario.from_config(sm.params.scenario, traj="eight")
     traj = read_table(sm.input.traj, "traj")
     run0 = traj_array(traj[traj["run"] == traj["run"].min()])[0]
     reference = scen.trajectory.position(np.linspace(0.0, scen.trajectory.period, 400))

@@ -8,32 +8,48 @@ from flockpipe.calibration.sysid import (
     fit_gamma,
     response_from_metrics,
 )
-from flockpipe.io import read_metadata, read_table, write_table
+from flockpipe.io import read_checked, read_table, write_table
 from flockpipe.jobs import job
+from flockpipe.provenance import shared_params
 from flockpipe.scenario import Scenario
 
 sm = snakemake  # noqa: F821
 
 
-def responses(paths, k):
-    return [
-        response_from_metrics(read_table(p, "metrics"), int(read_metadata(p)["n"]), k)
-        for p in paths
-    ]
+def responses(paths, k, own, metas):
+    """Eq. 13's measured responses of the perturbation runs in ``paths`` (their metadata is
+    checked against ``own`` and appended to ``metas``)."""
+    out = []
+    for path in paths:
+        metrics, meta = read_checked(path, "metrics", own, sm.output.gamma)
+        metas.append(meta)
+        out.append(response_from_metrics(metrics, int(meta["n"]), k))
+    return out
 
 
 with job(sm.log[0], sm.threads) as log:
     p = sm.params
-    scen = Scenario.from_config(sm.config, traj=p.traj)
-    fit = responses(sm.input.metrics, p.k)
+    scen = Scenario.from_config(sm.params.scenario, traj=p.traj)
+    own, metas = scen.flat_params(), []
+    fit = responses(sm.input.metrics, p.k, own, metas)
     speed = pd.concat([read_table(s, "speed") for s in sm.input.speed])["speed"].mean()
     gamma = fit_gamma(fit, speed, scen, p.k, p.gamma0, p.max_calls, p.tolerance, p.init, R_p=p.R_p)
     log.info("Gamma %s", gamma.to_dict("records"))
-    write_table(gamma, sm.output.gamma, "gamma", k=p.k, fit_n=[r.n_robots for r in fit])
+    write_table(
+        gamma,
+        sm.output.gamma,
+        "gamma",
+        k=p.k,
+        fit_n=[r.n_robots for r in fit],
+        fit={"gamma0": list(p.gamma0), "max_calls": p.max_calls, "tolerance": p.tolerance},
+        init=p.init,
+        R_p=p.R_p,
+        params=shared_params(metas),
+    )
     gamma[[*GAMMA_NAMES, "speed", "loss", "calls", "converged", "init"]].to_csv(
         sm.output.csv, index=False
     )
     evaluation = evaluate_gamma(
-        gamma, {"fit": fit, "eval": responses(sm.input.eval, p.k)}, scen, p.k, R_p=p.R_p
+        gamma, {"fit": fit, "eval": responses(sm.input.eval, p.k, own, [])}, scen, p.k, R_p=p.R_p
     )
     evaluation.to_csv(sm.output.eval, index=False)

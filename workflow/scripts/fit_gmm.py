@@ -6,7 +6,7 @@ from threadpoolctl import threadpool_limits
 
 from flockpipe.calibration.neighbourhood import fit_gmm, neighbour_offsets
 from flockpipe.geometry import n_neighbours
-from flockpipe.io import read_table, write_table
+from flockpipe.io import read_checked, write_table
 from flockpipe.jobs import job
 from flockpipe.models.base import traj_array
 from flockpipe.rng import generator
@@ -16,10 +16,10 @@ with job(sm.log[0], sm.threads) as log, threadpool_limits(sm.threads):
     p = sm.params
     traj, n = sm.wildcards.traj, int(sm.wildcards.n)
     t0 = time.perf_counter()
+    own = {"controller.D": p.D, "sensing.range": p.radius}
+    source, source_meta = read_checked(sm.input.traj, "traj", own, sm.output[0])
     rng = generator(p.seed, "gmm", traj, n)
-    points = neighbour_offsets(
-        traj_array(read_table(sm.input.traj, "traj")), p.k_start, p.radius, p.subsample, rng
-    )
+    points = neighbour_offsets(traj_array(source), p.k_start, p.radius, p.subsample, rng)
     n_ngb = n_neighbours(n, p.D, p.radius)
     log.info("%s N=%d: %d points, K = %d..%d", traj, n, len(points), n_ngb, n)
     table = fit_gmm(
@@ -48,4 +48,7 @@ with job(sm.log[0], sm.threads) as log, threadpool_limits(sm.threads):
         selected_k=best,
         wall_s=round(wall, 1),
         seed=p.seed,
+        k_start=p.k_start,
+        fit={"n_init": p.n_init, "max_iter": p.max_iter, "subsample": p.subsample},
+        params={**source_meta["params"], **own},
     )

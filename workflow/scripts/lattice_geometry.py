@@ -9,4 +9,5 @@ with job(sm.log[0]) as log:
     p = sm.params
     table = lattice_table(p.ns, p.D, p.radius, p.d0)
     log.info("\n%s", table.to_string(index=False))
-    write_table(table, sm.output[0], "lattice", D=p.D, radius=p.radius, d0=p.d0)
+    params = {"controller.D": p.D, "sensing.range": p.radius}
+    write_table(table, sm.output[0], "lattice", D=p.D, radius=p.radius, d0=p.d0, params=params)

@@ -11,7 +11,7 @@ from flockpipe.speedups import SPEEDUP_COLUMNS, paper_speedup, speedup, time_one
 sm = snakemake  # noqa: F821
 with job(sm.log[0], threads=1) as log:
     model = sm.wildcards.model
-    scen = Scenario.from_config(sm.config, traj="eight")
+    scen = Scenario.from_config(sm.params.scenario, traj="eight")
     scen = scen.with_(n_steps=min(scen.n_steps, sm.params.max_steps))
     sim = model_function(model)
     rows = []
@@ -20,7 +20,7 @@ with job(sm.log[0], threads=1) as log:
             sim,
             scen,
             int(n),
-            sm.config["seed"],
+            sm.params.seed,
             repeat=sm.params.repeat,
             min_time=sm.params.min_time,
             record_traj=False,

@@ -3,17 +3,20 @@
 import pandas as pd
 
 from flockpipe.calibration.neighbourhood import neighbour_pdf
-from flockpipe.io import read_metadata, read_table, write_table
+from flockpipe.io import read_checked, write_table
 from flockpipe.jobs import job
 from flockpipe.models.base import traj_array
+from flockpipe.provenance import shared_params
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0], sm.threads) as log:
     p = sm.params
-    frames = []
+    own = {"sensing.range": p.radius}
+    frames, metas = [], []
     for path in sm.input:
-        meta = read_metadata(path)
-        poses = traj_array(read_table(path, "traj"))
+        traj, meta = read_checked(path, "traj", own, sm.output[0])
+        metas.append(meta)
+        poses = traj_array(traj)
         pdf = neighbour_pdf(poses, p.k_start, p.radius, p.bin_width)
         pdf.insert(0, "traj", meta["traj"])
         pdf.insert(1, "n", int(meta["n"]))
@@ -26,4 +29,5 @@ with job(sm.log[0], sm.threads) as log:
         k_start=p.k_start,
         radius=p.radius,
         bin_width=p.bin_width,
+        params={**shared_params(metas), **own},
     )

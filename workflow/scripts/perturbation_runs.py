@@ -1,27 +1,31 @@
 """Perturbation experiments of the system identification (Section 4.2.2): uM-A, random start."""
 
 from flockpipe.calibration.sysid import PERTURBATION_MODEL, perturbation_experiments
-from flockpipe.io import read_table, write_table
+from flockpipe.io import read_checked, write_table
 from flockpipe.jobs import job
 from flockpipe.scenario import Scenario
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0], sm.threads) as log:
     n = int(sm.wildcards.n)
-    scen = Scenario.from_config(sm.config, traj=sm.params.traj, ks=tuple(sm.params.ks))
+    scen = Scenario.from_config(sm.params.scenario, traj=sm.params.traj, ks=tuple(sm.params.ks))
     if sm.input.get("calibration"):
         from flockpipe.calibration.motor import apply_motor_calibration
 
-        scen = apply_motor_calibration(scen, read_table(sm.input.calibration, "motor"))
-    metrics, speed = perturbation_experiments(scen, n, sm.params.runs, sm.config["seed"])
+        motor, _ = read_checked(
+            sm.input.calibration, "motor", scen.flat_params(), sm.output.metrics
+        )
+        scen = apply_motor_calibration(scen, motor)
+    metrics, speed = perturbation_experiments(scen, n, sm.params.runs, sm.params.seed)
     meta = {
         "model": PERTURBATION_MODEL,
         "n": n,
         "traj": sm.params.traj,
         "runs": sm.params.runs,
-        "seed": sm.config["seed"],
+        "seed": sm.params.seed,
         "k_start": scen.k_start,
         "param_hash": scen.param_hash(),
+        "params": scen.flat_params(),
     }
     write_table(metrics, sm.output.metrics, "metrics", **meta)
     write_table(speed, sm.output.speed, "speed", **meta)

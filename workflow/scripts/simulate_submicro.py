@@ -9,7 +9,7 @@ sm = snakemake  # noqa: F821
 with job(sm.log[0], 1) as log:
     mode = {model: m for m, model in MODES.items()}[sm.wildcards.model]
     n = int(sm.wildcards.n)
-    scen = Scenario.from_config(sm.config, traj=sm.wildcards.traj, ks=tuple(sm.params.ks))
+    scen = Scenario.from_config(sm.params.scenario, traj=sm.wildcards.traj, ks=tuple(sm.params.ks))
     log.info(
         "sub-uM %s N=%d traj=%s runs=%d processes=%d",
         mode,
@@ -22,7 +22,7 @@ with job(sm.log[0], 1) as log:
         scen,
         n,
         sm.params.runs,
-        sm.config["seed"],
+        sm.params.seed,
         mode=mode,
         processes=sm.threads,
         **sm.params.physics,

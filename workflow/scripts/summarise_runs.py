@@ -9,13 +9,17 @@ import pandas as pd
 from flockpipe.io import read_metadata, read_table, write_table
 from flockpipe.jobs import job
 from flockpipe.metrics import flock_split, time_mean
+from flockpipe.provenance import check_params, shared_params
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0]):
     trajs = list(sm.input.traj)
-    frames = []
+    frames, metas = [], []
     for i, path in enumerate(sm.input.metrics):
         meta = read_metadata(path)
+        if metas:  # every run set of the model made with the same parameters
+            check_params(meta, path, metas[0]["params"], sm.output[0])
+        metas.append(meta)
         per_run = time_mean(read_table(path, "metrics"), sm.params.k_start)
         if trajs:
             split = flock_split(
@@ -27,4 +31,11 @@ with job(sm.log[0]):
         per_run.insert(2, "n", int(meta["n"]))
         frames.append(per_run)
     table = pd.concat(frames, ignore_index=True)
-    write_table(table, sm.output[0], "summary", model=sm.wildcards.model, k_start=sm.params.k_start)
+    write_table(
+        table,
+        sm.output[0],
+        "summary",
+        model=sm.wildcards.model,
+        k_start=sm.params.k_start,
+        params=shared_params(metas),
+    )

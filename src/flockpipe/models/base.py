@@ -85,6 +85,12 @@ def _param_hash(scenario: Scenario) -> str:
     return scenario.param_hash()
 
 
+@functools.lru_cache(maxsize=32)
+def _flat_params(scenario: Scenario) -> dict[str, Any]:
+    """Scenario.flat_params, once per scenario (copied by the caller before use)."""
+    return scenario.flat_params()
+
+
 def provenance(
     model: str, scenario: Scenario, n_robots: int, seed: int, n_runs: int, **extra: Any
 ) -> dict[str, Any]:
@@ -96,5 +102,6 @@ def provenance(
         "seed": seed,
         "runs": n_runs,
         "param_hash": _param_hash(scenario),
+        "params": dict(_flat_params(scenario)),
         **extra,
     }
