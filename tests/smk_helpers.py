@@ -2,7 +2,8 @@
 
 Each test runs the workflow in its own copy (Snakefile, workflow/, config/, profiles/ and the
 library in src/, which the copy runs) under a temporary directory, so that it never touches the
-repository's results/ and tests can run side by side. The config is config/config.yaml with config/test.yaml and the test's overrides on top.
+repository's results/ and tests can run side by side. The config is config/config.yaml with
+config/test.yaml and the test's overrides on top.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 WORKFLOW_PARTS = ("Snakefile", "workflow", "config", "profiles", "src")
 
 # The stage of the DAG the fault-tolerance and SLURM tests run: every uM-A simulation of the test
-# config and the per-run summaries (and whatever those need, e.g. the kernel warm-up).
+# config and the per-run summaries.
 STAGE_TARGETS = ("results/summary/mma.runs.parquet", "results/summary/mma-nokin.runs.parquet")
 
 # Keys of the small config of these tests on top of config/test.yaml: few steps, few runs.
@@ -140,3 +141,53 @@ def assert_same_artifacts(a: Path, b: Path) -> int:
         assert ta.equals(tb), f"{rel}: data differ"
         assert ma == mb, f"{rel}: metadata differ: {ma} != {mb}"
     return len(fa)
+
+
+def job_triggers(
+    workdir: Path, overrides: dict[str, Any], targets: tuple[str, ...] = ("all",)
+) -> dict[tuple[str, tuple[str, ...]], tuple[list[str], list[str]]]:
+    """Every job of the DAG of ``targets`` at config.yaml + test.yaml + ``overrides``, with the
+    two things Snakemake's params and input rerun triggers compare: the serialised params and
+    the input files (what the persistence layer records for an output and checks next time).
+
+    Built in this process through Snakemake's API (a fraction of a second per config, where a
+    ``snakemake -n`` process costs seconds), keyed by (rule, outputs).
+    """
+    from snakemake.api import SnakemakeApi
+    from snakemake.settings.types import (
+        ConfigSettings,
+        DAGSettings,
+        OutputSettings,
+        Quietness,
+        ResourceSettings,
+    )
+
+    workdir.mkdir(parents=True, exist_ok=True)
+    with SnakemakeApi(OutputSettings(quiet={Quietness.ALL})) as api:
+        wf_api = api.workflow(
+            resource_settings=ResourceSettings(cores=1),
+            config_settings=ConfigSettings(
+                configfiles=[ROOT / "config" / "test.yaml"], config=copy.deepcopy(overrides)
+            ),
+            snakefile=ROOT / "Snakefile",
+            workdir=workdir,
+        )
+        workflow = wf_api._workflow
+        workflow.dag_settings = wf_api.dag(DAGSettings(targets=set(targets))).dag_settings
+        workflow._prepare_dag(forceall=False, ignore_incomplete=True, lock_warn_only=True)
+        workflow._build_dag()
+        store = workflow.persistence
+        return {
+            (job.rule.name, tuple(sorted(map(str, job.output)))): (
+                store._params(job),
+                store._input(job),
+            )
+            for job in workflow.dag.jobs
+        }
+
+
+def triggered_rules(base: dict, variant: dict) -> set[str]:
+    """Rules with a job that is new in ``variant`` or whose params or inputs differ from
+    ``base`` (both from :func:`job_triggers`): the jobs Snakemake reruns itself, before the
+    ones downstream of them."""
+    return {key[0] for key, value in variant.items() if base.get(key) != value}

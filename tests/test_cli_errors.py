@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+import copy
 import subprocess
 import sys
+from dataclasses import is_dataclass
 
 import pytest
+import yaml
 
-from flockpipe.cli import main
+from flockpipe.cli import SET_KEYS, main, scenario_param
+from flockpipe.configcheck import schema_of
+from flockpipe.io import read_metadata
+from flockpipe.scenario import Scenario
 
 
 def run_cli(argv: list[str], capsys) -> tuple[int, str]:
@@ -59,13 +65,49 @@ BAD_ARGS = {
     "k zero": (sim("--k", "0"), "argument --k"),
     "unknown --set key": (
         sim("--set", "gain=2"),
-        "unknown scenario parameters: ['gain']",
+        "argument --set: unknown parameter 'gain'; valid names: D, amplitude,",
     ),
     "--set wrong type": (
         sim("--set", "k_u=fast"),
-        "'k_u' must be a finite number",
+        "argument --set: k_u must be a number > 0, got 'fast' (config key controller.k_u)",
     ),
     "--set without =": (sim("--set", "k_u"), "expected KEY=VALUE"),
+    # --set values against the schema's type and range (workflow/schemas/config.schema.yaml)
+    "--set below exclusive minimum": (
+        sim("--set", "D=-1"),
+        "argument --set: D must be a number > 0, got -1 (config key controller.D)",
+    ),
+    "--set above maximum": (
+        sim("--set", "board_loss_probability=1.5"),
+        "board_loss_probability must be a number >= 0 and <= 1, got 1.5",
+    ),
+    "--set integer as float": (
+        sim("--set", "board_max_missed=1.5"),
+        "board_max_missed must be an integer >= 1, got 1.5",
+    ),
+    "--set not finite": (sim("--set", "k_w=NaN"), "k_w must be a number > 0, got nan"),
+    "--set list item out of range": (
+        sim("--set", "ks=[3,0]"),
+        "ks must be a list of at least 1 distinct items, each an integer >= 1, got [3, 0]",
+    ),
+    # --set values against the cross-key rules of flockpipe.configcheck, with what they meet
+    "--set k_start beyond --steps": (
+        ["simulate", "mma", "--n", "4", "--steps", "100", "--set", "k_start=500"]
+        + ["--out", "x.parquet"],
+        "experiment.k_start = 500 must be < experiment.n_steps = 100",
+    ),
+    "--set k_start beyond default steps": (
+        ["simulate", "mma", "--n", "4", "--set", "k_start=2400", "--out", "x.parquet"],
+        "experiment.k_start = 2400 must be < experiment.n_steps = 2400",
+    ),
+    "--set D beyond sensing range": (
+        sim("--set", "D=1.4"),
+        "controller.D + metrics.eps = 1.55 must be < sensing.range = 1.5",
+    ),
+    "--set z_min above D": (
+        sim("--set", "z_min=0.5", "--set", "D=0.4"),
+        "controller.z_min must not exceed controller.D",
+    ),
     "unknown --option": (
         sim("--option", "speed=2"),
         "has no option 'speed'",
@@ -84,10 +126,84 @@ def test_bad_arguments_exit_with_usage(case, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     argv, message = BAD_ARGS[case]
     code, err = run_cli(argv, capsys)
-    assert code not in (0, None), f"{case}: exit code {code}"
+    assert code == 2, f"{case}: exit code {code}"
     assert "usage: flockpipe" in err, f"{case}: no usage in\n{err}"
     assert message in err, f"{case}: {message!r} not in\n{err}"
+    errors = [line for line in err.splitlines() if "error:" in line]
+    assert len(errors) == 1 and "Traceback" not in err, f"{case}: not one error line:\n{err}"
     assert not list(tmp_path.iterdir()), f"{case}: wrote {list(tmp_path.iterdir())}"
+
+
+def test_unknown_set_name_lists_every_valid_name(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, err = run_cli(sim("--set", "nosuch=1"), capsys)
+    assert code == 2
+    line = next(line for line in err.splitlines() if "error:" in line)
+    assert "argument --set: unknown parameter 'nosuch'; valid names: " in line
+    listed = line.split("valid names: ", 1)[1].split(", ")
+    assert listed == sorted(SET_KEYS) and {"D", "k_u", "k_start", "ks"} <= set(listed)
+
+
+def test_set_names_are_the_config_keys_scenarios_read(config):
+    """SET_KEYS maps each --set name to the config key Scenario.from_config reads into that
+    parameter (the schema entry of that key gives its type and range): changing the key in the
+    config changes exactly that parameter. Every parameter but the kind (--traj) has a name."""
+    base = Scenario.from_config(config)
+    for name, key in SET_KEYS.items():
+        schema_of(key)
+        old = scenario_param(base, name)
+        new = [3, 4] if isinstance(old, tuple) else old + (7 if isinstance(old, int) else 0.0123)
+        changed = Scenario.from_config(apply_key(config, key, new))
+        assert scenario_param(changed, name) == (tuple(new) if isinstance(old, tuple) else new)
+    subs = (base.robot, base.sensing, base.controller, base.trajectory)
+    params = {
+        *(f for f in base.__dataclass_fields__ if not is_dataclass(getattr(base, f))),
+        *(f for sub in subs for f in sub.__dataclass_fields__),
+    }
+    assert set(SET_KEYS) == params - {"kind"}
+
+
+def apply_key(config: dict, dotted: str, value) -> dict:
+    """A deep copy of ``config`` with the dotted key set to ``value``."""
+    out = copy.deepcopy(config)
+    *sections, leaf = dotted.split(".")
+    node = out
+    for section in sections:
+        node = node[section]
+    node[leaf] = value
+    return out
+
+
+@pytest.mark.parametrize(
+    ("assignment", "change"), [("k_u=0.4", {"k_u": 0.4}), ("ks=[3,5]", {"ks": (3, 5)})]
+)
+def test_valid_set_still_runs(assignment, change, capsys, tmp_path):
+    """A value inside the schema's range runs (a tiny run: 6 robots, 5 steps), and uses it."""
+    out = tmp_path / "m.parquet"
+    argv = ["simulate", "mma", "--n", "6", "--runs", "1", "--steps", "5", "--set", assignment]
+    code, err = run_cli([*argv, "--out", str(out)], capsys)
+    assert code == 0, err
+    expected = Scenario().with_(**change, n_steps=5).param_hash()
+    assert read_metadata(out)["param_hash"] == expected
+
+
+def test_set_is_checked_against_the_config_file(capsys, tmp_path, monkeypatch, config):
+    """With --config, --set meets the file's values: eps = 0.5 puts D + eps = 1.1 inside the
+    default sensing range of 1.5 but outside the file's 1.0."""
+    monkeypatch.chdir(tmp_path)
+    path = tmp_path / "narrow.yaml"
+    path.write_text(yaml.safe_dump(apply_key(config, "sensing.range", 1.0)))
+    code, err = run_cli(sim("--config", str(path), "--set", "eps=0.5"), capsys)
+    assert code == 2 and "controller.D + metrics.eps = 1.1 must be < sensing.range = 1.0" in err
+    assert not (tmp_path / "x.parquet").exists()
+
+
+def test_config_file_is_checked_against_the_schema(capsys, tmp_path, monkeypatch, config):
+    monkeypatch.chdir(tmp_path)
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(apply_key(config, "controller.D", -1)))
+    code, err = run_cli(sim("--config", str(path)), capsys)
+    assert code == 2 and "controller.D: -1 is less than or equal to the minimum of 0" in err
 
 
 @pytest.mark.parametrize("content", [b"", b"PAR1 this is not parquet", b"x,y\n1,2\n"])

@@ -10,6 +10,8 @@ cost seconds each); two of them also run through the ``snakemake`` command to ch
 from __future__ import annotations
 
 import copy
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -66,7 +68,7 @@ INVALID = {
     "misspelt key": ({"metrics": {"epsilon": 0.15}}, "'epsilon' was unexpected"),
     # cross-key constraints (flockpipe.configcheck)
     "k >= N": ({"metrics": {"k": [4]}}, "metrics.k = 4 needs N > k"),
-    "k >= N of uM-C": ({"mmc": {"n_robots": [3, 10]}}, "mmc.n_robots contains N = 3"),
+    "k >= N of uM-C": ({"mmc": {"n_robots": [3, 4, 10]}}, "mmc.n_robots contains N = 3"),
     "sensitivity k >= its N": (
         {"metrics": {"sensitivity": {"k": [3, 10]}}},
         "metrics.sensitivity.k = 10 must be <",
@@ -86,6 +88,51 @@ INVALID = {
     ),
     "z_min above D": ({"controller": {"z_min": 0.8}}, "controller.z_min must not exceed"),
     "ideal range beyond sensing range": ({"controller": {"D": 1.45}}, "controller.D + metrics.eps"),
+    # what one stage needs of another's keys (issue 7: sets, trajectories, sizes)
+    "comparison N without uM-C transitions": (
+        {"experiment": {"n_robots": [4, 10, 30]}},
+        "mmc.n_robots must contain every N of experiment.n_robots, but lacks N = 30",
+    ),
+    "kinds without static": (
+        {"trajectory": {"kinds": ["eight"]}},
+        "lacks what the target all needs: 'static' for Figure 9A",
+    ),
+    "kinds without eight": (
+        {"trajectory": {"kinds": ["static"]}},
+        "lacks what the target all needs: 'eight' for Figures 2-8, 9B",
+    ),
+    "sysid N repeated": (
+        {"mmc": {"sysid": {"n_robots": [4, 4]}}},
+        "mmc.sysid.n_robots lists N = 4 more than once",
+    ),
+    "sysid evaluation N <= k": (
+        {"mmc": {"sysid": {"n_eval": [3]}}},
+        "needs N > k, but mmc.sysid.n_eval contains N = 3",
+    ),
+    "scale N <= k": (
+        {"scale": {"n_robots": [3]}},
+        "needs N > k, but scale.n_robots contains N = 3",
+    ),
+    "GMM subsample <= N": (
+        {
+            "experiment": {"n_robots": [4, 10, 100]},
+            "mmc": {"n_robots": [4, 10, 100]},
+            "mmr": {"gmm": {"subsample": 100}},
+        },
+        "mmr.gmm.subsample = 100 must be > N = 100",
+    ),
+    "open-loop motor hold below one period": (
+        {"mma": {"motor_hold": 0.01}},
+        "mma.motor_hold = 0.01 must be >= sensing.control_period = 0.05",
+    ),
+    "uM-C zone R empty": (
+        {"mmc": {"R_p": 0.5}},
+        "mmc.R_p = 0.5 must be < controller.D - metrics.eps",
+    ),
+    "uM-C zone A empty": (
+        {"controller": {"D": 1.35}},
+        "controller.D + metrics.eps = 1.5 must be < sensing.range = 1.5",
+    ),
 }
 
 
@@ -155,11 +202,16 @@ def test_invalid_config_stops_before_any_job(case, workdir):
 
 
 def test_missing_key_stops_before_any_job(tmp_path):
-    """A key deleted from config/config.yaml itself (--configfile can only add or replace)."""
-    work = make_workdir(tmp_path, apply(small_config(), {"controller": {"k_u": DELETE}}))
-    write_config(work, apply(small_config(), {"controller": {"k_u": DELETE}}), "config.yaml")
-    message = dry_run(work, work / "config" / "run.yaml", snakefile=work / "Snakefile")
-    assert "'k_u' is a required property" in message and "['controller']" in message
+    """A key deleted from config/config.yaml itself (--configfile can only add or replace). The
+    copy of the workflow runs its own src/, so Snakemake runs in a fresh process."""
+    config = apply(small_config(), {"controller": {"k_u": DELETE}})
+    work = make_workdir(tmp_path, config)
+    write_config(work, config, "config.yaml")
+    proc = run_snakemake(work, "-n", check=False, timeout=120)
+    output = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "'k_u' is a required property" in output and "['controller']" in output
+    assert not (work / "results").exists()
 
 
 def test_missing_calibration_file_stops_before_any_job(workdir):
@@ -170,7 +222,7 @@ def test_missing_calibration_file_stops_before_any_job(workdir):
         workdir,
         path,
         targets=["results/sim/mma/static/N4.metrics.parquet"],
-        allowed_rules={"simulate_mma", "warm_kernels"},
+        allowed_rules={"simulate_mma"},
     )
     assert "MissingInputException" in message and "results/calibration/motor.parquet" in message
 
@@ -202,4 +254,30 @@ def test_snakemake_command_exits_nonzero(case, tmp_path):
     assert proc.returncode != 0
     assert expected in proc.stdout + proc.stderr
     assert "Job stats" not in proc.stdout + proc.stderr
+    assert not (tmp_path / "results").exists()
+
+
+def test_dry_run_of_all_refuses_n_without_transitions(tmp_path):
+    """The issue's case, as a user runs it: `snakemake -n all --directory` with an overlay on
+    config/test.yaml that compares N = 30 while uM-C records transitions at the paper's N only.
+    Before, the dry run passed and about ten jobs ran before simulate_mmc failed."""
+    overlay = {
+        "experiment": {"n_robots": [30]},
+        "metrics": {"sensitivity": {"n_robots": 30}},
+        "mmc": {"n_robots": [4, 8, 10, 20, 40, 100]},
+    }
+    (tmp_path / "config").mkdir()
+    path = write_config(tmp_path, overlay, "n30.yaml")
+    proc = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "all", "--nocolor", "--directory", str(tmp_path)]
+        + ["-s", str(ROOT / "Snakefile"), "--configfile", str(ROOT / "config" / "test.yaml")]
+        + [str(path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    output = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "mmc.n_robots must contain every N of experiment.n_robots, but lacks N = 30" in output
+    assert "Job stats" not in output and "Building DAG" not in output
     assert not (tmp_path / "results").exists()

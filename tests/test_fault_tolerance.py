@@ -58,7 +58,7 @@ def test_one_job_at_a_time_in_random_order(reference, tmp_path):
     work = make_workdir(tmp_path)
     order = np.random.default_rng(7).permutation(len(SIM_FILES))
     subset = [SIM_FILES[i] for i in order[:2]]
-    run_snakemake(work, "-j1", *subset)  # kernel warm-up + two jobs, in that order
+    run_snakemake(work, "-j1", *subset)  # two jobs, in that order
     for rel in subset:
         ta = pd.read_parquet(reference / rel)
         tb = pd.read_parquet(work / rel)

@@ -14,30 +14,87 @@ import time
 from pathlib import Path
 from typing import Any
 
+from flockpipe.configcheck import (
+    ConfigError,
+    check_changed,
+    check_config,
+    check_value,
+    validate_config,
+)
 from flockpipe.registry import MODELS, model_function
-from flockpipe.scenario import TRAJECTORIES, Scenario
+from flockpipe.scenario import TRAJECTORIES, Controller, Robot, Scenario
 
 REAL_TIME_S = 120.0
+
+# --set NAME -> the config key that Scenario.from_config reads into that scenario parameter. The
+# key's schema entry gives the parameter's type and range; configcheck's rules about the key give
+# what it must satisfy with the others. (The trajectory kind is --traj.)
+SET_KEYS: dict[str, str] = {
+    **{name: f"robot.{name}" for name in Robot.__dataclass_fields__},
+    "range": "sensing.range",
+    "control_period": "sensing.control_period",
+    "board_range_noise": "sensing.board.range_noise",
+    "board_bearing_noise": "sensing.board.bearing_noise",
+    "board_loss_probability": "sensing.board.loss_probability",
+    "board_max_missed": "sensing.board.max_missed",
+    "range_noise": "sensing.aggregated.range_noise",
+    "bearing_noise": "sensing.aggregated.bearing_noise",
+    **{name: f"controller.{name}" for name in Controller.__dataclass_fields__},
+    "amplitude": "trajectory.amplitude",
+    "period": "trajectory.period",
+    "n_steps": "experiment.n_steps",
+    "k_start": "experiment.k_start",
+    "eps": "metrics.eps",
+    "ks": "metrics.k",
+    "motor_gain": "mma.motor_gain",
+}
+
+
+def _load_config(path: str) -> dict[str, Any]:
+    """A --config file, checked as the workflow checks its config: the schema, then the rules."""
+    import yaml
+
+    with open(path) as fh:
+        config = yaml.safe_load(fh)
+    validate_config(config)
+    check_config(config)
+    return config
 
 
 def _load_scenario(args: argparse.Namespace) -> Scenario:
     if args.config:
-        import yaml
-
-        with open(args.config) as fh:
-            config = yaml.safe_load(fh)
-        from flockpipe.configcheck import check_config
-
-        check_config(config)
-        scen = Scenario.from_config(config, traj=args.traj)
+        scen = Scenario.from_config(_load_config(args.config), traj=args.traj)
     else:
         scen = Scenario().with_(kind=args.traj)
-    overrides = dict(_parse_assignment(a) for a in args.set or [])
+    overrides = dict(args.set or [])
     if args.k:
         overrides["ks"] = tuple(args.k)
     if args.steps:
         overrides["n_steps"] = args.steps
-    return scen.with_(**overrides) if overrides else scen
+    scen = scen.with_(**overrides) if overrides else scen
+    check_changed(_scenario_config(scen), {SET_KEYS[name] for name, _ in args.set or []})
+    return scen
+
+
+def scenario_param(scen: Scenario, name: str) -> Any:
+    """The scenario parameter ``name``, found where Scenario.with_ sets it."""
+    for obj in (scen, scen.robot, scen.sensing, scen.controller, scen.trajectory):
+        if name in obj.__dataclass_fields__:
+            return getattr(obj, name)
+    raise KeyError(name)
+
+
+def _scenario_config(scen: Scenario) -> dict[str, Any]:
+    """The config keys of SET_KEYS with the scenario's values, nested as in the config."""
+    config: dict[str, Any] = {}
+    for name, key in SET_KEYS.items():
+        *sections, leaf = key.split(".")
+        node = config
+        for section in sections:
+            node = node.setdefault(section, {})
+        value = scenario_param(scen, name)
+        node[leaf] = list(value) if isinstance(value, tuple) else value
+    return config
 
 
 def _integer(text: str, minimum: int) -> int:
@@ -88,6 +145,24 @@ def _parse_assignment(text: str) -> tuple[str, Any]:
         return key, value
 
 
+def _set_assignment(text: str) -> tuple[str, Any]:
+    """argparse type of --set: NAME=VALUE with a known NAME and a value its schema entry allows.
+
+    A list comes back as a tuple, the type of the scenario's list parameters (``ks``): a
+    scenario must stay hashable.
+    """
+    name, value = _parse_assignment(text)
+    if name not in SET_KEYS:
+        raise argparse.ArgumentTypeError(
+            f"unknown parameter {name!r}; valid names: {', '.join(sorted(SET_KEYS))}"
+        )
+    try:
+        check_value(SET_KEYS[name], value, label=name)
+    except ConfigError as exc:
+        raise argparse.ArgumentTypeError(f"{exc} (config key {SET_KEYS[name]})") from None
+    return name, tuple(value) if isinstance(value, list) else value
+
+
 def _model_options(args: argparse.Namespace) -> dict[str, Any]:
     return dict(_parse_assignment(a) for a in args.option or [])
 
@@ -105,8 +180,13 @@ def _add_model_args(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--set",
         action="append",
-        metavar="KEY=VALUE",
-        help="override a scenario parameter, e.g. --set k_u=0.4 (repeatable)",
+        type=_set_assignment,
+        metavar="NAME=VALUE",
+        help=(
+            "override a scenario parameter, e.g. --set k_u=0.4 (repeatable); checked against the "
+            "config schema's type and range and, with the values it meets, the cross-key rules "
+            "of the config (k_start < n_steps, ...)"
+        ),
     )
     p.add_argument(
         "--option",
@@ -117,12 +197,16 @@ def _add_model_args(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from flockpipe.io import write_table
+    from flockpipe.io import read_metadata, write_table
+    from flockpipe.provenance import check_params
 
     scen = _load_scenario(args)
     sim = model_function(args.model)
     options = _model_options(args)
     _check_options(args.model, sim, options)
+    for value in options.values():  # a calibration table made with other parameters is refused
+        if isinstance(value, str) and value.endswith(".parquet"):
+            check_params(read_metadata(value), value, scen.flat_params(), args.out)
     t0 = time.perf_counter()
     res = sim(scen, args.n, args.runs, args.seed, **options)
     wall = time.perf_counter() - t0
