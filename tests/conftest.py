@@ -30,12 +30,13 @@ def scenario(config) -> Scenario:
 
 
 def snakemake_on_small_run(
-    work: Path, *args: str, snakefile: Path = ROOT / "Snakefile", check=True
+    work: Path, *args: str, snakefile: Path = ROOT / "Snakefile", overlays=(), check=True
 ):
-    """``snakemake ARGS`` on the workdir of :func:`small_run`, at its config (test.yaml)."""
+    """``snakemake ARGS`` on the workdir of :func:`small_run`, at its config (test.yaml) with
+    the config files ``overlays`` on top."""
     cmd = [
         sys.executable, "-m", "snakemake", "--nocolor", *args,
-        "--configfile", str(ROOT / "config" / "test.yaml"),
+        "--configfile", str(ROOT / "config" / "test.yaml"), *map(str, overlays),
         "--directory", str(work), "-s", str(snakefile),
     ]  # fmt: skip
     proc = subprocess.run(cmd, capture_output=True, text=True)

@@ -7,7 +7,7 @@ Three questions, each answered here once:
   :func:`code_fingerprint` hashes their sources. The workflow passes that hash as a rule
   ``params`` value, so editing a module reruns exactly the jobs whose scripts import it.
   Modules that the model registry imports by name (``"flockpipe.models.absolute:simulate"``)
-  are named by the caller through ``models``.
+  are named by the caller through ``lazy``.
 - Which code wrote a file? :func:`code_version`: package version, git commit (and whether the
   work tree had uncommitted changes), the fingerprint of the whole package.
 - Do two artifacts agree? :func:`check_params` compares the resolved parameters recorded in a
@@ -110,21 +110,19 @@ def _closure(starts: list[tuple[str | None, Path]], package_dir: Path) -> set[Pa
 
 
 def module_closure(
-    script: str | Path, models: Iterable[str] = (), package_dir: Path = PACKAGE_DIR
+    script: str | Path, lazy: Iterable[str] = (), package_dir: Path = PACKAGE_DIR
 ) -> list[Path]:
     """Every ``flockpipe`` source file that running ``script`` imports, transitively.
 
     Importing ``flockpipe.a.b`` runs ``flockpipe/__init__.py`` and ``flockpipe/a/__init__.py``
-    too, so those count. When the script reaches the model registry, the modules of the
-    registry ``models`` it will load by name (e.g. the ``model`` wildcard of its rule) count
-    as well. Returns the files sorted.
+    too, so those count. ``lazy`` names modules (``"flockpipe.models.absolute"``) that the
+    model registry imports by name at run time: they count when the script reaches the
+    registry. Returns the files sorted.
     """
-    from flockpipe.registry import MODELS
-
     seen = _closure([(None, Path(script))], package_dir)
     if package_dir / "registry.py" in seen:
-        lazy = sorted({MODELS[m][0].split(":")[0] for m in models})
-        seen |= _closure([(n, f) for n in lazy if (f := _module_file(n, package_dir))], package_dir)
+        starts = [(n, f) for n in sorted(set(lazy)) if (f := _module_file(n, package_dir))]
+        seen |= _closure(starts, package_dir)
     return sorted(seen)
 
 
@@ -138,15 +136,15 @@ def fingerprint_files(files: Iterable[Path], package_dir: Path = PACKAGE_DIR) ->
 
 
 def code_fingerprint(
-    script: str | Path, models: Iterable[str] = (), package_dir: Path = PACKAGE_DIR
+    script: str | Path, lazy: Iterable[str] = (), package_dir: Path = PACKAGE_DIR
 ) -> str:
     """Fingerprint of the library code that ``script`` runs (:func:`module_closure`)."""
-    return _fingerprint(str(script), tuple(sorted(models)), package_dir)
+    return _fingerprint(str(script), tuple(sorted(lazy)), package_dir)
 
 
 @functools.lru_cache(maxsize=256)
-def _fingerprint(script: str, models: tuple[str, ...], package_dir: Path) -> str:
-    return fingerprint_files(module_closure(script, models, package_dir), package_dir)
+def _fingerprint(script: str, lazy: tuple[str, ...], package_dir: Path) -> str:
+    return fingerprint_files(module_closure(script, lazy, package_dir), package_dir)
 
 
 @functools.lru_cache(maxsize=1)

@@ -28,12 +28,18 @@ MODELS: dict[str, tuple[str, dict]] = {
 SPATIAL = {"mma", "mma-nokin", "submicro", "submicro-kin"}
 
 
-def model_function(name: str) -> Callable[..., Result]:
-    """The simulate function of model ``name`` with its fixed options bound."""
+def model_module(name: str) -> str:
+    """The module that defines model ``name``, e.g. ``"flockpipe.models.absolute"``."""
     if name not in MODELS:
         raise KeyError(f"unknown model {name!r}; choose from {sorted(MODELS)}")
+    return MODELS[name][0].split(":")[0]
+
+
+def model_function(name: str) -> Callable[..., Result]:
+    """The simulate function of model ``name`` with its fixed options bound."""
+    module_name = model_module(name)
     target, fixed = MODELS[name]
-    module_name, func_name = target.split(":")
+    func_name = target.split(":")[1]
     try:
         module = importlib.import_module(module_name)
     except ModuleNotFoundError as exc:

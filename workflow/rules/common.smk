@@ -5,6 +5,7 @@ import sys
 
 from flockpipe.configcheck import check_config
 from flockpipe.provenance import code_fingerprint
+from flockpipe.registry import MODELS, model_module
 from flockpipe.scenario import scenario_config
 
 check_config(config)
@@ -47,6 +48,12 @@ def script_path(rule):
     )
 
 
+def lazy(wildcards):
+    """The module of the registry model a job runs (its `model` wildcard, "-uncal" aside)."""
+    model = wildcards.model.removesuffix("-uncal")
+    return [model_module(model)] if model in MODELS else []
+
+
 def add_code_fingerprints(rules):
     """Add a `code` param to each of the rules that run a script, the fingerprint of the
     library modules its script imports, transitively (flockpipe.provenance). Scripts that run
@@ -58,7 +65,7 @@ def add_code_fingerprints(rules):
         script = script_path(rule_)
         if "model" in rule_.wildcard_names:
             rule_.set_params(
-                code=lambda wc, script=script: code_fingerprint(script, [wc.model])
+                code=lambda wc, script=script: code_fingerprint(script, lazy(wc))
             )
         else:
             rule_.set_params(code=code_fingerprint(script))
