@@ -3,16 +3,22 @@
 import itertools
 import math
 
+import numba as nb
 import numpy as np
 import pandas as pd
 import pytest
+from scipy.stats import chisquare
 
 from flockpipe.models.canonical import (
+    _alias_draw,
+    build_rows,
     chain_probabilities,
     check_probabilities,
     md_from_counts,
+    md_table,
     new_table,
     row_law,
+    run_chains,
     simulate,
     state_tables,
 )
@@ -58,6 +64,102 @@ def test_alias_rows_are_the_law_of_eq7(n_ngb):
         for (rr, aa), w in brute_force_law(r, f, a, P).items():
             expected[sid[rr, aa]] += w
         np.testing.assert_allclose(law, expected, atol=1e-9)
+
+
+def law_vector(s, sid, counts, p):
+    """The brute-force eq. 7 law of the next state of state s, indexed by state."""
+    r, f, a = counts[s]
+    law = np.zeros(counts.shape[0])
+    for (rr, aa), w in brute_force_law(int(r), int(f), int(a), p).items():
+        law[sid[rr, aa]] += w
+    return law
+
+
+def chi_square_p(observed, law, min_expected=5.0):
+    """p-value of the chi-square test of ``observed`` counts per state against ``law``.
+
+    States the law gives (essentially) no mass must never be drawn; cells expecting fewer than
+    ``min_expected`` draws are pooled into one cell.
+    """
+    n = observed.sum()
+    assert observed[law < 1e-15].sum() == 0, "a draw landed where eq. 7 puts no mass"
+    expected = n * law / law.sum()
+    big = expected >= min_expected
+    obs = np.append(observed[big], observed[~big].sum())
+    exp = np.append(expected[big], expected[~big].sum())
+    if exp[-1] < min_expected:  # too little to pool on its own: fold it into the largest cell
+        i = int(np.argmax(exp[:-1]))
+        obs[i] += obs[-1]
+        exp[i] += exp[-1]
+        obs, exp = obs[:-1], exp[:-1]
+    assert obs.size >= 2, "a one-cell law cannot be tested"
+    return chisquare(obs, exp).pvalue
+
+
+@nb.njit
+def alias_draws(row, bits, packed, out):
+    """out[i] = the sampler's next state from row index ``row`` and the 32 random bits[i]."""
+    for i in range(bits.size):
+        out[i] = _alias_draw(row, bits[i], packed)
+
+
+DRAWS = 200_000
+ALPHA = 1e-4  # per row; the draws are seeded, so a pass is reproducible
+
+
+@pytest.mark.parametrize(
+    "n_ngb, states",
+    [
+        (3, None),  # every state of N_ngb = 3
+        (5, [(0, 5, 0), (2, 2, 1), (1, 1, 3), (3, 1, 1), (0, 0, 5)]),
+        (23, [(5, 8, 10), (12, 6, 5), (2, 19, 2)]),  # the paper's N_ngb: rows of 100+ slots
+    ],
+)
+def test_alias_draws_follow_the_law_of_eq7(n_ngb, states):
+    """Chi-square test of the sampler's own draws (:func:`_alias_draw`, called in compiled
+    code as the chains call it) against the brute-force law of eq. 7, row by row."""
+    p = np.array([0.35, 0.25, 0.2, 0.3])  # large enough that every row has many next states
+    table = new_table(p, n_ngb)
+    build_rows(table)
+    sid, counts = state_tables(n_ngb)
+    rows, packed = table[3], table[4]
+    assert states is None or all(sum(c) == n_ngb for c in states)
+    picked = range(counts.shape[0]) if states is None else [sid[r, a] for r, _, a in states]
+    rng = np.random.default_rng(n_ngb)
+    for s in picked:
+        bits = rng.integers(0, 2**32, size=DRAWS, dtype=np.uint64)
+        out = np.empty(DRAWS, dtype=np.int64)
+        alias_draws(rows[s], bits, packed, out)
+        observed = np.bincount(out, minlength=counts.shape[0])
+        pval = chi_square_p(observed, law_vector(s, sid, counts, p))
+        assert pval > ALPHA, (tuple(counts[s]), pval)
+
+
+def test_chain_steps_follow_the_law_of_eq7():
+    """The one-step transitions of :func:`run_chains` (the alias draws of pairs of chains from
+    one 64-bit word, the odd last chain from the low word) against eq. 7, per visited state."""
+    from flockpipe.rng import kernel_states
+
+    p = np.array([0.35, 0.25, 0.2, 0.3])
+    n_ngb, n_chains, steps = 3, 501, 400
+    table = new_table(p, n_ngb)
+    build_rows(table)
+    sid, counts = state_tables(n_ngb)
+    state = kernel_states(9, "test", n_chains, n_runs=1)[0]
+    md = np.empty((steps + 1, 1))
+    rec = np.empty((steps + 1, n_chains), np.int64)
+    fractions = np.array([0.3, 0.3, 0.4])
+    run_chains(n_chains, steps, fractions, table, md_table(counts, [2]), state, md, rec, True)
+    n_states = counts.shape[0]
+    pairs = np.zeros((n_states, n_states), dtype=np.int64)
+    np.add.at(pairs, (rec[:-1].ravel(), rec[1:].ravel()), 1)
+    tested = 0
+    for s in range(n_states):
+        if pairs[s].sum() >= 5000:
+            pval = chi_square_p(pairs[s], law_vector(s, sid, counts, p))
+            assert pval > ALPHA, (tuple(counts[s]), pval)
+            tested += 1
+    assert tested >= 5
 
 
 @pytest.mark.parametrize("n_chains", [5, 6])

@@ -34,35 +34,38 @@ def sim(*extra: str) -> list[str]:
 
 
 BAD_ARGS = {
-    "no command": ([], "required: command"),
-    "unknown command": (["frobnicate"], "invalid choice: 'frobnicate'"),
+    "no command": ([], "error: the following arguments are required: command"),
+    "unknown command": (["frobnicate"], "argument command: invalid choice: 'frobnicate'"),
     "unknown model": (
         ["simulate", "mmx", "--n", "4", "--out", "x.parquet"],
-        "invalid choice: 'mmx'",
+        "argument model: invalid choice: 'mmx'",
     ),
     "unknown flag": (
         [*SIM, "--n", "4", "--out", "x.parquet", "--fast"],
         "unrecognized arguments: --fast",
     ),
-    "missing --out": ([*SIM, "--n", "4"], "--out"),
-    "missing --n": ([*SIM, "--out", "x.parquet"], "--n"),
+    "missing --out": ([*SIM, "--n", "4"], "error: the following arguments are required: --out"),
+    "missing --n": (
+        [*SIM, "--out", "x.parquet"],
+        "error: the following arguments are required: --n",
+    ),
     "N zero": ([*SIM, "--n", "0", "--out", "x.parquet"], "argument --n: must be >= 1, got 0"),
     "N not an integer": (
         [*SIM, "--n", "four", "--out", "x.parquet"],
-        "argument --n: expected an integer",
+        "argument --n: expected an integer, got 'four'",
     ),
-    "runs zero": (sim("--runs", "0"), "argument --runs"),
+    "runs zero": (sim("--runs", "0"), "argument --runs: must be >= 1, got 0"),
     "steps negative": (
         ["simulate", "mma", "--n", "4", "--steps", "-3", "--out", "x"],
-        "argument --steps",
+        "argument --steps: must be >= 1, got -3",
     ),
-    "seed negative": (sim("--seed", "-1"), "argument --seed"),
+    "seed negative": (sim("--seed", "-1"), "argument --seed: must be >= 0, got -1"),
     "unknown trajectory": (
         sim("--traj", "circle"),
-        "invalid choice: 'circle'",
+        "argument --traj: invalid choice: 'circle'",
     ),
-    "k >= N": (sim("--k", "4"), "k <= N - 1 = 3"),
-    "k zero": (sim("--k", "0"), "argument --k"),
+    "k >= N": (sim("--k", "4"), "metric k must satisfy 1 <= k <= N - 1 = 3, got [4]"),
+    "k zero": (sim("--k", "0"), "argument --k: must be >= 1, got 0"),
     "unknown --set key": (
         sim("--set", "gain=2"),
         "argument --set: unknown parameter 'gain'; valid names: D, amplitude,",
@@ -71,7 +74,7 @@ BAD_ARGS = {
         sim("--set", "k_u=fast"),
         "argument --set: k_u must be a number > 0, got 'fast' (config key controller.k_u)",
     ),
-    "--set without =": (sim("--set", "k_u"), "expected KEY=VALUE"),
+    "--set without =": (sim("--set", "k_u"), "argument --set: expected KEY=VALUE, got 'k_u'"),
     # --set values against the schema's type and range (workflow/schemas/config.schema.yaml)
     "--set below exclusive minimum": (
         sim("--set", "D=-1"),
@@ -110,14 +113,17 @@ BAD_ARGS = {
     ),
     "unknown --option": (
         sim("--option", "speed=2"),
-        "has no option 'speed'",
+        "model 'mma' has no option 'speed'; its options are [",
     ),
     "missing --config": (
         sim("--config", "nonexistent.yaml"),
-        "nonexistent.yaml",
+        "No such file or directory: 'nonexistent.yaml'",
     ),
-    "bench repeat zero": (["bench", "mma", "--n", "4", "--repeat", "0"], "argument --repeat"),
-    "inspect without file": (["inspect"], "file"),
+    "bench repeat zero": (
+        ["bench", "mma", "--n", "4", "--repeat", "0"],
+        "argument --repeat: must be >= 1, got 0",
+    ),
+    "inspect without file": (["inspect"], "error: the following arguments are required: file"),
 }
 
 
@@ -128,9 +134,9 @@ def test_bad_arguments_exit_with_usage(case, capsys, tmp_path, monkeypatch):
     code, err = run_cli(argv, capsys)
     assert code == 2, f"{case}: exit code {code}"
     assert "usage: flockpipe" in err, f"{case}: no usage in\n{err}"
-    assert message in err, f"{case}: {message!r} not in\n{err}"
     errors = [line for line in err.splitlines() if "error:" in line]
     assert len(errors) == 1 and "Traceback" not in err, f"{case}: not one error line:\n{err}"
+    assert message in errors[0], f"{case}: {message!r} not in the error line\n{err}"
     assert not list(tmp_path.iterdir()), f"{case}: wrote {list(tmp_path.iterdir())}"
 
 
@@ -212,13 +218,15 @@ def test_inspect_bad_file_names_it(content, capsys, tmp_path):
     path.write_bytes(content)
     code, err = run_cli(["inspect", str(path)], capsys)
     assert code == 2
-    assert str(path) in err and "not a readable Parquet file" in err
+    assert f"error: {path}: not a readable Parquet file (" in err
 
 
 def test_inspect_missing_file_names_it(capsys, tmp_path):
     path = tmp_path / "absent.parquet"
     code, err = run_cli(["inspect", str(path)], capsys)
-    assert code == 2 and str(path) in err
+    assert code == 2
+    assert f"error: {path}: not a readable Parquet file (" in err
+    assert "No such file or directory" in err
 
 
 def test_console_script_exit_code():
@@ -231,6 +239,7 @@ def test_console_script_exit_code():
     )
     assert proc.returncode == 2
     assert "usage: flockpipe simulate" in proc.stderr and "Traceback" not in proc.stderr
+    assert "error: argument --n: expected an integer, got 'x'" in proc.stderr
 
 
 def test_missing_calibration_file_is_named(capsys, tmp_path):
@@ -252,5 +261,7 @@ def test_missing_calibration_file_is_named(capsys, tmp_path):
         ],
         capsys,
     )
-    assert code == 2 and str(missing) in err
+    assert code == 2
+    assert f"error: {missing}: not a readable Parquet file (" in err
+    assert "No such file or directory" in err
     assert not (tmp_path / "m.parquet").exists()

@@ -1,5 +1,9 @@
 """Recorded uM-C transition probabilities (Table 1) and the geometry of the zones (eqs. 8-18)."""
 
+import runpy
+from pathlib import Path
+from types import SimpleNamespace
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -68,6 +72,90 @@ def test_table_rows_and_table1():
     assert t1.loc["p_F-A", "N=2"] == 0.5 and t1.loc["count_A-F", "N=2"] == "2/6"
     with pytest.raises(ValueError, match="N = 5"):
         recorded_probabilities(df, 5)
+
+
+# A second hand-built run, for the other trajectory: F, F, R, F, A, A, F, R, R: transitions F-F,
+# F-R, R-F, F-A, A-A, A-F, F-R, R-R, so p_R-F = 1/2, p_F-R = 2/4, p_F-A = 1/4, p_A-F = 1/2
+OTHER = [0.7, 0.7, 0.3, 0.5, 0.8, 0.8, 0.5, 0.3, 0.3]
+HAND_P = [1.0, 0.0, 0.5, 1 / 3]
+OTHER_P = [0.5, 0.5, 0.25, 0.5]  # every one differs from HAND_P
+
+
+def both_trajectories(static_first):
+    """A Table 1 of N = 2 holding different probabilities for 'static' and 'eight'."""
+    static = fit_transitions(two_robots(HAND), 2, D, EPS, R_S, 0, 0.05, traj="static")
+    eight = fit_transitions(two_robots(OTHER), 2, D, EPS, R_S, 0, 0.05, traj="eight")
+    parts = [static, eight] if static_first else [eight, static]
+    return pd.concat(parts, ignore_index=True)
+
+
+def test_fit_transitions_labels_the_trajectory_it_is_asked_for():
+    for traj in ("static", "eight"):
+        df = fit_transitions(two_robots(HAND), 2, D, EPS, R_S, 0, 0.05, traj=traj)
+        assert set(df["traj"]) == {traj}
+    np.testing.assert_allclose(
+        recorded_probabilities(
+            fit_transitions(two_robots(OTHER), 2, D, EPS, R_S, 0, 0.05, traj="eight"), 2
+        ),
+        OTHER_P,
+    )
+
+
+@pytest.mark.parametrize("static_first", [True, False])
+def test_recorded_probabilities_are_those_of_the_trajectory_asked_for(static_first):
+    table = both_trajectories(static_first)
+    np.testing.assert_allclose(recorded_probabilities(table, 2, "static"), HAND_P)
+    np.testing.assert_allclose(recorded_probabilities(table, 2, "eight"), OTHER_P)
+    np.testing.assert_allclose(recorded_probabilities(table, 2), OTHER_P)  # default: eight
+    with pytest.raises(ValueError, match="no recorded transition probabilities for N = 2, eight"):
+        recorded_probabilities(table[table["traj"] == "static"], 2, "eight")
+    assert table1(table, "static").loc["p_F-A", "N=2"] == 0.5
+    assert table1(table, "eight").loc["p_F-A", "N=2"] == 0.25
+
+
+@pytest.mark.parametrize("static_first", [True, False])
+def test_recorded_uMC_runs_on_its_scenario_trajectory(static_first):
+    """uM-C (recorded) takes the Table 1 column of its scenario's trajectory."""
+    from flockpipe.models.canonical import chain_probabilities
+    from flockpipe.scenario import Scenario
+
+    table = both_trajectories(static_first)
+    for traj, expected in (("static", HAND_P), ("eight", OTHER_P)):
+        scen = Scenario().with_(kind=traj)
+        got = chain_probabilities(scen, 2, "recorded", transitions=table)
+        np.testing.assert_allclose(got, expected)
+
+
+def test_extract_transitions_script_keeps_each_trajectory(tmp_path):
+    """workflow/scripts/extract_transitions.py records each uM-A trajectory file under the
+    trajectory that file was simulated on."""
+    from flockpipe.io import read_table, write_table
+    from flockpipe.models.base import traj_frame
+
+    params = {"controller.D": D, "eps": EPS, "sensing.range": R_S, "sensing.control_period": 0.05}
+    paths = []
+    for traj, dists in (("static", HAND), ("eight", OTHER)):
+        path = tmp_path / f"{traj}.traj.parquet"
+        write_table(traj_frame(two_robots(dists)), path, "traj", n=2, traj=traj, params=params)
+        paths.append(str(path))
+    out = SimpleNamespace(
+        table=str(tmp_path / "transitions.parquet"), csv=str(tmp_path / "table1.csv")
+    )
+    sm = SimpleNamespace(
+        input=SimpleNamespace(traj=paths),
+        output=out,
+        log=[str(tmp_path / "log.txt")],
+        threads=1,
+        params=SimpleNamespace(D=D, eps=EPS, R_S=R_S, k_start=0, dt=0.05, main_traj="eight"),
+    )
+    script = Path(__file__).resolve().parents[1] / "workflow/scripts/extract_transitions.py"
+    runpy.run_path(str(script), init_globals={"snakemake": sm})
+    table = read_table(out.table, "transitions")
+    assert sorted(set(table["traj"])) == ["eight", "static"]
+    np.testing.assert_allclose(recorded_probabilities(table, 2, "static"), HAND_P)
+    np.testing.assert_allclose(recorded_probabilities(table, 2, "eight"), OTHER_P)
+    csv = pd.read_csv(out.csv, index_col=0)
+    assert float(csv.loc["p_F-A", "N=2"]) == 0.25  # Table 1 of the main trajectory, eight
 
 
 def test_mean_speed_of_constant_motion():

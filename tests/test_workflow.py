@@ -94,15 +94,27 @@ def test_second_run_has_nothing_to_do(small_run):
 
 
 @pytest.mark.parametrize(
-    "patch, key",
+    "patch, messages",
     [
-        ({"experiment": {"n_robots": [-4, 10]}}, "n_robots"),
-        ({"metrics": {"k": [4]}}, "metrics.k"),
-        ({"trajectory": {"kinds": ["circle"]}}, "kinds"),
-        ({"controller": {"D": "far"}}, "D"),
+        (
+            {"experiment": {"n_robots": [-4, 10]}},
+            ["-4 is less than the minimum of 2", "On instance['experiment']['n_robots'][0]"],
+        ),
+        (
+            {"metrics": {"k": [4]}},
+            ["metrics.k = 4 needs N > k, but experiment.n_robots contains N = 4"],
+        ),
+        (
+            {"trajectory": {"kinds": ["circle"]}},
+            ["'circle' is not one of ['static', 'eight']", "On instance['trajectory']['kinds'][0]"],
+        ),
+        (
+            {"controller": {"D": "far"}},
+            ["'far' is not of type 'number'", "On instance['controller']['D']"],
+        ),
     ],
 )
-def test_bad_config_stops_before_any_job(tmp_path, patch, key):
+def test_bad_config_stops_before_any_job(tmp_path, patch, messages):
     cfg = tmp_path / "bad.yaml"
     cfg.write_text(yaml.safe_dump(patch))
     out = run(
@@ -120,7 +132,9 @@ def test_bad_config_stops_before_any_job(tmp_path, patch, key):
         check=False,
     )
     assert out.returncode != 0
-    assert key in out.stdout + out.stderr
+    text = out.stdout + out.stderr
+    for message in messages:  # the specific error, not a key name the output prints anyway
+        assert message in text, f"{message!r} not in\n{text}"
     assert not (tmp_path / "results").exists()
 
 
@@ -129,6 +143,9 @@ def test_missing_key_is_named(tmp_path):
     del full["controller"]["k_mig"]
     snake = tmp_path / "wf"
     shutil.copytree(ROOT / "workflow", snake / "workflow")
+    # the Snakefile runs the library of its own repository: without src/ it stops before the
+    # config is read
+    shutil.copytree(ROOT / "src", snake / "src", ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy(ROOT / "Snakefile", snake / "Snakefile")
     (snake / "config").mkdir()
     (snake / "config" / "config.yaml").write_text(yaml.safe_dump(full))
@@ -136,4 +153,7 @@ def test_missing_key_is_named(tmp_path):
         [*SNAKEMAKE, "-n", "all", "-s", str(snake / "Snakefile"), "--directory", str(snake)],
         check=False,
     )
-    assert out.returncode != 0 and "k_mig" in out.stdout + out.stderr
+    text = out.stdout + out.stderr
+    # the validation error itself: the schema dump after it names k_mig in any case
+    assert out.returncode != 0 and "'k_mig' is a required property" in text, text
+    assert "On instance['controller']" in text
