@@ -1,4 +1,4 @@
-"""Fault tolerance (issue 7): killed jobs, broken inputs, parallelism and job order.
+"""Fault tolerance: killed jobs, broken inputs, parallelism and job order.
 
 All workflow runs use the uM-A (kin) part of the small test config's uM-A stage, each
 in its own scratch copy of the workflow, and are compared with one uninterrupted ``-j2`` run.
@@ -25,7 +25,7 @@ from smk_helpers import (
     snakemake_cmd,
 )
 
-from flockpipe.io import ArtifactError, read_table, write_table
+from flockpipe.io import ArtifactError, read_metadata, read_table, write_table
 from flockpipe.models.absolute import simulate
 from flockpipe.scenario import Scenario
 
@@ -75,55 +75,72 @@ def test_runs_do_not_depend_on_the_other_runs():
     )
 
 
-def _kill_when_a_job_runs(work: Path, timeout: float = 120) -> str:
-    """Start the stage, SIGKILL snakemake and its jobs while a simulation job is running.
+# Loaded by every Python process of the killed run (through PYTHONPATH): Parquet writes finish
+# their temporary file, then hang before the rename, so the kill lands inside write_table.
+SLOW_WRITES = """
+import time
 
-    Returns the output the killed job never wrote.
-    """
+import pyarrow.parquet as pq
+
+_write = pq.write_table
+
+
+def _write_then_hang(*args, **kwargs):
+    _write(*args, **kwargs)
+    time.sleep(300)
+
+
+pq.write_table = _write_then_hang
+"""
+
+
+def _kill_during_a_write(work: Path, hook: Path, timeout: float = 180) -> Path:
+    """Run the stage with writes that hang before their rename; SIGKILL snakemake and its job
+    as soon as a temporary Parquet file exists. Returns that temporary file."""
+    hook.mkdir()
+    (hook / "sitecustomize.py").write_text(SLOW_WRITES)
+    env = {**os.environ, "PYTHONPATH": str(hook)}
     proc = subprocess.Popen(
         snakemake_cmd("-j1", *SIM_FILES),
         cwd=work,
+        env=env,
         start_new_session=True,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    logs = work / "logs" / "simulate_mma"
     deadline = time.monotonic() + timeout
-    victim = None
+    temporary = []
     try:
-        while victim is None and time.monotonic() < deadline and proc.poll() is None:
-            for log in logs.glob("*.log") if logs.exists() else []:
-                model, traj, n = log.stem.rsplit("_", 2)
-                out = f"results/sim/{model}/{traj}/{n}.metrics.parquet"
-                if not (work / out).exists():
-                    victim = out
-                    break
-            else:
-                time.sleep(0.01)
-        assert victim is not None, "no simulation job was caught running"
+        while not temporary and time.monotonic() < deadline and proc.poll() is None:
+            temporary = (
+                list((work / "results").rglob(".*.tmp")) if (work / "results").exists() else []
+            )
+            time.sleep(0.05)
+        assert temporary, "no write was caught in progress"
         os.killpg(proc.pid, signal.SIGKILL)  # snakemake and the job it runs, no clean-up
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
         proc.wait(timeout=30)
-    return victim
+    return temporary[0]
 
 
-def test_sigkill_mid_run_leaves_nothing_complete_looking_and_rerun_matches(reference, tmp_path):
-    work = make_workdir(tmp_path)
-    victim = _kill_when_a_job_runs(work)
+def test_sigkill_during_a_write_leaves_nothing_complete_looking_and_rerun_matches(
+    reference, tmp_path
+):
+    """A SIGKILL between write and rename leaves the temporary file, never the artifact; the
+    rerun finishes the stage, identical to the uninterrupted run, and leaves no temporary or
+    unreadable file under results/."""
+    work = make_workdir(tmp_path / "work")
+    temporary = _kill_during_a_write(work, tmp_path / "hook")
     time.sleep(0.5)  # the killed job's process group is gone; nothing writes any more
-    present = parquet_artifacts(work)
-    assert victim not in present, f"{victim} exists although its job was killed"
-    for rel, path in present.items():
+    assert temporary.exists() and temporary.stat().st_size > 0  # killed inside the write
+    victim = temporary.parent / temporary.name[1:].split(".parquet.")[0]
+    victim = victim.with_name(victim.name + ".parquet")
+    assert not victim.exists(), f"{victim} exists although its write was killed"
+    for rel, path in parquet_artifacts(work).items():
         # whatever exists is a finished artifact, identical to the uninterrupted run's
         pd.testing.assert_frame_equal(pd.read_parquet(path), pd.read_parquet(reference / rel))
-    leftovers = [
-        p
-        for p in (work / "results").rglob("*")
-        if p.is_file() and p.suffix == ".parquet" and str(p.relative_to(work)) not in present
-    ]
-    assert not leftovers
     # A SIGKILLed snakemake cannot remove its lock: the user unlocks (as Snakemake's message
     # says), then the rerun (rerun-incomplete is in the default profile) finishes the stage.
     locked = run_snakemake(work, "-j2", *TARGETS, check=False)
@@ -131,6 +148,11 @@ def test_sigkill_mid_run_leaves_nothing_complete_looking_and_rerun_matches(refer
     run_snakemake(work, "--unlock", *TARGETS)
     run_snakemake(work, "-j2", *TARGETS)
     assert_same_artifacts(reference, work)
+    leftovers = [p for p in (work / "results").rglob("*") if p.is_file()]
+    assert not [p for p in leftovers if p.name.endswith(".tmp")]
+    for path in leftovers:
+        if path.suffix == ".parquet":
+            read_metadata(path)  # every Parquet file under results/ is readable
 
 
 def _corrupt(path: Path, how: str) -> None:

@@ -3,9 +3,10 @@
 Every table kind has a schema (column -> Arrow type). ``write_table`` casts to it, stores the
 provenance under the ``flockpipe`` metadata key (the caller's keys, the code version and the
 values of the table's ``model``, ``traj``, ``n`` and ``k`` columns) and writes to a temporary
-file that is renamed into place, so a killed job never leaves a file that looks complete; the
-file gets the permissions the umask gives. ``read_table`` refuses a file that is not Parquet,
-is truncated, or lacks a column, and names the file in the error; ``read_checked`` also refuses
+file that is renamed into place, so a killed job never leaves a file that looks complete (the
+next write of the same path removes a temporary file that a SIGKILL left behind); the file gets
+the permissions the umask gives. ``read_table`` refuses a file that is not Parquet, is
+truncated, or lacks a column, and names the file in the error; ``read_checked`` also refuses
 one whose recorded parameters contradict its consumer's.
 """
 
@@ -93,6 +94,8 @@ def write_table(df: pd.DataFrame, path: str | os.PathLike, kind: str, **metadata
     meta = {**code_version(), "kind": kind, **metadata, "rows": _row_values(df, metadata, path)}
     table = table.replace_schema_metadata({META_KEY: json.dumps(meta, default=str).encode()})
     path.parent.mkdir(parents=True, exist_ok=True)
+    for stale in path.parent.glob(f".{path.name}.*.tmp"):  # left by a writer killed mid-write
+        stale.unlink(missing_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     os.close(fd)
     try:
