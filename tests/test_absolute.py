@@ -11,6 +11,7 @@ from flockpipe.io import read_table, write_table
 from flockpipe.models import absolute
 from flockpipe.models.base import traj_array
 from flockpipe.rng import kernel_states
+from flockpipe.scenario import initial_poses
 
 
 @pytest.fixture(scope="module")
@@ -72,11 +73,83 @@ def test_runs_independent_of_batch_size(scenario):
 
 
 def test_kinematics_change_the_trajectories(scenario):
+    """Kin and nokin from IDENTICAL start poses and noise states: same start, different paths.
+
+    Catches a kernel (``run_arrays`` / ``_run``) that ignores ``kinematics`` and always moves the
+    robots with differential drive (or always holonomically): both runs would then be
+    bit-identical. ``simulate`` keys each mode's placement by its model name, so comparing two
+    ``simulate`` calls would differ by their starts alone and could not catch it.
+    """
     scen = scenario.with_(n_steps=200)
-    kin = absolute.simulate(scen, 8, 1, seed=3, kinematics=True)
-    hol = absolute.simulate(scen, 8, 1, seed=3, kinematics=False)
+    poses0 = initial_poses(3, "mma", "eight", 8, 2, scen.robot.diameter)
+    states = kernel_states(3, "mma", 8, "eight", n_runs=2)
+    _, _, kin = absolute.run_arrays(scen, poses0, states, True, True, [3])
+    _, _, hol = absolute.run_arrays(scen, poses0, states, False, True, [3])
+    np.testing.assert_array_equal(kin[:, 0], poses0)
+    np.testing.assert_array_equal(hol[:, 0], poses0)
+    for run in range(2):
+        gap = np.linalg.norm(kin[run, 1:, :, :2] - hol[run, 1:, :, :2], axis=-1)
+        assert gap[-1].max() > 0.05, "kin and nokin end where the other does"
+        assert (gap[0] > 0).any(), "kin and nokin take the same first step"
+
+
+def test_simulate_without_kinematics_moves_a_lone_robot_holonomically(scenario):
+    """``simulate(kinematics=False)``: a lone robot moves by exactly g K_u k_mig v_ref(kT) T.
+
+    Catches ``absolute.simulate`` passing kinematics=True to the kernel whatever it is asked
+    (planted bug). With no neighbour the target is X = k_mig v_ref; a holonomic robot moves along
+    it at once, whatever its random start heading, and faces that way (|K_u X| < v_max on the
+    eight); a differential-drive robot drives along its own start heading and has to turn first.
+    Hand-computed from the reference velocity; positions are float32 in the trajectory table.
+    """
+    scen = scenario.with_(n_steps=40, motor_gain=0.8)
+    c = scen.controller
+    hol = absolute.simulate(scen, 1, 2, seed=7, kinematics=False)
+    kin = absolute.simulate(scen, 1, 2, seed=7, kinematics=True)
     assert kin.metadata["model"] == "mma" and hol.metadata["model"] == "mma-nokin"
-    assert not np.allclose(kin.traj[["x", "y"]].to_numpy(), hol.traj[["x", "y"]].to_numpy())
+    vref = scen.trajectory.velocity(np.arange(scen.n_steps) * scen.dt)
+    assert (c.k_u * c.k_mig * np.hypot(*vref.T)).max() < scen.robot.max_wheel_speed
+    want = scen.motor_gain * c.k_u * c.k_mig * vref * scen.dt  # (S, 2) per-step displacement
+    poses = traj_array(hol.traj)[:, :, 0]  # (R, S + 1, 3)
+    moved = np.diff(poses[:, :, :2], axis=1)
+    np.testing.assert_allclose(moved, np.broadcast_to(want, moved.shape), rtol=0, atol=5e-7)
+    heading = np.arctan2(want[:, 1], want[:, 0])
+    np.testing.assert_allclose(poses[:, 1:, 2], np.broadcast_to(heading, (2, 40)), atol=1e-6)
+    kin_moved = np.diff(traj_array(kin.traj)[:, :, 0, :2], axis=1)
+    for run in range(2):
+        assert np.abs(kin_moved[run, 0] - want[0]).max() > 1e-4  # not holonomic
+
+
+@pytest.mark.parametrize("kinematics", [True, False])
+def test_simulated_flock_moves_the_way_its_mode_says(scenario, kinematics):
+    """Every step of a flock from ``simulate``: the chord of a differential-drive robot lies
+    on the line of its mid heading (theta + dtheta / 2, a circular arc; forwards or backwards),
+    a holonomic robot's along its new heading (it faces where it went).
+
+    Catches ``absolute.simulate`` (or the kernel) moving the flock in the other mode than the
+    one asked for (planted bug: simulate always passes kinematics=True): the mid heading and
+    the new one differ by half a turn, up to 0.15 rad a period here.
+    """
+    scen = scenario.with_(n_steps=100)
+    res = absolute.simulate(scen, 8, 1, seed=3, kinematics=kinematics)
+    poses = traj_array(res.traj)[0]  # (S + 1, N, 3), float32 values
+    d = np.diff(poses[:, :, :2], axis=0)
+    chord = np.arctan2(d[..., 1], d[..., 0])
+    moving = np.hypot(d[..., 0], d[..., 1]) > 1e-3  # float32 rounding: 2e-4 rad at most there
+    th0, th1 = poses[:-1, :, 2], poses[1:, :, 2]
+    dth = np.angle(np.exp(1j * (th1 - th0)))
+
+    def off(a, line=False):
+        e = np.abs(np.angle(np.exp(1j * (chord - a))))[moving]
+        return np.minimum(e, np.pi - e) if line else e
+
+    assert moving.sum() > 100
+    if kinematics:
+        assert off(th0 + dth / 2, line=True).max() < 1e-3
+        assert off(th1, line=True).max() > 0.02
+    else:
+        assert off(th1).max() < 1e-3
+        assert off(th0 + dth / 2, line=True).max() > 0.02
 
 
 def test_motor_gain_scales_displacement(scenario):

@@ -7,7 +7,7 @@ from scipy import stats
 
 from flockpipe import io
 from flockpipe.rng import fill_normal_pairs, generator, kernel_states, uniform
-from flockpipe.scenario import Scenario, Trajectory, initial_positions
+from flockpipe.scenario import Scenario, Trajectory, initial_poses, initial_positions
 
 
 def test_normal_draws_are_standard_normal():
@@ -63,12 +63,73 @@ def test_uniform_in_open_interval():
     assert (u > 0).all() and (u < 1).all() and abs(u.mean() - 0.5) < 0.02
 
 
+KEY = {"seed": 1, "model": "mma", "N": 10, "traj": "eight"}
+OTHER = {"seed": 2, "model": "mma-nokin", "N": 11, "traj": "static"}
+
+
+def _key(**change):
+    k = {**KEY, **change}
+    return k["seed"], k["model"], k["N"], k["traj"]
+
+
 def test_streams_depend_on_every_key_part():
-    a = kernel_states(1, "mma", 10, "eight", n_runs=2)
-    assert not np.array_equal(a[0], a[1])
-    assert not np.array_equal(a, kernel_states(1, "mma", 10, "static", n_runs=2))
-    assert np.array_equal(a, kernel_states(1, "mma", 10, "eight", n_runs=2))
+    """Seed, model, N, trajectory and run each change the stream, noise and placement alike.
+
+    Catches a stream key that drops or ignores any one part (e.g. every run keyed as run 0, or
+    the model name left out): the two streams that differ in that part only would coincide.
+    """
+    seed, model, n, traj = _key()
+    base = kernel_states(seed, model, n, traj, n_runs=3)
+    assert np.array_equal(base, kernel_states(seed, model, n, traj, n_runs=3))  # reproducible
+    assert len({tuple(row) for row in base}) == 3  # run
+    init = [generator(seed, "init", model, n, traj, run).random(4) for run in range(3)]
+    assert len({tuple(v) for v in init}) == 3
+    for part, value in OTHER.items():
+        s, m, nn, t = _key(**{part: value})
+        other = kernel_states(s, m, nn, t, n_runs=3)
+        assert not (other == base).all(axis=1).any(), f"{part} does not change the noise stream"
+        for run in range(3):
+            v = generator(s, "init", m, nn, t, run).random(4)
+            assert not np.array_equal(v, init[run]), f"{part} does not change the placement"
     assert generator(1, "x").random() == generator(1, "x").random()
+
+
+def test_every_run_starts_from_its_own_placement():
+    """``initial_poses``: run r is drawn from the stream (seed, init, model, N, traj, r), so the
+    runs' start poses differ pairwise, and changing any other key part moves them too.
+
+    Catches the planted bug "scenario.initial_poses keys every run as run 0" (all runs start
+    alike, the spread over runs is then noise only), and a placement ignoring a key part.
+    """
+    seed, model, n, traj = _key()
+    poses = initial_poses(seed, model, traj, n, 4, 0.14)
+    assert poses.shape == (4, n, 3)
+    for a in range(4):
+        rng = generator(seed, "init", model, n, traj, a)
+        np.testing.assert_array_equal(poses[a, :, :2], initial_positions(rng, n, 0.14))
+        np.testing.assert_array_equal(poses[a, :, 2], rng.uniform(-np.pi, np.pi, size=n))
+        for b in range(a):
+            assert not np.isclose(poses[a], poses[b]).any(), f"runs {a} and {b} share a start"
+    for part, value in OTHER.items():
+        s, m, nn, t = _key(**{part: value})
+        other = initial_poses(s, m, t, nn, 4, 0.14)
+        assert not np.isclose(other[:, :n], poses[:, : min(n, nn)]).all(axis=-1).any(), part
+
+
+def test_simulated_runs_start_apart():
+    """The runs of one ``absolute.simulate`` call start from different placements.
+
+    Catches the planted bug "scenario.initial_poses keys every run as run 0" where it reaches the
+    artifacts: step 0 of every run of the trajectory table would be the same.
+    """
+    from flockpipe.models import absolute
+    from flockpipe.models.base import traj_array
+
+    poses = traj_array(absolute.simulate(Scenario().with_(n_steps=2), 6, 3, seed=4).traj)
+    starts = poses[:, 0]
+    for a in range(3):
+        for b in range(a):
+            assert not np.isclose(starts[a], starts[b]).any(), f"runs {a} and {b} start alike"
 
 
 def test_initial_positions_respect_min_distance():

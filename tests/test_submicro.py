@@ -10,6 +10,7 @@ from scipy.sparse.csgraph import connected_components
 from flockpipe.models import submicro
 from flockpipe.models.base import traj_array
 from flockpipe.rng import kernel_states
+from flockpipe.scenario import initial_poses
 from flockpipe.sensing import board_readings, board_state, reading_errors
 
 
@@ -106,13 +107,55 @@ def test_native_stepping_gives_the_python_loop_numbers(scenario):
     pd.testing.assert_frame_equal(a.log, b.log, check_exact=True)
 
 
+def _job_poses(scen, mode, pose0, state):
+    """Trajectory (S + 1, N, 3) of one sub-uM run of ``mode`` from given start poses and state."""
+    ks = np.array([3], dtype=np.int64)
+    job = submicro._Job(mode, scen, pose0, state, ks, True, submicro.Physics())
+    return submicro._run_one(job)[2]
+
+
 def test_kin_mode_differs_from_full_but_shares_the_start(scenario):
+    """Full (MuJoCo) and kin modes from IDENTICAL start poses and noise state: the same start,
+    then different paths (motors, contacts and slip against ideal arcs).
+
+    Catches a run that ignores ``mode`` (kin running MuJoCo, or full the arc integration): both
+    trajectories would then be the same. ``simulate`` keys each mode's placement by its model
+    name, so two ``simulate`` calls start apart and differ whatever the modes do.
+    """
     scen = scenario.with_(n_steps=100)
-    full = submicro.simulate(scen, 6, 1, seed=3, mode="full")
-    kin = submicro.simulate(scen, 6, 1, seed=3, mode="kin")
-    assert full.metadata["model"] == "submicro" and kin.metadata["model"] == "submicro-kin"
-    assert kin.traj.notna().all().all()
-    assert not np.allclose(full.traj[["x", "y"]].to_numpy(), kin.traj[["x", "y"]].to_numpy())
+    pose0 = initial_poses(3, "submicro", "eight", 6, 1, scen.robot.diameter)[0]
+    state = kernel_states(3, "submicro", 6, "eight", n_runs=1)[0]
+    full = _job_poses(scen, "full", pose0, state)
+    kin = _job_poses(scen, "kin", pose0, state)
+    np.testing.assert_array_equal(kin[0], pose0)
+    # MuJoCo's start is the MJCF's (positions to 9 digits, heading through a quaternion)
+    np.testing.assert_allclose(full[0, :, :2], pose0[:, :2], rtol=0, atol=1e-8)
+    dth = np.angle(np.exp(1j * (full[0, :, 2] - pose0[:, 2])))
+    assert np.abs(dth).max() < 1e-9
+    assert np.isfinite(full).all() and np.isfinite(kin).all()
+    gap = np.linalg.norm(full[1:, :, :2] - kin[1:, :, :2], axis=-1)
+    assert gap[-1].max() > 0.05, "full and kin end where the other does"
+
+
+@pytest.mark.parametrize("mode", ["full", "kin"])
+def test_simulate_runs_the_mode_it_is_asked_for(scenario, mode):
+    """``simulate(mode=...)`` is the run of that mode from its own placement and stream.
+
+    Catches ``simulate`` handing every run to one mode (or keying both modes' placement or noise
+    alike): its trajectory must equal a run of ``mode`` from the placement and stream of that
+    mode's model name, and differ from the other mode's run from the same start.
+    """
+    scen = scenario.with_(n_steps=40)
+    res = submicro.simulate(scen, 5, 1, seed=2, mode=mode)
+    model = submicro.MODES[mode]
+    assert res.metadata["model"] == model
+    pose0 = initial_poses(2, model, "eight", 5, 1, scen.robot.diameter)[0]
+    state = kernel_states(2, model, 5, "eight", n_runs=1)[0]
+    mine = _job_poses(scen, mode, pose0, state)
+    other = _job_poses(scen, "kin" if mode == "full" else "full", pose0, state)
+    got = traj_array(res.traj)[0]
+    np.testing.assert_array_equal(got, mine.astype(np.float32))  # the table holds float32
+    assert np.abs(got - other.astype(np.float32)).max() > 1e-4
 
 
 def _board(n, p_loss, max_missed=3):
