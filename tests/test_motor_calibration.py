@@ -89,14 +89,34 @@ def test_calibration_from_a_submicro_run(scenario, mode):
 
 
 @pytest.mark.workflow
-def test_dag_runs_submicro_then_calibration_then_mma(tmp_path):
+def test_a_motor_table_of_gain_one_half_halves_the_speed_of_uma(tmp_path):
+    """A hand-made motor.parquet through the real simulate_mma job: with gain 0.5 every robot's
+    first step is half as long as with gain 1 (same start poses, same sensor readings, so the
+    same commands; the arc's chord shortens by a hair less than the arc)."""
     from smk_helpers import make_workdir, run_snakemake, small_config
 
-    work = make_workdir(tmp_path / "wf", small_config({"mma": {"calibrate": True}}))
-    out = run_snakemake(work, "-n", "results/sim/mma/eight/N4.metrics.parquet")
-    jobs = out.stdout + out.stderr
-    for rule in ("simulate_submicro", "calibrate_motor", "simulate_mma"):
-        assert rule in jobs
+    from flockpipe.calibration.motor import PARAMETERS
+    from flockpipe.io import read_table, write_table
+    from flockpipe.models.base import traj_array
+    from flockpipe.scenario import Scenario, scenario_config
+
+    config = small_config({"mma": {"calibrate": True}})
+    params = Scenario.from_config(scenario_config(config)).flat_params()
+    traj = "results/sim/mma/eight/N10.traj.parquet"
+    first_step = {}
+    for gain in (1.0, 0.5):
+        work = make_workdir(tmp_path / f"gain{gain}", config)
+        table = pd.DataFrame(
+            {"parameter": list(PARAMETERS), "value": [gain, 0.08, 0.1], "stderr": 0.0,
+             "n_samples": 1}
+        )  # fmt: skip
+        write_table(table, work / "results/calibration/motor.parquet", "motor", params=params)
+        run_snakemake(work, "-j1", "--allowed-rules", "simulate_mma", "--", traj)
+        poses = traj_array(read_table(work / traj, "traj"))
+        first_step[gain] = np.hypot(*np.moveaxis(poses[:, 1, :, :2] - poses[:, 0, :, :2], -1, 0))
+    moving = first_step[1.0] > 0.005  # robots that mostly turn on their first step are left out
+    assert moving.sum() >= 20
+    np.testing.assert_allclose(first_step[0.5][moving] / first_step[1.0][moving], 0.5, rtol=0.02)
 
 
 def test_open_loop_experiment_gain(scenario):

@@ -1,8 +1,9 @@
-"""The workflow on a real SLURM cluster gives the same artifacts as a local run (issue 7).
+"""The workflow on a real SLURM cluster gives the same artifacts as a local run.
 
 Needs a running SLURM (``.ci/setup_slurm.sh`` brings up a single-node cluster on localhost; this
 test runs it itself when SLURM is installed but not up and we are root). Skipped, with the reason,
-where SLURM cannot be started or snakemake-executor-plugin-slurm is missing.
+where SLURM cannot be started or snakemake-executor-plugin-slurm is missing; under CI=true that
+fails instead, so CI cannot go green without it.
 
 The CI cluster has no accounting (no slurmdbd), which the plugin does not expect:
 - job status: the plugin picks ``sacct`` whenever the binary exists, but ``sacct`` only answers
@@ -44,14 +45,21 @@ def _slurm_up() -> tuple[bool, str]:
     return False, f"no idle SLURM node (sinfo: {out.stdout.strip()} {out.stderr.strip()})"
 
 
+def _unavailable(reason: str) -> None:
+    """Skip with the reason; under CI (CI=true), where .ci/run installs both, fail instead."""
+    if os.environ.get("CI") == "true":
+        pytest.fail(f"CI must run the SLURM test, but {reason}")
+    pytest.skip(reason)
+
+
 def _require_slurm() -> None:
     """Skip with a visible reason unless a SLURM cluster and the executor plugin are usable."""
     if importlib.util.find_spec("snakemake_executor_plugin_slurm") is None:
-        pytest.skip(
+        _unavailable(
             "snakemake-executor-plugin-slurm is not installed (pip install flockpipe[slurm])"
         )
     if shutil.which("sbatch") is None and not (os.geteuid() == 0 and SETUP.exists()):
-        pytest.skip("SLURM is not installed (run .ci/setup_slurm.sh as root)")
+        _unavailable("SLURM is not installed (run .ci/setup_slurm.sh as root)")
     up, why = _slurm_up() if shutil.which("sinfo") else (False, "sinfo not found")
     if not up and os.geteuid() == 0 and SETUP.exists():
         setup = subprocess.run(["bash", str(SETUP)], capture_output=True, text=True, timeout=600)
@@ -59,7 +67,7 @@ def _require_slurm() -> None:
         if not up:
             why = f"{why}; .ci/setup_slurm.sh said: {(setup.stdout + setup.stderr).strip()[-500:]}"
     if not up:
-        pytest.skip(f"SLURM cannot be started: {why}")
+        _unavailable(f"SLURM cannot be started: {why}")
 
 
 def _scontrol_job(job_id: str) -> dict[str, str]:
