@@ -488,12 +488,8 @@ def test_urm_gain_grows_from_smallest_to_largest_n():
     flips("uM-R's gain over uM-A grows", make, up(200.0), 200.0)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="summary: the claim compares .iloc[-1] with .iloc[0] of the speed-ups in table row "
-    "order, not the largest and smallest N (library bug, reported)",
-)
 def test_urm_gain_claim_does_not_depend_on_row_order():
+    """The claim compares the smallest and the largest N, not the table's first and last rows."""
     speed = {("mma", 20): 10.0, ("mma", 4): 100.0, ("mmr-gmm", 20): 30.0, ("mmr-gmm", 4): 100.0}
     # ratio 1 at N = 4, 3 at N = 20: the gain grows, whatever order the rows come in
     assert verdict(claim_inputs(speed=speed), "uM-R's gain over uM-A grows") == summary.REPRODUCED

@@ -155,6 +155,9 @@ def _speed_claim(models: Sequence[str], test: Callable[..., pd.Series], what: st
         idx = series[0].index
         for s in series[1:]:
             idx = idx.intersection(s.index)
+        idx = idx.sort_values()  # by N: claims compare the smallest and the largest flock
+        if idx.empty:
+            return NOT_AVAILABLE, f"needs speed-ups of {', '.join(models)} at a common N"
         vals = test(*[s[idx] for s in series])
         ok = bool(np.all(vals))
         text = ", ".join(

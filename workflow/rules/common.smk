@@ -16,29 +16,37 @@ check_config(config)
 SCENARIO = scenario_config(config)
 SEED = config["seed"]
 
-# Rules whose jobs run numba kernels: when a call will run any of them, onstart compiles every
-# model's kernels once first (flockpipe.warm), so parallel jobs read the cache.
+# Rules whose jobs run numba kernels, and the model each runs (None: its `model` wildcard).
+# When a call will run any of them, onstart compiles those models' kernels once first
+# (flockpipe.warm), so parallel jobs read the cache instead of compiling the same kernels.
 KERNEL_RULES = {
-    "simulate_submicro",
-    "simulate_mma",
-    "simulate_mma_uncalibrated",
-    "perturbation_mma",
-    "simulate_mmc",
-    "simulate_mmr",
-    "measure_speedups",
-    "simulate_scale",
+    "simulate_submicro": None,
+    "simulate_mma": None,
+    "simulate_mma_uncalibrated": None,
+    "perturbation_mma": "mma",
+    "simulate_mmc": None,
+    "simulate_mmr": None,
+    "measure_speedups": None,
+    "simulate_scale": "mma",
 }
 
 
 def warm_kernels():
-    """Compile the kernels before the jobs of this call, when any of them runs kernels."""
-    pending = {job.rule.name for job in workflow.dag.needrun_jobs()}
-    if not pending & KERNEL_RULES:
+    """Compile the kernels of the models that this call's pending jobs run."""
+    models = {
+        KERNEL_RULES[job.rule.name] or job.wildcards.model
+        for job in workflow.dag.needrun_jobs()
+        if job.rule.name in KERNEL_RULES
+    }
+    if not models:
         return
     os.makedirs("logs/warm_kernels", exist_ok=True)
     with open("logs/warm_kernels/warm.log", "w") as log:
         subprocess.run(
-            [sys.executable, "-m", "flockpipe.warm"], stdout=log, stderr=log, check=True
+            [sys.executable, "-m", "flockpipe.warm", *sorted(models)],
+            stdout=log,
+            stderr=log,
+            check=True,
         )
 
 
