@@ -7,6 +7,12 @@ from pathlib import Path
 
 import pytest
 import yaml
+from hypothesis import settings
+
+# Property tests assert behaviour, never speed: no per-example deadline (hypothesis' 200 ms
+# default fails examples that the first numba compilation, or a busy machine, slows down).
+settings.register_profile("flockpipe", deadline=None)
+settings.load_profile("flockpipe")
 
 from flockpipe.scenario import Scenario
 
@@ -51,3 +57,12 @@ def small_run(tmp_path_factory) -> Path:
     work = tmp_path_factory.mktemp("wf")
     snakemake_on_small_run(work, "-j2", "all")
     return work
+
+
+def pytest_collection_modifyitems(config, items):
+    """Under pytest-xdist (``-n``, ``--dist loadgroup``): the tests of one file run on one
+    worker, so module fixtures are built once; every test reading :func:`small_run` runs on
+    the same worker, so that session fixture (a whole workflow run) is built once too."""
+    for item in items:
+        group = "small_run" if "small_run" in item.fixturenames else item.nodeid.split("::")[0]
+        item.add_marker(pytest.mark.xdist_group(group))
