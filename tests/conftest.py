@@ -9,14 +9,14 @@ import pytest
 import yaml
 from hypothesis import settings
 
+from flockpipe.scenario import Scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+
 # Property tests assert behaviour, never speed: no per-example deadline (hypothesis' 200 ms
 # default fails examples that the first numba compilation, or a busy machine, slows down).
 settings.register_profile("flockpipe", deadline=None)
 settings.load_profile("flockpipe")
-
-from flockpipe.scenario import Scenario
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="session")
