@@ -1,8 +1,8 @@
 """Helpers of the workflow tests: a scratch copy of the workflow, running snakemake, artifacts.
 
 Each test runs the workflow in its own copy (Snakefile, workflow/, config/, profiles/ and the
-library in src/, which the copy runs) under a temporary directory, so that it never touches the
-repository's results/ and tests can run side by side. The config is config/config.yaml with
+library in src/, linked or copied, which the copy runs) under a temporary directory, so that it
+never touches the repository's results/ and tests can run side by side. The config is config/config.yaml with
 config/test.yaml and the test's overrides on top.
 """
 
@@ -60,12 +60,25 @@ def small_config(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
     return merge(merge(cfg, SMALL), overrides or {})
 
 
-def make_workdir(path: Path, config: dict[str, Any] | None = None) -> Path:
-    """Copy the workflow into ``path``; write ``config`` (default: small_config()) as run.yaml."""
+def make_workdir(
+    path: Path, config: dict[str, Any] | None = None, library: str = "link"
+) -> Path:
+    """Copy the workflow into ``path``; write ``config`` (default: small_config()) as run.yaml.
+
+    ``library="link"`` makes ``path/src`` a symbolic link to the repository's ``src/``: the
+    workflow resolves it (``workflow/own_library.py``), so its jobs import the very files the
+    test process imports and share their numba cache, which numba keys by the source file's
+    absolute path (a copied library recompiles every kernel, a minute or two per workdir).
+    ``library="copy"`` copies it, for the tests that edit or remove the workdir's library.
+    """
+    if library not in ("link", "copy"):
+        raise ValueError(f"library must be 'link' or 'copy', not {library!r}")
     path.mkdir(parents=True, exist_ok=True)
     for part in WORKFLOW_PARTS:
         src = ROOT / part
-        if src.is_dir():
+        if part == "src" and library == "link":
+            (path / part).symlink_to(src, target_is_directory=True)
+        elif src.is_dir():
             shutil.copytree(
                 src, path / part, dirs_exist_ok=True, ignore=shutil.ignore_patterns("__pycache__")
             )

@@ -369,15 +369,18 @@ def test_editing_k_u_reruns_the_simulations_and_everything_downstream(small_run,
     assert downstream(status) == set(status["rule"]) - untouched
 
 
-def test_a_warm_up_change_with_a_config_edit_is_done_in_one_call(tmp_path):
-    """The kernel warm-up is no rule, so it cannot hide a rerun: touch its module, change the
-    number of runs, call snakemake once, and every edited artifact is up to date."""
+def test_the_warm_up_is_off_the_dag_and_a_config_edit_is_done_in_one_call(tmp_path):
+    """The kernel warm-up is no rule and no job's script imports it, so a change to it can mask
+    no rerun: change the number of runs, call snakemake once, and every edited artifact is up
+    to date, with the warm-up done by the ``onstart`` handler."""
+    warm = (PACKAGE_DIR / "warm.py").resolve()
+    for rule, script in rule_scripts().items():
+        assert warm not in finder_closure(SCRIPTS / script, MODELS), rule
     work = make_workdir(tmp_path)
     run_snakemake(work, "-j2", STAGE_TARGETS[0])
     config = small_config()
     config["experiment"]["repetitions"]["mma"] += 1
     write_config(work, config)
-    (work / "src" / "flockpipe" / "warm.py").touch()
     run_snakemake(work, "-j2", STAGE_TARGETS[0])
     for path in (work / "results" / "sim" / "mma").rglob("*.metrics.parquet"):
         assert read_metadata(path)["runs"] == config["experiment"]["repetitions"]["mma"]
@@ -389,7 +392,7 @@ def test_a_warm_up_change_with_a_config_edit_is_done_in_one_call(tmp_path):
 def test_the_workflow_runs_the_library_of_its_own_repository(tmp_path):
     """A clone whose library says version 9.9.9 writes 9.9.9 into its artifacts, whatever
     flockpipe this Python has installed."""
-    work = make_workdir(tmp_path)
+    work = make_workdir(tmp_path, library="copy")
     init = work / "src" / "flockpipe" / "__init__.py"
     init.write_text(init.read_text().replace('__version__ = "', '__version__ = "9.9.9+'))
     run_snakemake(work, "-j1", "results/calibration/lattice.parquet")
@@ -398,7 +401,7 @@ def test_the_workflow_runs_the_library_of_its_own_repository(tmp_path):
 
 
 def test_a_workflow_without_its_library_stops_with_a_clear_message(tmp_path):
-    work = make_workdir(tmp_path)
+    work = make_workdir(tmp_path, library="copy")
     shutil.rmtree(work / "src")
     proc = run_snakemake(work, "-n", "all", check=False)
     assert proc.returncode != 0

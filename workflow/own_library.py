@@ -17,7 +17,8 @@ def use_own_library(basedir: str):
     Raises RuntimeError when the library is missing there, or when a ``flockpipe`` from
     elsewhere was imported into this process already.
     """
-    library = Path(basedir) / "src"
+    # resolved: a linked src/ imports (and numba-caches) the files it points at
+    library = (Path(basedir) / "src").resolve()
     if not (library / "flockpipe" / "__init__.py").is_file():
         raise RuntimeError(
             f"this workflow runs the flockpipe library at {library}, which is missing"
