@@ -2,8 +2,8 @@
 
 Each test runs the workflow in its own copy (Snakefile, workflow/, config/, profiles/ and the
 library in src/, linked or copied, which the copy runs) under a temporary directory, so that it
-never touches the repository's results/ and tests can run side by side. The config is config/config.yaml with
-config/test.yaml and the test's overrides on top.
+never touches the repository's results/ and tests can run side by side. The config is
+config/config.yaml with config/test.yaml and the test's overrides on top.
 """
 
 from __future__ import annotations
@@ -60,9 +60,7 @@ def small_config(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
     return merge(merge(cfg, SMALL), overrides or {})
 
 
-def make_workdir(
-    path: Path, config: dict[str, Any] | None = None, library: str = "link"
-) -> Path:
+def make_workdir(path: Path, config: dict[str, Any] | None = None, library: str = "link") -> Path:
     """Copy the workflow into ``path``; write ``config`` (default: small_config()) as run.yaml.
 
     ``library="link"`` makes ``path/src`` a symbolic link to the repository's ``src/``: the
