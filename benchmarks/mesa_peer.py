@@ -27,7 +27,7 @@ import pandas as pd
 import flockpipe.control
 import flockpipe.kinematics
 from flockpipe.metrics import check_ks, metrics_of_positions
-from flockpipe.scenario import Scenario, initial_poses, reference_velocity
+from flockpipe.scenario import Scenario, initial_poses, reference_state
 
 
 def _python_globals(module_name: str, done: dict[str, dict]) -> dict:
@@ -85,18 +85,18 @@ class Robot(mesa.Agent):
             rx = m.as_readings(cd * bx - sd * by)
             ry = m.as_readings(sd * bx + cd * by)
         c_, r_ = s.controller, s.robot
+        mx, my = m.control.migration_vector(x, y, m.ref, c_.k_mig, c_.k_nav)
         vl, vr = m.control.controller_step(
             rx,
             ry,
             k,
             self.theta,
-            m.vref[0],
-            m.vref[1],
+            mx,
+            my,
             c_.D,
             c_.z_min,
             c_.k_u,
             c_.k_w,
-            c_.k_mig,
             r_.axle_length,
             r_.max_wheel_speed,
         )
@@ -123,7 +123,7 @@ class FlockModel(mesa.Model):
         self.as_readings = np.ndarray.tolist if controller == "python" else np.ascontiguousarray
         half = 1000.0 + float(np.abs(poses0[:, :2]).max())
         self.space = mesa.space.ContinuousSpace(half, half, torus=False, x_min=-half, y_min=-half)
-        self.vref = (0.0, 0.0)
+        self.ref = (0.0, 0.0, 0.0, 0.0)
         self.robots = []
         for x, y, th in poses0:
             robot = Robot(self, float(th))
@@ -145,7 +145,7 @@ class FlockModel(mesa.Model):
     def step(self) -> None:
         s = self.scenario
         tr = s.trajectory
-        self.vref = reference_velocity(self.k_step * s.dt, tr.code, tr.amplitude, tr.period)
+        self.ref = reference_state(self.k_step * s.dt, tr.code, tr.amplitude, tr.period)
         self.agents.do("plan")
         self.agents.do("move")
         self.k_step += 1

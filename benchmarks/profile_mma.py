@@ -45,6 +45,8 @@ def _replay(level: int):
     constant of the compiled code (as a runtime flag it left every stage's code in the loop,
     and the full replay of a 100-robot run took 30 % longer than the run itself)."""
 
+    ref = (0.1, 0.1, 0.0, 0.0)  # a reference state (v_ref, p_ref) of the figure eight's size
+
     @nb.njit(error_model="numpy")
     def replay(poses, use_cells, ks, state, range2, eps, prm):
         D = prm[0]
@@ -89,7 +91,7 @@ def _replay(level: int):
                     _flocking_terms(dxs, dys, nrm, count, prm, tx, ty)
                 if level >= 4:
                     move_block(
-                        i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, True, 0.1, 0.1, prm,
+                        i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, True, ref, prm,
                         nx, ny, nth, ncth, nsth,
                     )  # fmt: skip
                     sink += nx[i0] + ny[i0] + nth[i0] + ncth[i0] + nsth[i0]

@@ -11,7 +11,7 @@ from flockpipe.io import read_table, write_table
 from flockpipe.models import absolute
 from flockpipe.models.base import traj_array
 from flockpipe.rng import kernel_states
-from flockpipe.scenario import initial_poses
+from flockpipe.scenario import initial_poses, reference_state
 
 
 @pytest.fixture(scope="module")
@@ -180,19 +180,19 @@ def test_block_size_does_not_change_the_numbers(scenario, kinematics):
 def test_one_step_is_the_robot_by_robot_sensor_and_controller(scenario):
     """One step of the block kernel against the sensor, flocking term, controller and arc of
     each robot in turn, with a bearing noise large enough that some readings take libm."""
-    from flockpipe.control import body_target, flocking_term, wheel_speeds
+    from flockpipe.control import body_target, flocking_term, migration_vector, wheel_speeds
     from flockpipe.kinematics import diff_drive_arc
     from flockpipe.rng import normal_pair
     from flockpipe.sensing import noisy_offset
     from flockpipe.trig import SMALL_ANGLE
 
-    scen = scenario.with_(n_steps=1, bearing_noise=0.4)
+    scen = scenario.with_(n_steps=1, bearing_noise=0.4, k_nav=0.3)
     c, r, se = scen.controller, scen.robot, scen.sensing
     pose0 = np.random.default_rng(8).uniform(-1.2, 1.2, size=(12, 3))
     state = kernel_states(2, "one-step", n_runs=1)
     _, _, poses = absolute.run_arrays(scen, pose0[None], state, True, True, [3])
     s = state[0].copy()
-    vrx, vry = scen.trajectory.velocity(np.array([0.0]))[0]
+    ref = reference_state(0.0, scen.trajectory.code, scen.trajectory.amplitude, 120.0)
     big = 0
     for i in range(12):
         fx = fy = 0.0
@@ -208,7 +208,8 @@ def test_one_step_is_the_robot_by_robot_sensor_and_controller(scenario):
             fx, fy, m = fx + tx, fy + ty, m + 1
         fx, fy = (fx / m, fy / m) if m else (0.0, 0.0)
         th = pose0[i, 2]
-        xx, xy = body_target(fx, fy, math.cos(th), math.sin(th), vrx, vry, c.k_mig)
+        mx, my = migration_vector(pose0[i, 0], pose0[i, 1], ref, c.k_mig, c.k_nav)
+        xx, xy = body_target(fx, fy, math.cos(th), math.sin(th), mx, my)
         vl, vr = wheel_speeds(xx, xy, c.k_u, c.k_w, r.axle_length, r.max_wheel_speed)
         g = scen.motor_gain
         expected = diff_drive_arc(
@@ -244,7 +245,7 @@ def test_move_block_moves_every_robot_as_robot_move(scenario, kinematics):
     SMALL_ANGLE (with the paper's gains a period's turn stays below 0.32 rad)."""
     from flockpipe.trig import SMALL_ANGLE
 
-    scenario = scenario.with_(k_w=8.0)
+    scenario = scenario.with_(k_w=8.0, k_nav=0.3)
     rng = np.random.default_rng(4)
     n, m = 64, 5
     seg = np.arange(0, (n + 1) * m, m, dtype=np.int64)
@@ -255,14 +256,14 @@ def test_move_block_moves_every_robot_as_robot_move(scenario, kinematics):
     th = rng.uniform(-math.pi, math.pi, n)
     cth, sth = np.cos(th), np.sin(th)
     prm = absolute.kernel_params(scenario)
-    vrx, vry = 0.03, -0.02
+    ref = (0.03, -0.02, 0.4, -0.3)
     out = [np.empty(n) for _ in range(5)]
     ctl = absolute._move_work(n)
-    absolute.move_block(0, n, seg, tx, ty, ctl, x, y, th, cth, sth, kinematics, vrx, vry, prm, *out)
+    absolute.move_block(0, n, seg, tx, ty, ctl, x, y, th, cth, sth, kinematics, ref, prm, *out)
     fxs, fys, _, _, dths = ctl
     for i in range(n):
         want = absolute._robot_move.py_func(
-            x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kinematics, vrx, vry, prm
+            x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kinematics, ref, prm
         )
         assert tuple(o[i] for o in out) == want
     if kinematics:

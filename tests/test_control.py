@@ -10,12 +10,14 @@ from hypothesis import strategies as st
 from flockpipe.control import (
     action,
     action_np,
+    bounded,
     controller_step,
     flocking_term,
     flocking_vector,
     holonomic_velocity,
     migration_vector,
     potential,
+    target_vector,
     wheel_speeds,
 )
 from flockpipe.kinematics import diff_drive_step
@@ -82,10 +84,34 @@ def test_flocking_vector_symmetric_neighbours_cancel():
     assert abs(fx) < 1e-12 and abs(fy) < 1e-12
 
 
-def test_migration_vector_in_body_frame():
-    # reference moves along +y; a robot facing +y sees it straight ahead
-    mx, my = migration_vector(0.0, 0.1, math.pi / 2, 2.0)
-    assert mx == pytest.approx(0.2) and my == pytest.approx(0.0, abs=1e-12)
+def test_migration_target_in_body_frame():
+    # reference moves along +y; a robot facing +y, alone, sees the target straight ahead
+    mx, my = migration_vector(0.0, 0.0, (0.0, 0.1, 0.0, 0.0), 2.0, 0.0)
+    assert (mx, my) == (0.0, pytest.approx(0.2))
+    xx, xy = target_vector(np.zeros(1), np.zeros(1), 0, math.pi / 2, mx, my, D, ZMIN)
+    assert xx == pytest.approx(0.2) and xy == pytest.approx(0.0, abs=1e-12)
+
+
+def test_navigational_feedback_hand_computed():
+    """M = k_mig v_ref + k_nav s(p_ref - p), s(e) = e / sqrt(1 + |e|^2): a robot 3 m west and
+    4 m south of the reference (|e| = 5) is pulled by k_nav (3, 4) / sqrt(26)."""
+    mx, my = migration_vector(-3.0, -4.0, (0.1, -0.2, 0.0, 0.0), 2.0, 0.5)
+    assert mx == pytest.approx(0.2 + 0.5 * 3 / math.sqrt(26), rel=1e-15)
+    assert my == pytest.approx(-0.4 + 0.5 * 4 / math.sqrt(26), rel=1e-15)
+    assert bounded(0.0, 0.0) == (0.0, 0.0)
+
+
+@given(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6))
+def test_navigational_error_is_bounded_and_points_at_the_reference(ex, ey):
+    sx, sy = bounded(ex, ey)
+    assert math.hypot(sx, sy) < 1.0
+    assert sx * ex >= 0.0 and sy * ey >= 0.0  # same direction as e,
+    assert sx * ey == pytest.approx(sy * ex, rel=1e-12, abs=1e-12)  # and parallel to it
+
+
+@given(st.floats(-5, 5), st.floats(-5, 5), st.floats(-1, 1), st.floats(-1, 1))
+def test_k_nav_zero_is_the_velocity_only_form_to_the_last_bit(x, y, vx, vy):
+    assert migration_vector(x, y, (vx, vy, 1.5, -0.5), 2.0, 0.0) == (2.0 * vx, 2.0 * vy)
 
 
 def test_wheel_speeds_straight_and_turning():
@@ -139,7 +165,7 @@ def test_turning_follows_the_arc():
 
 def test_controller_step_drives_towards_far_neighbour():
     vl, vr = controller_step(
-        np.array([1.0]), np.array([0.0]), 1, 0.0, 0.0, 0.0, D, ZMIN, 0.6, 2.0, 2.0, AXLE, VMAX
+        np.array([1.0]), np.array([0.0]), 1, 0.0, 0.0, 0.0, D, ZMIN, 0.6, 2.0, AXLE, VMAX
     )
     assert vl > 0 and vr > 0 and vl == pytest.approx(vr)
 

@@ -5,7 +5,10 @@ Per robot and control period T (SCENARIO.md, Controller):
 1. flocking vector ``F = (1/N_seen) sum_j u(z_j) e_j`` with the pairwise control law
    ``u(z) = 1 - D^7 / z^7`` (eq. 2, the derivative of the potential of eq. 1), z clamped below
    at ``z_min`` (the robot diameter) so that u stays finite;
-2. migration vector ``M = k_mig v_ref(t)`` rotated into the robot frame;
+2. migration vector ``M = k_mig v_ref(t) + k_nav s(p_ref(t) - p_i)``, the navigational feedback
+   of Olfati-Saber (2006, the gamma-agent term of his Algorithm 2) with velocity feed-forward,
+   ``s(e) = e / sqrt(1 + |e|^2)`` bounded by 1, in the common frame, then rotated into the robot
+   frame (each robot knows its pose); ``k_nav = 0`` is the velocity-only form;
 3. target ``X = F + M``, converted to wheel speeds of a differential drive with
    curvature-preserving saturation, or, without kinematics, to a holonomic velocity.
 
@@ -83,10 +86,23 @@ def to_body_frame(vx, vy, theta):
 
 
 @nb.njit(inline="always")
-def migration_vector(vref_x, vref_y, theta, k_mig):
-    """M = k_mig v_ref(t), rotated into the robot frame (the robot knows its heading)."""
-    bx, by = to_body_frame(vref_x, vref_y, theta)
-    return k_mig * bx, k_mig * by
+def bounded(ex, ey):
+    """s(e) = e / sqrt(1 + |e|^2), the bounded error of the navigational feedback (|s| < 1)."""
+    f = 1.0 / math.sqrt(1.0 + ex * ex + ey * ey)
+    return ex * f, ey * f
+
+
+@nb.njit(inline="always")
+def migration_vector(x, y, ref, k_mig, k_nav):
+    """M = k_mig v_ref(t) + k_nav s(p_ref(t) - p_i) in the common frame, for a robot at (x, y).
+
+    ``ref`` is (v_ref x, v_ref y, p_ref x, p_ref y) at the step's time
+    (:func:`flockpipe.scenario.reference_state`). With k_nav = 0 this is k_mig v_ref to the
+    last bit (the feedback term adds a signed zero).
+    """
+    vrx, vry, prx, pry = ref
+    sx, sy = bounded(prx - x, pry - y)
+    return k_mig * vrx + k_nav * sx, k_mig * vry + k_nav * sy
 
 
 @nb.njit(inline="always")
@@ -139,30 +155,32 @@ def holonomic_velocity(xx, xy, k_u, v_max):
 
 
 @nb.njit(inline="always")
-def target_vector(rx, ry, n, theta, vref_x, vref_y, D, z_min, k_mig):
-    """Target X = F + M in the robot frame, from neighbour readings in that frame."""
+def target_vector(rx, ry, n, theta, mx, my, D, z_min):
+    """Target X = F + M in the robot frame, from neighbour readings in that frame and the
+    common-frame migration vector M (:func:`migration_vector`)."""
     fx, fy = flocking_vector(rx, ry, n, D, z_min)
-    mx, my = migration_vector(vref_x, vref_y, theta, k_mig)
-    return fx + mx, fy + my
+    bx, by = to_body_frame(mx, my, theta)
+    return fx + bx, fy + by
 
 
 @nb.njit(inline="always")
-def body_target(fx, fy, cos_th, sin_th, vref_x, vref_y, k_mig):
+def body_target(fx, fy, cos_th, sin_th, mx, my):
     """Target X = F + M in the robot frame from a common-frame flocking vector F.
 
     The flocking vector is linear in the readings, so a model that senses in the common frame
-    sums F there and rotates once per robot: X = R(-theta) (F + k_mig v_ref), with the
-    robot's cos(theta), sin(theta) given.
+    sums F there and rotates once per robot: X = R(-theta) (F + M), with the robot's
+    cos(theta), sin(theta) and the common-frame migration vector M given.
     """
-    wx = fx + k_mig * vref_x
-    wy = fy + k_mig * vref_y
+    wx = fx + mx
+    wy = fy + my
     return cos_th * wx + sin_th * wy, -sin_th * wx + cos_th * wy
 
 
 @nb.njit
-def controller_step(rx, ry, n, theta, vref_x, vref_y, D, z_min, k_u, k_w, k_mig, axle, v_max):
-    """One control period of one robot: body-frame sensed neighbours -> wheel speeds (v_l, v_r)."""
-    xx, xy = target_vector(rx, ry, n, theta, vref_x, vref_y, D, z_min, k_mig)
+def controller_step(rx, ry, n, theta, mx, my, D, z_min, k_u, k_w, axle, v_max):
+    """One control period of one robot: body-frame sensed neighbours and the common-frame
+    migration vector M -> wheel speeds (v_l, v_r)."""
+    xx, xy = target_vector(rx, ry, n, theta, mx, my, D, z_min)
     return wheel_speeds(xx, xy, k_u, k_w, axle, v_max)
 
 

@@ -57,13 +57,14 @@ class Sensing:
 
 @dataclass(frozen=True)
 class Controller:
-    """Gains of the shared controller (control.py): D, z_min, K_u, K_w, k_mig."""
+    """Gains of the shared controller (control.py): D, z_min, K_u, K_w, k_mig, k_nav."""
 
     D: float = 0.6
     z_min: float = 0.14
     k_u: float = 0.6
     k_w: float = 2.0
     k_mig: float = 2.0
+    k_nav: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -105,6 +106,17 @@ def reference_velocity(t, traj_code, amplitude, period):
         return 0.0, 0.0
     w = 2.0 * math.pi / period
     return amplitude * w * math.cos(w * t), amplitude * w * math.cos(2.0 * w * t)
+
+
+@nb.njit(inline="always")
+def reference_state(t, traj_code, amplitude, period):
+    """(v_ref x, v_ref y, p_ref x, p_ref y) of the reference at time t, what the migration term
+    (:func:`flockpipe.control.migration_vector`) reads; static: all zero (p_ref = origin)."""
+    vx, vy = reference_velocity(t, traj_code, amplitude, period)
+    if traj_code == 0:
+        return vx, vy, 0.0, 0.0
+    w = 2.0 * math.pi / period
+    return vx, vy, amplitude * math.sin(w * t), 0.5 * amplitude * math.sin(2.0 * w * t)
 
 
 @dataclass(frozen=True)

@@ -67,14 +67,15 @@ properties:
   controller:
     type: object
     additionalProperties: false
-    required: [D, z_min, k_u, k_w, k_mig]
+    required: [D, z_min, k_u, k_w, k_mig, k_nav]
     description: The shared controller (SCENARIO.md, Controller); gains chosen as described in config/README.md.
     properties:
       D: {type: number, exclusiveMinimum: 0, default: 0.6, description: "Desired inter-robot distance D of eq. 2 [m]."}
       z_min: {type: number, exclusiveMinimum: 0, default: 0.14, description: "Lower clamp of z in u(z) (robot diameter) [m]."}
       k_u: {type: number, exclusiveMinimum: 0, default: 0.6, description: "Forward gain K_u [m/s per unit of |X|]."}
       k_w: {type: number, exclusiveMinimum: 0, default: 2.0, description: "Angular gain K_w [rad/s per rad]."}
-      k_mig: {type: number, minimum: 0, default: 2.0, description: "Migration gain k_mig [1/(m/s)] on the reference velocity."}
+      k_mig: {type: number, minimum: 0, default: 2.0, description: "Migration gain k_mig [1/(m/s)] on the reference velocity (feed-forward)."}
+      k_nav: {type: number, minimum: 0, default: 0.0, description: "Navigational feedback gain k_nav on s(p_ref - p_i) = e / sqrt(1 + |e|^2) (Olfati-Saber's gamma-agent term); 0 is the velocity-only migration."}
 
   trajectory:
     type: object

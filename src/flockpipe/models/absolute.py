@@ -24,6 +24,7 @@ from flockpipe.control import (
     body_target,
     flocking_term,
     holonomic_velocity,
+    migration_vector,
     target_bearing,
     wheel_speeds,
     wheel_speeds_at,
@@ -47,7 +48,7 @@ from flockpipe.neighbours import (
     verlet_scan,
 )
 from flockpipe.rng import fill_normal_pairs, kernel_states
-from flockpipe.scenario import Scenario, initial_poses, reference_velocity
+from flockpipe.scenario import Scenario, initial_poses, reference_state
 from flockpipe.sensing import noisy_rotation
 from flockpipe.trig import SMALL_ANGLE, cos_sin, taylor_cos_sin
 
@@ -90,7 +91,7 @@ def _flocking_terms(dxs, dys, nrm, count, prm, tx, ty):
     range are then redone with libm, so every term is the one ``flocking_term(noisy_offset(...))``
     gives, to the last bit.
     """
-    D, z_min, sig_r, sig_b = prm[0], prm[1], prm[9], prm[10]
+    D, z_min, sig_r, sig_b = prm[0], prm[1], prm[10], prm[11]
     for r in range(count):
         c, sn = taylor_cos_sin(sig_b * nrm[2 * r + 1])
         tx[r], ty[r] = _reading_term(dxs[r], dys[r], nrm[2 * r], sig_r, c, sn, D, z_min)
@@ -174,21 +175,23 @@ def _gather_robots(
 
 
 @nb.njit(inline="always")
-def _robot_move(x, y, th, c, s, fx, fy, kin, vrx, vry, prm):
+def _robot_move(x, y, th, c, s, fx, fy, kin, ref, prm):
     """Controller and motion of a robot at pose (x, y, th), with c, s = cos, sin of its heading
-    (1, 0 without kinematics), from its mean flocking vector (fx, fy), common frame.
+    (1, 0 without kinematics), from its mean flocking vector (fx, fy), common frame, and the
+    reference state ``ref`` of the step (:func:`flockpipe.scenario.reference_state`).
 
-    It is rotated into the body frame once (``control.body_target``). ``prm`` holds the
+    F + M is rotated into the body frame once (``control.body_target``). ``prm`` holds the
     scenario's numbers (see :func:`kernel_params`). Returns the new pose and cos / sin of heading.
     Scalars only: arrays passed to an inlined function cost atomic reference-count updates
     per call wherever numba cannot prune them (see :func:`flockpipe.neighbours.verlet_scan`).
     """
-    D, z_min, k_u, k_w, k_mig, axle, v_max, gain, dt, sig_r, sig_b = prm
+    D, z_min, k_u, k_w, k_mig, k_nav, axle, v_max, gain, dt, sig_r, sig_b = prm
+    mx, my = migration_vector(x, y, ref, k_mig, k_nav)
     if kin:
-        xx, xy = body_target(fx, fy, c, s, vrx, vry, k_mig)
+        xx, xy = body_target(fx, fy, c, s, mx, my)
         vl, vr = wheel_speeds(xx, xy, k_u, k_w, axle, v_max)
         return diff_drive_arc(x, y, th, c, s, gain * vl, gain * vr, axle, dt)
-    xx, xy = body_target(fx, fy, 1.0, 0.0, vrx, vry, k_mig)
+    xx, xy = body_target(fx, fy, 1.0, 0.0, mx, my)
     vx, vy = holonomic_velocity(xx, xy, k_u, v_max)
     nth = math.atan2(vy, vx) if vx != 0.0 or vy != 0.0 else th
     return x + gain * vx * dt, y + gain * vy * dt, nth, 1.0, 0.0
@@ -196,7 +199,7 @@ def _robot_move(x, y, th, c, s, fx, fy, kin, vrx, vry, prm):
 
 @nb.njit(error_model="numpy")
 def move_block(
-    i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, kin, vrx, vry, prm, nx, ny, nth, ncth, nsth,
+    i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, kin, ref, prm, nx, ny, nth, ncth, nsth,
 ):  # fmt: skip
     """Robots i0 .. i1 - 1 of a block: each one's mean flocking term from its readings' terms
     tx, ty (seg as from :func:`gather_block`), then its move (:func:`_robot_move`) into nx, ny,
@@ -224,13 +227,14 @@ def move_block(
         for q in range(i0, i1):
             i = ix(q)
             nx[i], ny[i], nth[i], ncth[i], nsth[i] = _robot_move(
-                x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kin, vrx, vry, prm
+                x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kin, ref, prm
             )
         return
-    _, _, k_u, k_w, k_mig, axle, v_max, gain, dt, _, _ = prm
+    _, _, k_u, k_w, k_mig, k_nav, axle, v_max, gain, dt, _, _ = prm
     for q in range(i0, i1):
         i = ix(q)
-        xx, xy = body_target(fxs[i], fys[i], cth[i], sth[i], vrx, vry, k_mig)
+        mx, my = migration_vector(x[i], y[i], ref, k_mig, k_nav)
+        xx, xy = body_target(fxs[i], fys[i], cth[i], sth[i], mx, my)
         xxs[i] = xx
         als[i] = target_bearing(xx, xy)
     for q in range(i0, i1):
@@ -248,7 +252,7 @@ def move_block(
         i = ix(q)
         if abs(dths[i]) > SMALL_ANGLE:
             nx[i], ny[i], nth[i], ncth[i], nsth[i] = _robot_move(
-                x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kin, vrx, vry, prm
+                x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kin, ref, prm
             )
 
 
@@ -289,7 +293,7 @@ def _run(
     not change the numbers. No N x N matrix is stored.
     """
     traj_code, amp, period = traj
-    D, dt = prm[0], prm[8]
+    D, dt = prm[0], prm[9]
     n = pose0.shape[0]
     x = pose0[:, 0].copy()
     y = pose0[:, 1].copy()
@@ -333,7 +337,7 @@ def _run(
         md = md_out[step]
         mc[:] = 0.0
         md[:] = 0.0
-        vrx, vry = reference_velocity(step * dt, traj_code, amp, period)
+        ref = reference_state(step * dt, traj_code, amp, period)
         i0 = 0
         while i0 < n:
             i1, count = gather_block(
@@ -344,7 +348,7 @@ def _run(
                 fill_normal_pairs(state, nrm[: 2 * count])
                 _flocking_terms(dxs, dys, nrm, count, prm, tx, ty)
                 move_block(
-                    i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, kin, vrx, vry, prm,
+                    i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, kin, ref, prm,
                     nx, ny, nth, ncth, nsth,
                 )  # fmt: skip
             i0 = i1
@@ -420,6 +424,7 @@ def kernel_params(scenario: Scenario) -> tuple[float, ...]:
         c.k_u,
         c.k_w,
         c.k_mig,
+        c.k_nav,
         r.axle_length,
         r.max_wheel_speed,
         scenario.motor_gain,

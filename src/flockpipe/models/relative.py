@@ -87,7 +87,7 @@ def _run(nbx, nby, state, n_steps, p, ks, mc_out, md_out, pose_out, record):
                 bx, by = to_body_frame(nbx[j] - x, nby[j] - y, th)
                 rx[m], ry[m] = aggregated_reading(bx, by, sig_r, sig_b, state)
                 m += 1
-        vl, vr = controller_step(rx, ry, m, th, 0.0, 0.0, D, z_min, k_u, k_w, 0.0, axle, v_max)
+        vl, vr = controller_step(rx, ry, m, th, 0.0, 0.0, D, z_min, k_u, k_w, axle, v_max)
         x, y, th = diff_drive_step(x, y, th, gain * vl, gain * vr, axle, dt)
 
 

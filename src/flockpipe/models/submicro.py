@@ -33,13 +33,13 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 
-from flockpipe.control import controller_step
+from flockpipe.control import controller_step, migration_vector
 from flockpipe.io import register_schema
 from flockpipe.kinematics import diff_drive_step, wrap_angle
 from flockpipe.metrics import check_ks, flock_metrics, pairwise_d2
 from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
 from flockpipe.rng import kernel_states
-from flockpipe.scenario import Robot, Scenario, initial_poses, reference_velocity
+from flockpipe.scenario import Robot, Scenario, initial_poses, reference_state
 from flockpipe.sensing import board_readings, board_state, reading_errors
 
 MODES = {"full": "submicro", "kin": "submicro-kin"}
@@ -81,6 +81,7 @@ class _Params(NamedTuple):
     k_u: float
     k_w: float
     k_mig: float
+    k_nav: float
     axle: float
     v_max: float
     wheel_radius: float
@@ -112,6 +113,7 @@ def _params(s: Scenario, physics_timestep: float) -> _Params:
         c.k_u,
         c.k_w,
         c.k_mig,
+        c.k_nav,
         r.axle_length,
         r.max_wheel_speed,
         r.wheel_radius,
@@ -277,7 +279,7 @@ def _observe(step, w, ks, p, mc, md, pose_out, record, log):
 def _control(step, w, p, state, log_row):
     """Board readings and the shared controller for every robot: commanded wheel speeds (m/s)."""
     x, y, th = w.x, w.y, w.th
-    vrx, vry = reference_velocity(step * p.dt, p.traj_code, p.amp, p.period)
+    ref = reference_state(step * p.dt, p.traj_code, p.amp, p.period)
     for i in range(x.size):
         n = board_readings(
             x,
@@ -298,8 +300,9 @@ def _control(step, w, p, state, log_row):
             w.idx,
         )
         reading_errors(x, y, th, i, w.rx, w.ry, w.idx, n, log_row[_SENSOR:])
+        mx, my = migration_vector(x[i], y[i], ref, p.k_mig, p.k_nav)
         w.cmd[i, 0], w.cmd[i, 1] = controller_step(
-            w.rx, w.ry, n, th[i], vrx, vry, p.D, p.z_min, p.k_u, p.k_w, p.k_mig, p.axle, p.v_max
+            w.rx, w.ry, n, th[i], mx, my, p.D, p.z_min, p.k_u, p.k_w, p.axle, p.v_max
         )
 
 
