@@ -55,7 +55,7 @@ def limit_kernel(x0, y0, n_steps, range2, D, z_min, k_u, v_max, dt):
 
 def time_limit(scenario: Scenario, n_robots: int, seed: int, repeat: int = 3) -> float:
     """Best wall seconds of one limit run (scenario.n_steps steps) after a compiling warm-up."""
-    pos = initial_poses(seed, "limit", "static", n_robots, 1, scenario.robot.diameter)[0]
+    pos = initial_poses(seed, "static", n_robots, 1, scenario.robot.diameter)[0]
     c, r = scenario.controller, scenario.robot
     args = (scenario.sensing.range**2, c.D, c.z_min, c.k_u, r.max_wheel_speed, scenario.dt)
     x0 = np.ascontiguousarray(pos[:, 0])

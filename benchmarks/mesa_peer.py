@@ -156,10 +156,9 @@ def simulate(
     scenario: Scenario, n_robots: int, n_runs: int, seed: int, controller: str = "python"
 ) -> pd.DataFrame:
     """Per-step metrics (run, step, k, mc, md; first k of scenario.ks) of n_runs Mesa runs."""
-    # uM-A's initial placement of the same seed: the runs differ only in their noise streams
-    poses = initial_poses(
-        seed, "mma", scenario.trajectory.kind, n_robots, n_runs, scenario.robot.diameter
-    )
+    # the common initial placement of the same seed: the runs differ from uM-A's only in their
+    # noise streams
+    poses = initial_poses(seed, scenario.trajectory.kind, n_robots, n_runs, scenario.robot.diameter)
     frames = []
     for run in range(n_runs):
         model = FlockModel(scenario, poses[run], seed=seed * 1000 + run, controller=controller)

@@ -277,7 +277,7 @@ def section_scaling(scen: Scenario, ns: list[int], steps: int, full_n: int, seed
             st = steps if n <= 1000 else (200 if mode == "cells" else 20)
             print(f"  scaling N={n} {mode} ({st} steps)", flush=True)
             short = scen.with_(n_steps=st)
-            poses = initial_poses(seed, "mma", "eight", n, 1, scen.robot.diameter)
+            poses = initial_poses(seed, "eight", n, 1, scen.robot.diameter)
             states = absolute.kernel_states(seed, "mma", n, "eight", n_runs=1)
             absolute.run_arrays(scen.with_(n_steps=2), poses, states, True, False, neighbours=mode)
             w, c = timed(absolute.run_arrays, short, poses, states, True, False, neighbours=mode)
@@ -333,7 +333,7 @@ def section_profiles(cfg: dict, profile_n: int, big_n: int, steps: int, seed: in
     for n, cells in ((profile_n, False), (big_n, True)):
         print(f"  profile uM-A N={n}", flush=True)
         s = scen.with_(n_steps=steps if n > profile_n else scen.n_steps)
-        p0 = initial_poses(seed, "mma", "eight", n, 1, s.robot.diameter)
+        p0 = initial_poses(seed, "eight", n, 1, s.robot.diameter)
         states = absolute.kernel_states(seed, "mma", n, "eight", n_runs=1)
         poses = absolute.run_arrays(s, p0, states, True, True)[2][0]
         t = profile_mma.stage_times(s, poses, cells, repeat=9 if n <= profile_n else 2)

@@ -81,7 +81,7 @@ def test_kinematics_change_the_trajectories(scenario):
     ``simulate`` calls would differ by their starts alone and could not catch it.
     """
     scen = scenario.with_(n_steps=200)
-    poses0 = initial_poses(3, "mma", "eight", 8, 2, scen.robot.diameter)
+    poses0 = initial_poses(3, "eight", 8, 2, scen.robot.diameter)
     states = kernel_states(3, "mma", 8, "eight", n_runs=2)
     _, _, kin = absolute.run_arrays(scen, poses0, states, True, True, [3])
     _, _, hol = absolute.run_arrays(scen, poses0, states, False, True, [3])

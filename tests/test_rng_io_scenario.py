@@ -73,7 +73,8 @@ def _key(**change):
 
 
 def test_streams_depend_on_every_key_part():
-    """Seed, model, N, trajectory and run each change the stream, noise and placement alike.
+    """Seed, model, N, trajectory and run each change the noise stream; all but the model
+    change the placement's stream (common start poses, SCENARIO.md, Runs).
 
     Catches a stream key that drops or ignores any one part (e.g. every run keyed as run 0, or
     the model name left out): the two streams that differ in that part only would coincide.
@@ -82,38 +83,61 @@ def test_streams_depend_on_every_key_part():
     base = kernel_states(seed, model, n, traj, n_runs=3)
     assert np.array_equal(base, kernel_states(seed, model, n, traj, n_runs=3))  # reproducible
     assert len({tuple(row) for row in base}) == 3  # run
-    init = [generator(seed, "init", model, n, traj, run).random(4) for run in range(3)]
+    init = [generator(seed, "init", n, traj, run).random(4) for run in range(3)]
     assert len({tuple(v) for v in init}) == 3
     for part, value in OTHER.items():
         s, m, nn, t = _key(**{part: value})
         other = kernel_states(s, m, nn, t, n_runs=3)
         assert not (other == base).all(axis=1).any(), f"{part} does not change the noise stream"
         for run in range(3):
-            v = generator(s, "init", m, nn, t, run).random(4)
-            assert not np.array_equal(v, init[run]), f"{part} does not change the placement"
+            v = generator(s, "init", nn, t, run).random(4)
+            assert np.array_equal(v, init[run]) == (part == "model"), part
     assert generator(1, "x").random() == generator(1, "x").random()
 
 
 def test_every_run_starts_from_its_own_placement():
-    """``initial_poses``: run r is drawn from the stream (seed, init, model, N, traj, r), so the
-    runs' start poses differ pairwise, and changing any other key part moves them too.
+    """``initial_poses``: run r is drawn from the stream (seed, init, N, traj, r), so the runs'
+    start poses differ pairwise, and changing any key part but the model moves them too.
 
     Catches the planted bug "scenario.initial_poses keys every run as run 0" (all runs start
     alike, the spread over runs is then noise only), and a placement ignoring a key part.
     """
-    seed, model, n, traj = _key()
-    poses = initial_poses(seed, model, traj, n, 4, 0.14)
+    seed, _, n, traj = _key()
+    poses = initial_poses(seed, traj, n, 4, 0.14)
     assert poses.shape == (4, n, 3)
     for a in range(4):
-        rng = generator(seed, "init", model, n, traj, a)
+        rng = generator(seed, "init", n, traj, a)
         np.testing.assert_array_equal(poses[a, :, :2], initial_positions(rng, n, 0.14))
         np.testing.assert_array_equal(poses[a, :, 2], rng.uniform(-np.pi, np.pi, size=n))
         for b in range(a):
             assert not np.isclose(poses[a], poses[b]).any(), f"runs {a} and {b} share a start"
     for part, value in OTHER.items():
-        s, m, nn, t = _key(**{part: value})
-        other = initial_poses(s, m, t, nn, 4, 0.14)
+        if part == "model":
+            continue
+        s, _, nn, t = _key(**{part: value})
+        other = initial_poses(s, t, nn, 4, 0.14)
         assert not np.isclose(other[:, :n], poses[:, : min(n, nn)]).all(axis=-1).any(), part
+
+
+def test_every_spatial_model_starts_run_r_from_the_same_placement():
+    """Common start poses (SCENARIO.md, Runs): step 0 of run r is the same in sub-uM (both
+    modes), uM-A with and without kinematics, while their noise streams differ by model."""
+    from flockpipe.models import absolute, submicro
+    from flockpipe.models.base import traj_array
+    from flockpipe.scenario import Scenario
+
+    scen = Scenario().with_(n_steps=3)
+    runs = {
+        "mma": absolute.simulate(scen, 6, 3, seed=5),
+        "mma-nokin": absolute.simulate(scen, 6, 3, seed=5, kinematics=False),
+        "submicro": submicro.simulate(scen, 6, 3, seed=5),
+        "submicro-kin": submicro.simulate(scen, 6, 3, seed=5, mode="kin"),
+    }
+    want = initial_poses(5, "eight", 6, 3, scen.robot.diameter).astype(np.float32)
+    for model, res in runs.items():
+        np.testing.assert_array_equal(traj_array(res.traj)[:, 0], want, err_msg=model)
+    streams = {m: kernel_states(5, m, 6, "eight", n_runs=3).tobytes() for m in runs}
+    assert len(set(streams.values())) == len(runs)
 
 
 def test_simulated_runs_start_apart():

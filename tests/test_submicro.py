@@ -123,7 +123,7 @@ def test_kin_mode_differs_from_full_but_shares_the_start(scenario):
     name, so two ``simulate`` calls start apart and differ whatever the modes do.
     """
     scen = scenario.with_(n_steps=100)
-    pose0 = initial_poses(3, "submicro", "eight", 6, 1, scen.robot.diameter)[0]
+    pose0 = initial_poses(3, "eight", 6, 1, scen.robot.diameter)[0]
     state = kernel_states(3, "submicro", 6, "eight", n_runs=1)[0]
     full = _job_poses(scen, "full", pose0, state)
     kin = _job_poses(scen, "kin", pose0, state)
@@ -139,17 +139,18 @@ def test_kin_mode_differs_from_full_but_shares_the_start(scenario):
 
 @pytest.mark.parametrize("mode", ["full", "kin"])
 def test_simulate_runs_the_mode_it_is_asked_for(scenario, mode):
-    """``simulate(mode=...)`` is the run of that mode from its own placement and stream.
+    """``simulate(mode=...)`` is the run of that mode from the common placement and the mode's
+    own noise stream.
 
-    Catches ``simulate`` handing every run to one mode (or keying both modes' placement or noise
-    alike): its trajectory must equal a run of ``mode`` from the placement and stream of that
-    mode's model name, and differ from the other mode's run from the same start.
+    Catches ``simulate`` handing every run to one mode (or keying both modes' noise alike): its
+    trajectory must equal a run of ``mode`` from the common start and the stream of that mode's
+    model name, and differ from the other mode's run from the same start.
     """
     scen = scenario.with_(n_steps=40)
     res = submicro.simulate(scen, 5, 1, seed=2, mode=mode)
     model = submicro.MODES[mode]
     assert res.metadata["model"] == model
-    pose0 = initial_poses(2, model, "eight", 5, 1, scen.robot.diameter)[0]
+    pose0 = initial_poses(2, "eight", 5, 1, scen.robot.diameter)[0]
     state = kernel_states(2, model, 5, "eight", n_runs=1)[0]
     mine = _job_poses(scen, mode, pose0, state)
     other = _job_poses(scen, "kin" if mode == "full" else "full", pose0, state)

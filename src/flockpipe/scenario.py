@@ -312,15 +312,19 @@ def initial_positions(rng: np.random.Generator, n_robots: int, min_distance: flo
     return pts
 
 
-def initial_poses(
-    seed: int, model: str, traj: str, n_robots: int, n_runs: int, min_distance: float
-):
-    """Initial (x, y, theta) for every run, each run from its own seeded stream; shape (R, N, 3)."""
+def initial_poses(seed: int, traj: str, n_robots: int, n_runs: int, min_distance: float):
+    """Initial (x, y, theta) for every run, each run from its own seeded stream; shape (R, N, 3).
+
+    The stream of run r is keyed (seed, N, trajectory, r), without the model's name: every
+    spatial model starts run r of (N, trajectory) from the same placement, so that two models'
+    runs differ only by the models (SCENARIO.md, Runs). Noise streams stay keyed by model
+    (:func:`flockpipe.rng.kernel_states`).
+    """
     from flockpipe.rng import generator
 
     poses = np.empty((n_runs, n_robots, 3))
     for run in range(n_runs):
-        rng = generator(seed, "init", model, n_robots, traj, run)
+        rng = generator(seed, "init", n_robots, traj, run)
         poses[run, :, :2] = initial_positions(rng, n_robots, min_distance)
         poses[run, :, 2] = rng.uniform(-math.pi, math.pi, size=n_robots)
     return poses

@@ -242,8 +242,8 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "scenario-initial-poses-all-run-0",
         "src/flockpipe/scenario.py",
-        'rng = generator(seed, "init", model, n_robots, traj, run)',
-        'rng = generator(seed, "init", model, n_robots, traj, 0)',
+        'rng = generator(seed, "init", n_robots, traj, run)',
+        'rng = generator(seed, "init", n_robots, traj, 0)',
         (
             f"{T_RIS}::test_every_run_starts_from_its_own_placement",
             f"{T_RIS}::test_simulated_runs_start_apart",

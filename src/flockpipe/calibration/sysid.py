@@ -67,9 +67,7 @@ def perturbation_experiments(scenario: Scenario, n_robots: int, n_runs: int, see
     from flockpipe.scenario import initial_poses
 
     traj = scenario.trajectory.kind
-    poses0 = initial_poses(
-        seed, PERTURBATION_MODEL, traj, n_robots, n_runs, scenario.robot.diameter
-    )
+    poses0 = initial_poses(seed, traj, n_robots, n_runs, scenario.robot.diameter)
     states = kernel_states(seed, PERTURBATION_MODEL, n_robots, traj, n_runs=n_runs)
     mc, md, poses = run_arrays(scenario, poses0, states, kinematics=True, record_traj=True)
     speeds = [mean_speed(poses[r : r + 1], scenario.dt, scenario.k_start) for r in range(n_runs)]

@@ -499,7 +499,7 @@ def simulate(
     """
     model = MODEL_NAMES[kinematics]
     traj = scenario.trajectory.kind
-    poses0 = initial_poses(seed, model, traj, n_robots, n_runs, scenario.robot.diameter)
+    poses0 = initial_poses(seed, traj, n_robots, n_runs, scenario.robot.diameter)
     states = kernel_states(seed, model, n_robots, traj, n_runs=n_runs)
     karr = scenario.ks if ks is None else ks
     mc, md, poses = run_arrays(scenario, poses0, states, kinematics, record_traj, karr, neighbours)

@@ -445,8 +445,7 @@ def physics_share(scenario: Scenario, n_robots: int, seed: int, physics: Physics
         raise RuntimeError("MuJoCo's shared library was not found: no native stepping")
     physics = physics or Physics()
     ks = check_ks(scenario.ks, n_robots) if n_robots > 1 else np.zeros(0, np.int64)
-    pose0 = initial_poses(seed, "submicro", scenario.trajectory.kind, n_robots, 1,
-                          scenario.robot.diameter)[0]  # fmt: skip
+    pose0 = initial_poses(seed, scenario.trajectory.kind, n_robots, 1, scenario.robot.diameter)[0]
     state = kernel_states(seed, "submicro", n_robots, scenario.trajectory.kind, n_runs=1)[0]
     job = _Job("full", scenario, pose0, state, ks, False, physics)
     _execute(replace(job, scenario=scenario.with_(n_steps=2)))  # compile
@@ -607,7 +606,7 @@ def simulate(
         if n_robots > 1
         else np.zeros(0, np.int64)
     )
-    poses0 = initial_poses(seed, model, traj, n_robots, n_runs, scenario.robot.diameter)
+    poses0 = initial_poses(seed, traj, n_robots, n_runs, scenario.robot.diameter)
     states = kernel_states(seed, model, n_robots, traj, n_runs=n_runs)
     physics = Physics(
         float(physics_timestep),
