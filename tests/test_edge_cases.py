@@ -185,6 +185,7 @@ def test_broken_flock_has_defined_metrics_and_is_flagged(scenario):
     split = flock_split(traj_frame(traj), r_w, k_start=10)
     assert split["split"].tolist() == [True, False]
     assert split["components"].tolist() == [2, 1] and split["split_fraction"].tolist() == [1.0, 0.0]
+    assert split["components_start"].tolist() == [2, 1]
     per_run = time_mean(metrics_frame(mc, md, [1, 3], s.dt), 10).merge(split, on="run")
     summary = summary_over_runs(per_run)
     assert summary["n_split"].tolist() == [1, 1] and summary["n_runs"].tolist() == [2, 2]
@@ -194,6 +195,35 @@ def test_broken_flock_has_defined_metrics_and_is_flagged(scenario):
 def test_flock_split_of_random_runs_is_well_formed(scenario):
     res = simulate(scen(scenario, 20, kind="eight"), 6, 3, 1)
     out = flock_split(res.traj, scenario.sensing.range)
-    assert list(out.columns) == ["run", "components", "split_fraction", "split"]
+    assert list(out.columns) == [
+        "run", "components_start", "components", "split_fraction", "split"
+    ]  # fmt: skip
     assert out["run"].tolist() == [0, 1, 2] and (out["components"] >= 1).all()
     assert isinstance(out, pd.DataFrame) and out["split_fraction"].between(0, 1).all()
+
+
+def test_cohesion_table_counts_one_group_runs_per_model_and_n():
+    """Hand-made per-run summaries: runs that are one group at the first and at the last step,
+    groups at the last step, only the first k of each (model, traj, N) counted."""
+    from flockpipe.stats import COHESION_COLUMNS, cohesion_table
+
+    rows = [
+        # model, traj, n, run, k, components_start, components, split_fraction
+        ("mma", "eight", 10, 0, 3, 1, 1, 0.0),
+        ("mma", "eight", 10, 1, 3, 2, 1, 0.5),
+        ("mma", "eight", 10, 2, 3, 1, 3, 0.25),
+        ("mma", "eight", 10, 0, 5, 9, 9, 1.0),  # a second k: not counted again
+        ("submicro", "eight", 10, 0, 3, 1, 2, 1.0),
+    ]
+    runs = pd.DataFrame(
+        rows, columns=["model", "traj", "n", "run", "k", "components_start", "components",
+                       "split_fraction"],
+    )  # fmt: skip
+    table = cohesion_table(runs)
+    assert list(table.columns) == list(COHESION_COLUMNS)
+    mma = table.set_index("model").loc["mma"]
+    assert (mma["runs"], mma["one_group_start"], mma["one_group"]) == (3, 2, 2)
+    assert mma["groups_mean"] == pytest.approx(5 / 3) and mma["groups_max"] == 3
+    assert mma["split_fraction_mean"] == pytest.approx(0.25)
+    sub = table.set_index("model").loc["submicro"]
+    assert (sub["runs"], sub["one_group"], sub["groups_max"]) == (1, 0, 2)

@@ -110,3 +110,24 @@ def test_figure_zones(tmp_path):
     assert ax.get_xlim()[1] == pytest.approx(1.5 * 1.05)
     assert "3.0 cm" in fig.axes[1].get_title(loc="left")  # 2 V T = 2 * 0.3 * 0.05 m
     render(fig, tmp_path, "fig6")
+
+
+def test_cohesion_figure_plots_the_fraction_of_one_group_runs(tmp_path):
+    """One panel per trajectory, one line per model at one_group / runs (and a dotted one at the
+    first step)."""
+    import pandas as pd
+
+    table = pd.DataFrame(
+        [
+            (model, traj, n, 20, 20, one, 1.0, 2, 0.0)
+            for model, traj in [("mma", "eight"), ("mma", "static"), ("submicro", "eight")]
+            for n, one in [(4, 20), (40, 10), (100, 5)]
+        ],
+        columns=list(stats.COHESION_COLUMNS),
+    )
+    fig = plots.figure_cohesion(table)
+    assert [ax.get_title() for ax in fig.axes] == ["eight", "static"]
+    solid = [ln for ln in fig.axes[0].get_lines() if ln.get_linestyle() == "-"]
+    assert len(solid) == 2
+    np.testing.assert_allclose(solid[0].get_ydata(), [1.0, 0.5, 0.25])
+    render(fig, tmp_path, "cohesion")

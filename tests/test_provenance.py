@@ -80,7 +80,8 @@ EXPECTED: dict[str, tuple | str] = {
         1.65,
         SCENARIO_READERS
         | {"extract_transitions", "figure_gmm", "figure_neighbour_pdf", "figure_potential"}
-        | {"figure_zones", "fit_gmm", "lattice_geometry", "neighbour_pdfs", "summarise_runs"},
+        | {"figure_zones", "fit_gmm", "lattice_geometry", "neighbour_pdfs", "summarise_runs"}
+        | {"cohesion"},
     ),
     "sensing.control_period": (0.025, SCENARIO_READERS | {"extract_transitions", "figure_zones"}),
     **{

@@ -185,12 +185,15 @@ def _components_per_step(poses, range2, out):
 
 
 def flock_split(traj: pd.DataFrame, sensing_range: float, k_start: int = 0) -> pd.DataFrame:
-    """Per run: is the flock still one group? Columns run, components, split_fraction, split.
+    """Per run: is the flock one group? Columns run, components_start, components,
+    split_fraction, split.
 
-    ``components``: connected components of the sensing graph (:func:`sensing_components`) at the
-    last step; ``split_fraction``: fraction of steps >= k_start with more than one; ``split``:
-    components > 1 at the last step. M_c,k and M_d,k stay defined for a split flock (they use the
-    k nearest robots, wherever they are), so this flag is what tells a broken flock apart.
+    ``components_start`` and ``components``: connected components of the sensing graph
+    (:func:`sensing_components`, robots linked within the sensing range) at the first and the
+    last step (a random placement can start split); ``split_fraction``: fraction of steps
+    >= k_start with more than one; ``split``: components > 1 at the last step. M_c,k and M_d,k
+    stay defined for a split flock (they use the k nearest robots, wherever they are), so this
+    flag is what tells a broken flock apart.
     """
     from flockpipe.models.base import traj_array
 
@@ -204,9 +207,12 @@ def flock_split(traj: pd.DataFrame, sensing_range: float, k_start: int = 0) -> p
         rows.append(
             (
                 int(run),
+                int(comp[0]),
                 int(comp[-1]),
                 float(np.mean(comp[keep] > 1)) if keep.any() else 0.0,
                 bool(comp[-1] > 1),
             )
         )
-    return pd.DataFrame(rows, columns=["run", "components", "split_fraction", "split"])
+    return pd.DataFrame(
+        rows, columns=["run", "components_start", "components", "split_fraction", "split"]
+    )

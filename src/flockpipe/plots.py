@@ -321,6 +321,28 @@ def figure_kinematics(per_run: pd.DataFrame, tests: pd.DataFrame, metric: str = 
     return fig
 
 
+def figure_cohesion(cohesion: pd.DataFrame) -> plt.Figure:
+    """Is each flock one flock? Per trajectory (one panel each), the fraction of runs that are
+    one connected group at the last step versus N, one line per model (:func:`flockpipe.stats.
+    cohesion_table`); dashed: the same at the first step (the placement)."""
+    trajs = sorted(cohesion["traj"].unique())
+    fig, axes = plt.subplots(1, len(trajs), figsize=(4.2 * len(trajs), 3.4), squeeze=False)
+    for ax, traj in zip(axes[0], trajs, strict=True):
+        for model, rows in cohesion[cohesion["traj"] == traj].groupby("model"):
+            rows = rows.sort_values("n")
+            label = MODEL_LABELS.get(model, model)
+            line = ax.plot(rows["n"], rows["one_group"] / rows["runs"], "o-", label=label)[0]
+            ax.plot(rows["n"], rows["one_group_start"] / rows["runs"], ":", color=line.get_color())
+        ax.set_xscale("log")
+        ax.set_ylim(-0.05, 1.05)
+        ax.set_xlabel("N")
+        ax.set_title(traj)
+    axes[0, 0].set_ylabel("runs one group at the last step")
+    axes[0, -1].legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
 def figure_zones(D: float, eps: float, R_S: float, R_p: float, V: float, T: float) -> plt.Figure:
     """Figure 6: the uM-C zones R, F, A around a robot and the transition zones of eq. 8, to scale.
 

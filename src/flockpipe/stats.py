@@ -53,6 +53,49 @@ COMPARISON_COLUMNS: dict[str, pa.DataType] = {
 register_schema("comparison", COMPARISON_COLUMNS)
 
 
+COHESION_COLUMNS = {
+    "model": pa.string(),
+    "traj": pa.string(),
+    "n": pa.int32(),
+    "runs": pa.int32(),
+    "one_group_start": pa.int32(),
+    "one_group": pa.int32(),
+    "groups_mean": pa.float64(),
+    "groups_max": pa.int32(),
+    "split_fraction_mean": pa.float64(),
+}
+register_schema("cohesion", COHESION_COLUMNS)
+
+
+def cohesion_table(runs: pd.DataFrame) -> pd.DataFrame:
+    """Is each flock one flock? Per model, trajectory and N, from per-run summaries with
+    :func:`flockpipe.metrics.flock_split`'s columns (one row per run and k; the smallest k is
+    used): the number of runs, the runs that are one group (robots linked within the sensing
+    range) at the first and at the last step, the mean and largest number of groups at the last
+    step, and the mean fraction of steps k >= k_start the flock was split."""
+    first_k = runs[runs["k"] == runs.groupby(["model", "traj", "n"])["k"].transform("min")]
+    g = first_k.groupby(["model", "traj", "n"], sort=True)
+    out = pd.DataFrame(
+        {
+            "runs": g["run"].nunique(),
+            "one_group_start": g["components_start"].agg(lambda c: int((c == 1).sum())),
+            "one_group": g["components"].agg(lambda c: int((c == 1).sum())),
+            "groups_mean": g["components"].mean(),
+            "groups_max": g["components"].max(),
+            "split_fraction_mean": g["split_fraction"].mean(),
+        }
+    ).reset_index()
+    return out[list(COHESION_COLUMNS)].astype(
+        {
+            "n": "int32",
+            "runs": "int32",
+            "groups_max": "int32",
+            "one_group": "int32",
+            "one_group_start": "int32",
+        }
+    )
+
+
 def mann_whitney(a: Sequence[float], b: Sequence[float]) -> tuple[float, float]:
     """Two-sided Mann-Whitney U test of samples a and b (NaNs dropped): (U of a, p-value).
 

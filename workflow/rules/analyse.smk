@@ -103,9 +103,34 @@ rule table3:
         "../scripts/table3.py"
 
 
+rule cohesion:
+    """Is each flock one flock? Runs that are one connected group at the first and the last
+    step, per spatial model, trajectory and N (from the per-run summaries), and its figure."""
+    input:
+        runs=run_summaries([m for m in SPATIAL_MODELS if m in AVAILABLE_MODELS]),
+    output:
+        table="results/stats/cohesion.parquet",
+        png=report(
+            "results/figures/cohesion.png",
+            caption="../report/cohesion.rst",
+            category="Figures",
+            subcategory="Cohesion",
+        ),
+        svg="results/figures/cohesion.svg",
+    log:
+        "logs/cohesion/cohesion.log",
+    conda:
+        CONDA_ENV
+    params:
+        link=config["sensing"]["range"],
+    script:
+        "../scripts/cohesion.py"
+
+
 ALL_TARGETS.extend(
     [
         "results/stats/model_errors.parquet",
+        "results/stats/cohesion.parquet",
         "results/tables/mann_whitney_kinematics.csv",
         "results/tables/sensitivity.csv",
         "results/tables/table3_speedups.md",

@@ -7,6 +7,9 @@ report: "../report/workflow.rst"
 
 # Tables of the uM-C and uM-R issues; each is taken from the first candidate that a rule makes.
 TABLE_CANDIDATES = {
+    "Cohesion: runs that are one group (first and last step), per model and N": [
+        "results/stats/cohesion.parquet"
+    ],
     "Table 1: recorded uM-C transition probabilities": [
         "results/tables/table1.csv",
         "results/tables/table1_transitions.csv",
