@@ -175,3 +175,165 @@ def test_calibration_effect_hand_computed():
     assert table.loc["mc", "uncalibrated_error"] == pytest.approx(-0.03)
     assert table.loc["md", "uncalibrated_error"] == pytest.approx(0.02)
     assert bool(table.loc["mc", "calibrated_closer"]) and not table.loc["md", "calibrated_closer"]
+
+
+# --- hand-computed fits: refusals, standard errors, the open-loop protocol ---------------------
+
+
+def _hand_log(gains=(0.6, 0.7, 1.1), sensor_n=30.0, motor_cc=1.0):
+    """One log row per run at step 0 with motor_cc = 1 and motor_cd = the run's gain (so each
+    run's closed-loop gain is exactly that number), plus a step -1 row that a k_start of 0
+    must drop; range and bearing errors squared sum to 0.04 and 0.09 per reading."""
+    rows = [
+        {
+            "run": r,
+            "step": 0,
+            "motor_n": 8.0,
+            "motor_c": 2.0,
+            "motor_d": 2.0 * g,
+            "motor_cd": g * motor_cc,
+            "motor_cc": motor_cc,
+            "sensor_n": sensor_n,
+            "range_e2": 0.04 * sensor_n,
+            "bearing_e2": 0.09 * sensor_n,
+        }
+        for r, g in enumerate(gains)
+    ]
+    early = dict(rows[0], step=-1, motor_cd=50.0, motor_n=1000.0)
+    return pd.DataFrame([early, *rows])
+
+
+def test_fit_hand_computed_values_errors_and_table_layout():
+    """Run gains 0.6, 0.7, 1.1: pooled gain 2.4 / 3 = 0.8; the standard error is the spread of
+    the per-run gains over sqrt(runs), sqrt(0.14 / 2) / sqrt(3); the default k_start = 0 keeps
+    step 0 and drops step -1; the table lists REPORTED in order, with int64 sample counts."""
+    table = fit_motor_calibration(_hand_log())
+    assert list(table.columns) == ["parameter", "value", "stderr", "n_samples"]
+    assert list(table["parameter"]) == [
+        "motor_gain",
+        "range_noise",
+        "bearing_noise",
+        "motor_gain_closed_loop",
+        "distance_ratio",
+    ]
+    fit = table.set_index("parameter")
+    assert fit.loc["motor_gain", "value"] == pytest.approx(0.8)
+    assert fit.loc["motor_gain_closed_loop", "value"] == pytest.approx(0.8)
+    assert fit.loc["distance_ratio", "value"] == pytest.approx(0.8)
+    assert fit.loc["range_noise", "value"] == pytest.approx(0.2)
+    assert fit.loc["bearing_noise", "value"] == pytest.approx(0.3)
+    assert fit.loc["motor_gain", "stderr"] == pytest.approx(np.sqrt(0.14 / 2) / np.sqrt(3))
+    assert fit.loc["range_noise", "stderr"] == pytest.approx(0.0, abs=1e-15)
+    assert table["n_samples"].dtype == np.int64
+    assert list(table["n_samples"]) == [24, 90, 90, 24, 24]
+
+
+def test_fit_with_two_runs_has_a_standard_error_and_one_run_has_none():
+    """Two runs (gains 0.6, 1.0) are enough for a spread, |0.6 - 1.0| / sqrt(2) / sqrt(2) = 0.2;
+    a single run has no spread to report (NaN), not 0."""
+    two = fit_motor_calibration(_hand_log(gains=(0.6, 1.0))).set_index("parameter")
+    assert two.loc["motor_gain", "stderr"] == pytest.approx(0.2)
+    one = fit_motor_calibration(_hand_log(gains=(0.6,)))
+    assert one["stderr"].isna().all()
+    assert one.set_index("parameter").loc["motor_gain", "value"] == pytest.approx(0.6)
+
+
+def test_open_loop_gain_replaces_only_the_applied_motor_gain():
+    """Protocol open_loop: (gain, stderr, samples) of the dedicated experiment become the
+    motor_gain row; the closed-loop slope stays reported as motor_gain_closed_loop."""
+    fit = fit_motor_calibration(_hand_log(), open_loop=(0.95, 0.01, 123)).set_index("parameter")
+    assert fit.loc["motor_gain"].tolist() == [0.95, 0.01, 123]
+    assert fit.loc["motor_gain_closed_loop", "value"] == pytest.approx(0.8)
+    assert fit.loc["motor_gain_closed_loop", "n_samples"] == 24
+
+
+@pytest.mark.parametrize(
+    ("changes", "k_start"),
+    [
+        ({}, 1),  # no rows at steps >= 1
+        ({"motor_cc": 0.0}, 0),  # readings, but no commanded motion
+        ({"sensor_n": 0.0}, 0),  # motion, but no sensor readings
+    ],
+    ids=["no rows", "no motion", "no readings"],
+)
+def test_fit_refuses_a_log_without_motion_or_readings(changes, k_start):
+    """Each of the three conditions alone refuses the log, with the step it started from."""
+    log = _hand_log().assign(**changes)
+    with pytest.raises(
+        ValueError, match=f"^no sub-uM log rows with motion and readings at steps >= {k_start}$"
+    ):
+        fit_motor_calibration(log, k_start=k_start)
+
+
+def test_fit_accepts_a_single_reading():
+    """The refusal is for no readings at all: one reading in total (sensor_n sums to 1) fits."""
+    log = _hand_log(gains=(0.6,), sensor_n=1.0)
+    fit = fit_motor_calibration(log).set_index("parameter")
+    assert fit.loc["range_noise", "n_samples"] == 1
+    assert fit.loc["range_noise", "value"] == pytest.approx(0.2)
+
+
+@pytest.mark.parametrize(
+    ("levels", "hold"),
+    [(0, 2.0), (3, 0.04)],
+    ids=["no levels", "hold shorter than a period"],
+)
+def test_step_commands_refuses_an_empty_experiment(levels, hold):
+    """No levels, or a hold shorter than one control period (0.05 s), is refused by name."""
+    from flockpipe.calibration.motor import step_commands
+
+    msg = f"need levels >= 1 and hold >= the control period, got {levels}, {hold}"
+    with pytest.raises(ValueError, match=f"^{msg}$"):
+        step_commands(0.8, levels, hold, 0.05, seed=1)
+
+
+def test_step_commands_boundaries_and_seed():
+    """One level held exactly one period is the smallest experiment (one straight command);
+    the levels are seeded (same seed, same commands; another seed, others) and span both
+    signs of [-v_max, v_max]."""
+    from flockpipe.calibration.motor import step_commands
+
+    one = step_commands(0.8, 1, 0.05, 0.05, seed=1)
+    assert one.shape == (1, 2) and one[0, 0] == one[0, 1]
+    many = step_commands(0.8, 40, 0.1, 0.05, seed=3)
+    assert many.shape == (80, 2)
+    np.testing.assert_array_equal(many, step_commands(0.8, 40, 0.1, 0.05, seed=3))
+    assert not np.array_equal(many, step_commands(0.8, 40, 0.1, 0.05, seed=4))
+    assert many.min() < -0.4 and many.max() > 0.4 and np.abs(many).max() <= 0.8
+
+
+def _straight_run(levels):
+    """Commands and poses of a robot driving straight along x: ``levels`` lists (v, periods,
+    realised gain); each period it moves gain * v * dt (dt = 0.05), both wheels alike."""
+    dt = 0.05
+    commands = np.array([(v, v) for v, periods, _ in levels for _ in range(periods)])
+    steps = [g * v * dt for v, periods, g in levels for _ in range(periods)]
+    x = np.r_[0.0, np.cumsum(steps)]
+    poses = np.stack([x, np.zeros_like(x), np.zeros_like(x)], axis=1)
+    return commands, poses, dt
+
+
+@pytest.mark.filterwarnings("error")
+def test_open_loop_gain_hand_computed():
+    """Levels 0.1 m/s at gain 0.5 (2 periods), standing still (1 period), -0.2 m/s at gain 0.8
+    (2 periods): the slope is (0.5 * 0.005^2 + 0.8 * 0.01^2) / (0.005^2 + 0.01^2) = 0.74; the
+    standing level has no commanded travel and is left out of the per-level gains 0.5, 0.8,
+    whose standard error is |0.8 - 0.5| / 2 = 0.15; samples count both wheels of every period.
+    Straight driving (no turn) raises no warning (the arc factor's division by sin is guarded)."""
+    from flockpipe.calibration.motor import fit_open_loop_gain
+
+    commands, poses, dt = _straight_run([(0.1, 2, 0.5), (0.0, 1, 1.0), (-0.2, 2, 0.8)])
+    gain, stderr, n = fit_open_loop_gain(commands, poses, 0.1, dt)
+    assert gain == pytest.approx(0.74)
+    assert stderr == pytest.approx(0.15)
+    assert n == 10
+
+
+@pytest.mark.filterwarnings("error")
+def test_open_loop_gain_of_one_level_has_no_standard_error():
+    """A single command level gives its gain but no spread (NaN), without a warning."""
+    from flockpipe.calibration.motor import fit_open_loop_gain
+
+    commands, poses, dt = _straight_run([(0.3, 4, 0.9)])
+    gain, stderr, n = fit_open_loop_gain(commands, poses, 0.1, dt)
+    assert gain == pytest.approx(0.9) and np.isnan(stderr) and n == 8

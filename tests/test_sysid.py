@@ -1,6 +1,7 @@
 """System identification of Gamma (eq. 13) and the perturbation experiments (Section 4.2.2)."""
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from flockpipe.calibration.sysid import (
@@ -128,3 +129,167 @@ def test_perturbation_experiments_small():
     assert resp.md.shape == (2, 31) and resp.mean.shape == (31,)
     again, _ = perturbation_experiments(scen, 4, 2, 5)
     np.testing.assert_array_equal(metrics["md"], again["md"])
+
+
+# --- hand-computed loss, fit options and tables ------------------------------------------------
+
+SMALL = [Response(10, np.repeat(candidate_md(TRUE, V, SCEN, 10, 20, 3)[None, :], 2, axis=0))]
+R_P = 0.2  # a perceptual radius other than the robot diameter (0.14 m), the default
+
+
+def test_candidate_md_uses_r_p_and_md_mode():
+    """R_p = None means the robot diameter; another R_p and the plugin M_d give other curves."""
+    exact = candidate_md(TRUE, V, SCEN, 10, 60, 3)
+    np.testing.assert_array_equal(exact, candidate_md(TRUE, V, SCEN, 10, 60, 3, R_p=0.14))
+    assert np.max(np.abs(candidate_md(TRUE, V, SCEN, 10, 60, 3, R_p=R_P) - exact)) > 0.01
+    plugin = candidate_md(TRUE, V, SCEN, 10, 60, 3, md_mode="plugin")
+    assert np.max(np.abs(plugin - exact)) > 0.05
+
+
+def test_loss_penalty_is_the_squared_distance_to_the_box_times_1000():
+    """Gamma (1.2, -0.1, 0.05, 0.6) is 0.2 above and 0.1 below the box: the loss is that of the
+    clipped Gamma (1, 0, 0.05, 0.6) plus 1e3 * (0.2^2 + 0.1^2) = 50."""
+    clipped = eq13_loss([1.0, 0.0, 0.05, 0.6], SMALL, V, SCEN, 3)
+    outside = eq13_loss([1.2, -0.1, 0.05, 0.6], SMALL, V, SCEN, 3)
+    assert outside == pytest.approx(clipped + 50.0, rel=1e-12)
+
+
+def test_loss_and_evaluation_pass_r_p_to_the_candidate_model():
+    """Responses made at R_p = 0.2 are matched exactly only by a loss and an evaluation at that
+    R_p, not at the default."""
+    resp = [Response(10, np.repeat(candidate_md(TRUE, V, SCEN, 10, 20, 3, R_p=R_P)[None], 2, 0))]
+    assert eq13_loss(TRUE, resp, V, SCEN, 3, R_p=R_P) == pytest.approx(0.0, abs=1e-20)
+    assert eq13_loss(TRUE, resp, V, SCEN, 3) > 1e-3
+    table = _gamma_table(TRUE)
+    scen = SCEN.with_(k_start=5)
+    assert evaluate_gamma(table, {"fit": resp}, scen, 3, R_p=R_P)["rmse"].iloc[0] < 1e-12
+    assert evaluate_gamma(table, {"fit": resp}, scen, 3)["rmse"].iloc[0] > 1e-3
+
+
+@pytest.mark.filterwarnings("error")
+def test_fit_defaults_are_2000_calls_and_tolerance_1e_4():
+    """The defaults fit exactly like max_calls = 2000, tolerance = 1e-4; with a negative tolerance
+    (never met) the simplex stops at exactly 2000 calls, saying so. The options reach
+    SciPy under their own names (an unknown option is a warning, here an error); a looser
+    tolerance stops sooner."""
+    default = fit_gamma(SMALL, V, SCEN, 3, [0.5] * 4)
+    explicit = fit_gamma(SMALL, V, SCEN, 3, [0.5] * 4, max_calls=2000, tolerance=1e-4)
+    pd.testing.assert_frame_equal(default, explicit)
+    assert default["message"].iloc[0] == "Optimization terminated successfully."
+    assert bool(default["converged"].iloc[0])
+    never = fit_gamma(SMALL, V, SCEN, 3, [0.5] * 4, tolerance=-1.0)
+    assert never["calls"].iloc[0] == 2000 and not bool(never["converged"].iloc[0])
+    assert never["message"].iloc[0] == "Maximum number of function evaluations has been exceeded."
+    loose = fit_gamma(SMALL, V, SCEN, 3, [0.5] * 4, tolerance=0.1)
+    assert loose["calls"].iloc[0] < default["calls"].iloc[0]
+
+
+def test_fit_reports_gamma_clipped_to_the_box_and_the_raw_loss():
+    """Five calls from (1.5, -0.5, 0.5, 0.5) end outside the box: the table reports Gamma clipped
+    to [0, 1] (1 and 0), and the loss Nelder-Mead saw, penalty included (>= 1e3 * 0.5)."""
+    fit = fit_gamma(SMALL, V, SCEN, 3, [1.5, -0.5, 0.5, 0.5], max_calls=5)
+    assert fit["gamma_rf"].iloc[0] == 1.0 and fit["gamma_fr"].iloc[0] == 0.0
+    assert 0.0 < fit["gamma_fa"].iloc[0] < 1.0 and 0.0 < fit["gamma_af"].iloc[0] < 1.0
+    assert fit["loss"].iloc[0] >= 500.0
+    assert list(fit.columns) == [
+        *GAMMA_NAMES,
+        "speed",
+        "loss",
+        "calls",
+        "converged",
+        "init",
+        "md_mode",
+        "message",
+    ]
+
+
+def test_fit_refuses_a_single_gamma():
+    """A one-element Gamma0 would broadcast over the four transitions in the model but fill only
+    gamma_rf in the table: refused rather than reported short."""
+    with pytest.raises(ValueError, match=r"^zip\(\) argument 2 is shorter than argument 1$"):
+        fit_gamma(SMALL, V, SCEN, 3, [0.5], max_calls=10)
+
+
+def _gamma_table(gamma, speed=V, init="paper", md_mode="exact"):
+    return pd.DataFrame(
+        [{**dict(zip(GAMMA_NAMES, gamma, strict=True)), "speed": speed, "init": init,
+          "md_mode": md_mode}]
+    )  # fmt: skip
+
+
+def test_gamma_and_speed_gives_float_arrays():
+    """A table gives its four Gammas as float64 (the numba kernels' type) and its V; a plain list
+    of four (integers too) gives float64 Gammas and no V."""
+    g, v = gamma_and_speed(fit_gamma(SMALL, V, SCEN, 3, TRUE, max_calls=5))
+    assert g.dtype == np.float64 and v == V
+    g, v = gamma_and_speed([1, 0, 0, 1])
+    assert g.dtype == np.float64 and v is None
+    np.testing.assert_array_equal(g, [1.0, 0.0, 0.0, 1.0])
+
+
+def test_evaluation_hand_computed():
+    """Runs at model + 0.1 and model - 0.3 have mean model - 0.1: RMSE 0.1, measured eq. 5 mean
+    (steps >= k_start = 5) 0.1 below the model's; one row per N and role, in this layout."""
+    scen = SCEN.with_(k_start=5)
+    model = candidate_md(TRUE, V, SCEN, 10, 20, 3)
+    resp = Response(10, np.stack([model + 0.1, model - 0.3]))
+    ev = evaluate_gamma(_gamma_table(TRUE), {"eval": [resp]}, scen, 3)
+    assert list(ev.columns) == [
+        "n",
+        "role",
+        "runs",
+        "rmse",
+        "md_model",
+        "md_measured",
+        "difference",
+    ]
+    row = ev.iloc[0]
+    assert row["n"] == 10 and row["role"] == "eval" and row["runs"] == 2
+    assert row["rmse"] == pytest.approx(0.1)
+    assert row["md_model"] == pytest.approx(model[5:].mean())
+    assert model[5:].mean() != pytest.approx(model.mean())  # the transient is left out
+    assert row["md_measured"] == pytest.approx(model[5:].mean() - 0.1)
+    assert row["difference"] == pytest.approx(0.1)
+
+
+def test_response_from_metrics_hand_made():
+    """Rows of one k, in any order and any float type, become (runs, steps) float64 M_d at N."""
+    metrics = pd.DataFrame(
+        {
+            "run": [1, 0, 1, 0, 0],
+            "step": [1, 1, 0, 0, 0],
+            "k": [3, 3, 3, 3, 2],
+            "md": np.array([0.4, 0.2, 0.3, 0.1, 9.0], dtype=np.float32),
+        }
+    )
+    resp = response_from_metrics(metrics, 7, 3)
+    assert resp.n_robots == 7 and resp.md.dtype == np.float64
+    np.testing.assert_allclose(resp.md, [[0.1, 0.2], [0.3, 0.4]], rtol=1e-6)
+
+
+def test_perturbation_experiments_are_um_a_with_kinematics_on_their_own_streams():
+    """The runs are uM-A with kinematics from the common placement and the noise streams of
+    'mma-perturbation' (not those of the uM-A runs, nor without kinematics); V of each run is
+    its own mean speed over steps >= k_start; the speed table has int32 runs."""
+    from flockpipe.calibration.transitions import mean_speed
+    from flockpipe.models import absolute
+    from flockpipe.rng import kernel_states
+    from flockpipe.scenario import initial_poses
+
+    scen = SCEN.with_(n_steps=30, k_start=10)
+    metrics, speed = perturbation_experiments(scen, 4, 3, 5)
+    traj = scen.trajectory.kind
+    poses0 = initial_poses(5, traj, 4, 3, scen.robot.diameter)
+    states = kernel_states(5, "mma-perturbation", 4, traj, n_runs=3)
+    ref = {kin: absolute.run_arrays(scen, poses0, states, kinematics=kin) for kin in (True, False)}
+    mc, md, poses = ref[True]
+    np.testing.assert_array_equal(metrics["md"], md.ravel())
+    np.testing.assert_array_equal(metrics["mc"], mc.ravel())
+    assert not np.array_equal(ref[False][1], md)
+    plain = absolute.simulate(scen, 4, 3, 5, kinematics=True).metrics
+    assert not np.array_equal(plain["md"], metrics["md"])
+    assert list(speed.columns) == ["run", "speed"] and speed["run"].dtype == np.int32
+    assert list(speed["run"]) == [0, 1, 2]
+    want = [mean_speed(poses[r : r + 1], scen.dt, 10) for r in range(3)]
+    np.testing.assert_allclose(speed["speed"], want, rtol=1e-12)
+    assert len(set(want)) == 3 and want[0] != pytest.approx(mean_speed(poses[:1], scen.dt, 0))
