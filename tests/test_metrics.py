@@ -1,5 +1,7 @@
 """M_c,k and M_d,k (eqs. 3, 4, 14) and their time means (eq. 5)."""
 
+import re
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -9,6 +11,7 @@ from hypothesis import strategies as st
 from flockpipe.metrics import (
     central_metrics,
     check_ks,
+    flock_split,
     metrics_of_positions,
     summary_over_runs,
     time_mean,
@@ -96,3 +99,176 @@ def test_time_mean_drops_transient():
     assert per_run["mc"].iloc[0] == 1.0
     summ = summary_over_runs(per_run)
     assert summ["n_runs"].iloc[0] == 1
+
+
+# --- check_ks: the accepted k and the messages --------------------------------------------------
+
+
+def test_check_ks_sorts_deduplicates_and_makes_int64():
+    """Repeated, unsorted or float-typed k give the sorted unique int64 array of k."""
+    got = check_ks([3, 1, 3], 5)
+    assert got.dtype == np.int64 and got.tolist() == [1, 3]
+    got = check_ks([2.0, 1.0], 5)
+    assert got.dtype == np.int64 and got.tolist() == [1, 2]
+
+
+@pytest.mark.parametrize("ks", [[1], [4], [1, 4]])
+def test_check_ks_accepts_1_to_n_minus_1(ks):
+    """k = 1 and k = N - 1 are the inclusive ends of the valid range."""
+    assert check_ks(ks, 5).tolist() == ks
+
+
+@pytest.mark.parametrize(
+    "ks, shown",
+    [([0], "[0]"), ([5], "[5]"), ([0, 3], "[0, 3]"), ([1, 5], "[1, 5]"), ([1, 2, 5], "[1, 2, 5]")],
+)
+def test_check_ks_refuses_k_outside_1_to_n_minus_1(ks, shown):
+    """Any k below 1 or above N - 1 is refused; the message gives N - 1 and the sorted k."""
+    msg = f"metric k must satisfy 1 <= k <= N - 1 = 4, got {shown}"
+    with pytest.raises(ValueError, match=f"^{re.escape(msg)}$"):
+        check_ks(ks, 5)
+
+
+def test_check_ks_needs_at_least_one_k():
+    with pytest.raises(ValueError, match="^metrics need at least one k$"):
+        check_ks([], 5)
+
+
+# --- precision and the central robot ------------------------------------------------------------
+
+
+def test_float32_positions_are_measured_in_double_precision():
+    """Trajectory tables hold float32 positions: the metrics equal those of the same positions
+    in float64, bit for bit (distances are not computed in float32)."""
+    rng = np.random.default_rng(0)
+    xy = rng.uniform(-2, 2, size=(8, 2)).astype(np.float32)
+    got = metrics_of_positions(xy, [1, 3], D, EPS)
+    want = metrics_of_positions(xy.astype(np.float64), [1, 3], D, EPS)
+    np.testing.assert_array_equal(got[0], want[0])
+    np.testing.assert_array_equal(got[1], want[1])
+    offsets = rng.uniform(-1, 1, size=(6, 2)).astype(np.float32)
+    got = central_metrics(offsets, [2, 6], D, EPS)
+    want = central_metrics(offsets.astype(np.float64), [2, 6], D, EPS)
+    np.testing.assert_array_equal(got[0], want[0])
+    np.testing.assert_array_equal(got[1], want[1])
+
+
+def test_central_metrics_k_may_be_every_neighbour_not_more():
+    """With 4 neighbour offsets (N = 5) k = 4 averages them all; k = 5 is refused."""
+    offsets = np.array([[0.6, 0.0], [0.0, 0.5], [-1.0, 0.0], [0.0, -1.4]])
+    mc, md = central_metrics(offsets, [1, 4], D, EPS)
+    np.testing.assert_allclose(mc, [0.5 - D, (0.6 + 0.5 + 1.0 + 1.4) / 4 - D])
+    np.testing.assert_allclose(md, [1.0, 2 / 4])
+    with pytest.raises(ValueError, match=re.escape("1 <= k <= N - 1 = 4, got [5]")):
+        central_metrics(offsets, [5], D, EPS)
+
+
+# --- time means (eq. 5) and the summary over runs -----------------------------------------------
+
+
+def _long_metrics():
+    """Two runs, k = 1 and 3, steps 0..3: mc = 10 run + step + k, md = step / 10 (+ 0.5 for
+    k = 3)."""
+    rows = [
+        (run, step, k, 10.0 * run + step + k, step / 10 + (0.5 if k == 3 else 0.0))
+        for run in (0, 1)
+        for step in range(4)
+        for k in (1, 3)
+    ]
+    return pd.DataFrame(rows, columns=["run", "step", "k", "mc", "md"])
+
+
+def test_time_mean_keeps_step_k_start_and_groups_by_run_and_k():
+    """Eq. 5 averages steps k_start .. k_max, k_start included, per (run, k)."""
+    per_run = time_mean(_long_metrics(), 2)
+    assert per_run.columns.tolist() == ["run", "k", "mc", "md"]
+    assert per_run[["run", "k"]].values.tolist() == [[0, 1], [0, 3], [1, 1], [1, 3]]
+    # steps 2 and 3: mean step 2.5
+    np.testing.assert_allclose(per_run["mc"], [3.5, 5.5, 13.5, 15.5])
+    np.testing.assert_allclose(per_run["md"], [0.25, 0.75, 0.25, 0.75])
+
+
+def test_time_mean_of_md_only():
+    """Without an mc column (uM-C records only M_d) the mean is of md alone."""
+    per_run = time_mean(_long_metrics().drop(columns="mc"), 3)
+    assert per_run.columns.tolist() == ["run", "k", "md"]
+    np.testing.assert_allclose(per_run["md"], [0.3, 0.8, 0.3, 0.8])
+
+
+def test_summary_over_runs_columns_and_values():
+    """Per k: mean and sample standard deviation over runs, the number of runs and of split
+    runs (an integer count)."""
+    per_run = time_mean(_long_metrics(), 2)
+    per_run["split"] = [True, True, False, False]
+    summ = summary_over_runs(per_run)
+    assert summ.columns.tolist() == [
+        "k", "mc_mean", "mc_std", "md_mean", "md_std", "n_runs", "n_split"
+    ]  # fmt: skip
+    assert summ["k"].tolist() == [1, 3]
+    np.testing.assert_allclose(summ["mc_mean"], [8.5, 10.5])
+    np.testing.assert_allclose(summ["mc_std"], [np.sqrt(50), np.sqrt(50)])  # 10 apart, ddof 1
+    np.testing.assert_allclose(summ["md_mean"], [0.25, 0.75])
+    np.testing.assert_allclose(summ["md_std"], [0.0, 0.0], atol=1e-15)
+    assert summ["n_runs"].tolist() == [2, 2]
+    assert summ["n_split"].tolist() == [1, 1] and summ["n_split"].dtype.kind == "i"
+
+
+def test_summary_over_runs_of_md_only_without_split():
+    summ = summary_over_runs(time_mean(_long_metrics().drop(columns="mc"), 2))
+    assert summ.columns.tolist() == ["k", "md_mean", "md_std", "n_runs"]
+
+
+# --- flock_split ------------------------------------------------------------------------------
+
+R_W = 1.5
+
+
+def _split_traj():
+    """Two runs (ids 3 and 7) of three robots over steps 0..3, sensing range 1.5 m.
+
+    run 3: a line at 0, 1.5, 3 (every link exactly at R_w) at steps 0-1; robot 2 at 4.6 (1.6
+    beyond robot 1) at step 2; robots at 0, 5, 10 at step 3: components 1, 1, 2, 3.
+    run 7: three robots 1.6 apart at steps 0-2 (3 components), regrouped at 0, 1.5, 3 at step 3.
+    """
+    xs = {
+        3: [[0, 1.5, 3], [0, 1.5, 3], [0, 1.5, 4.6], [0, 5, 10]],
+        7: [[0, 1.6, 3.2], [0, 1.6, 3.2], [0, 1.6, 3.2], [0, 1.5, 3]],
+    }
+    rows = [
+        (run, step, robot, x, 0.0, 0.5)
+        for run, steps in xs.items()
+        for step, line in enumerate(steps)
+        for robot, x in enumerate(line)
+    ]
+    return pd.DataFrame(rows, columns=["run", "step", "robot", "x", "y", "theta"])
+
+
+def test_flock_split_by_hand():
+    """Components at the first and the last step, the fraction of steps >= k_start with
+    several components (k_start included) and the split flag, per run in run order."""
+    out = flock_split(_split_traj(), R_W, k_start=1)
+    assert out.columns.tolist() == [
+        "run", "components_start", "components", "split_fraction", "split"
+    ]  # fmt: skip
+    assert out["run"].tolist() == [3, 7]
+    assert out["components_start"].tolist() == [1, 3]
+    assert out["components"].tolist() == [3, 1]
+    assert out["split_fraction"].tolist() == pytest.approx([2 / 3, 2 / 3])
+    assert out["split"].tolist() == [True, False]
+
+
+def test_flock_split_default_k_start_and_two_groups():
+    """k_start defaults to 0; a flock in exactly two groups at the last step is split."""
+    traj = _split_traj()
+    traj = traj[traj["step"] <= 2]  # run 3 ends in 2 groups, run 7 in 3
+    out = flock_split(traj, R_W)
+    assert out["components"].tolist() == [2, 3]
+    assert out["split"].tolist() == [True, True]
+    assert out["split_fraction"].tolist() == pytest.approx([1 / 3, 1.0])
+
+
+def test_flock_split_without_kept_steps():
+    """k_start beyond the last step: no step is averaged, split_fraction is 0."""
+    out = flock_split(_split_traj(), R_W, k_start=10)
+    assert out["split_fraction"].tolist() == [0.0, 0.0]
+    assert out["components"].tolist() == [3, 1]

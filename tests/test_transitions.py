@@ -1,5 +1,7 @@
 """Recorded uM-C transition probabilities (Table 1) and the geometry of the zones (eqs. 8-18)."""
 
+import math
+import re
 import runpy
 from pathlib import Path
 from types import SimpleNamespace
@@ -24,6 +26,7 @@ from flockpipe.geometry import (
     n_neighbours,
     n_neighbours_max,
     transition_zone_probabilities,
+    zone_radii,
 )
 
 D, EPS, R_S = 0.6, 0.15, 1.5
@@ -215,3 +218,227 @@ def test_table_is_a_registered_kind(tmp_path):
     write_table(df, tmp_path / "t.parquet", "transitions")
     back = read_table(tmp_path / "t.parquet", "transitions")
     pd.testing.assert_frame_equal(back[df.columns], df, check_dtype=False)
+
+
+# --- geometry of the ideal flock and of the zones: boundaries, defaults and messages ------------
+
+
+@pytest.mark.parametrize(
+    "D, R_w, expected",
+    [
+        # N_0 = floor(2 sqrt 3) + 1 = 4, N_1 = floor(sqrt(12 - 3) / 1) + 1 = 4 (sqrt(9) is 3 less
+        # one ulp in floating point: the 1e-12 of eq. 16 keeps it 3); l_max = 1 because
+        # 2 R_w / (sqrt(3) D) = 2 exactly and eq. 17 is strict: 4 + 2 * 4 - 1 = 11
+        (1.0, math.sqrt(3.0), 11),
+        # bound 2 R_w / (sqrt(3) D) = 1 exactly: only row 0, N_0 = floor(sqrt 3) + 1 = 2 -> 1
+        (1.0, math.sqrt(3.0) / 2.0, 1),
+        (1.0, 1.0, 6),  # N_0 = 3, N_1 = floor(1) + 1 = 2: the hexagon of six
+        (1.0, 0.4, 0),  # sensing range below the spacing: N_0 = 1 (the robot itself), none sensed
+        (0.3, 1.5, 96),  # rows 11, 10, 10, 9, 8, 6: 11 + 2 * 43 - 1
+    ],
+)
+def test_n_neighbours_max_hand_values(D, R_w, expected):
+    """Eqs. 15-17 on lattices where a row ends exactly on the sensing circle or l_max is exact."""
+    assert n_neighbours_max(D, R_w) == expected
+
+
+@pytest.mark.parametrize("D, R_w", [(0.0, 1.5), (-0.6, 1.5), (0.6, 0.0), (0.6, -1.5)])
+def test_n_neighbours_max_needs_positive_lengths(D, R_w):
+    """A zero or negative spacing or range is refused with the values in the message."""
+    with pytest.raises(ValueError, match=rf"^need D > 0 and R_w > 0, got D = {D}, R_w = {R_w}$"):
+        n_neighbours_max(D, R_w)
+
+
+def test_n_neighbours_of_the_smallest_flock_and_the_message():
+    """N = 2 is the smallest flock (one neighbour); N = 1 is refused, with its message."""
+    assert n_neighbours(2, 0.6, 1.5) == 1
+    assert n_neighbours(3, 0.6, 1.5) == 2
+    assert n_neighbours(24, 0.6, 1.5) == 23 and n_neighbours(25, 0.6, 1.5) == 23
+    with pytest.raises(ValueError, match=r"^a flock needs N >= 2 robots, got 1$"):
+        n_neighbours(1, 0.6, 1.5)
+
+
+def test_zone_radii_of_the_paper_and_the_closed_outer_bound():
+    """(R_R, R_A, R_S) = (D - eps, D + eps, R_S); R_A = R_S is allowed (zone A empty)."""
+    assert zone_radii(0.6, 0.15, 1.5) == (0.6 - 0.15, 0.6 + 0.15, 1.5)
+    assert zone_radii(0.5, 0.25, 0.75) == (0.25, 0.75, 0.75)
+    assert zone_radii(0.5, 0.5 - 1e-9, 1.5)[0] == pytest.approx(1e-9)
+
+
+@pytest.mark.parametrize(
+    "D, eps, R_S, shown",
+    [
+        (0.5, 0.5, 1.5, "0.0, 1.0, 1.5"),  # R_R = 0
+        (0.6, 0.0, 1.5, "0.6, 0.6, 1.5"),  # zone F of width 0
+        (0.5, -0.25, 1.5, "0.75, 0.25, 1.5"),  # R_R > R_A
+        (0.5, 0.25, 0.7, "0.25, 0.75, 0.7"),  # R_A beyond the sensing range
+    ],
+)
+def test_zone_radii_refuses_inconsistent_zones(D, eps, R_S, shown):
+    with pytest.raises(
+        ValueError, match=rf"^zones need 0 < D - eps < D \+ eps <= R_S, got {shown}$"
+    ):
+        zone_radii(D, eps, R_S)
+
+
+def test_eq8_at_rest_and_for_a_negative_speed():
+    """V = 0: no band, no transition; a negative speed is refused with its message."""
+    np.testing.assert_array_equal(
+        transition_zone_probabilities(0.0, 0.05, 0.45, 0.75, 1.5, 0.14), np.zeros(4)
+    )
+    with pytest.raises(ValueError, match=r"^speed must be >= 0, got -0.1$"):
+        transition_zone_probabilities(-0.1, 0.05, 0.45, 0.75, 1.5, 0.14)
+
+
+def test_eq8_band_wider_than_zone_R():
+    """A band 2 V T wider than R_R covers zone R whole: max(R_R - w, 0) keeps p_R-F = 1."""
+    p = transition_zone_probabilities(2.0, 0.05, 0.15, 0.75, 1.5, 0.0)  # w = 0.2 > R_R
+    assert p[0] == 1.0
+    assert p[1] == pytest.approx((0.35**2 - 0.15**2) / (0.75**2 - 0.15**2))
+    assert p[2] == pytest.approx((0.75**2 - 0.55**2) / (0.75**2 - 0.15**2))
+    assert p[3] == pytest.approx((0.95**2 - 0.75**2) / (1.5**2 - 0.75**2))
+
+
+def test_eq8_is_clipped_below_at_zero():
+    """With R_p > R_R zone R has negative area and the raw eq. 8 ratio is negative: the
+    documented clipping to [0, 1] returns 0 for it."""
+    p = transition_zone_probabilities(0.1, 0.05, 0.45, 0.75, 1.5, 0.5)
+    assert p[0] == 0.0 and 0.0 < p[1] < 1.0
+
+
+def test_initial_fractions_default_mode_and_message():
+    """The default init mode is ``paper``; an unknown mode names the two choices."""
+    np.testing.assert_array_equal(
+        initial_fractions(0.45, 0.75, 1.5), initial_fractions(0.45, 0.75, 1.5, "paper")
+    )
+    with pytest.raises(
+        ValueError, match=r"^unknown init mode 'other'; choose from \('paper', 'area'\)$"
+    ):
+        initial_fractions(0.45, 0.75, 1.5, "other")
+
+
+# --- transitions: dtypes, precision, the empty zone, Table 1 rows --------------------------------
+
+
+def test_counts_are_int64_and_summed_over_runs():
+    """Counts are integer neighbour-steps, added up over the runs of ``poses``."""
+    both = np.concatenate([two_robots(HAND), two_robots(OTHER)])
+    counts = transition_counts(both, D, EPS, R_S, k_start=0)
+    assert counts.dtype == np.int64
+    np.testing.assert_array_equal(
+        counts,
+        transition_counts(two_robots(HAND), D, EPS, R_S, 0)
+        + transition_counts(two_robots(OTHER), D, EPS, R_S, 0),
+    )
+
+
+def test_float32_poses_are_measured_in_double_precision():
+    """Trajectory tables store float32 positions; distances are taken in float64, so a
+    neighbour at hypot(0.75, 1e-4) = 0.750000007 m is beyond D + eps = 0.75 m (zone A), which a
+    float32 hypot would round onto the boundary (zone F)."""
+    poses = np.zeros((1, 2, 2, 3), dtype=np.float32)
+    poses[0, :, 1, 0] = 0.75
+    poses[0, :, 1, 1] = [0.0, 1e-4]
+    counts = transition_counts(poses, D, EPS, R_S, k_start=0)
+    np.testing.assert_array_equal(counts, [[0, 0, 0], [0, 0, 2], [0, 0, 0]])  # F -> A
+
+
+def test_float32_poses_give_the_float64_mean_speed():
+    """mean_speed computes in float64 whatever the dtype of the stored poses."""
+    rng = np.random.default_rng(4)
+    poses = rng.uniform(-1, 1, size=(2, 6, 3, 3)).astype(np.float32)
+    assert mean_speed(poses, 0.05, 1) == mean_speed(poses.astype(np.float64), 0.05, 1)
+
+
+def test_mean_speed_of_robots_with_different_speeds_after_k_start():
+    """Robot 0 moves 0.01 m per step along x, robot 1 (0.03, 0.04) m per step (0.05 m), with
+    T = 0.1 s: 0.1 and 0.5 m/s, mean 0.3 m/s; the two steps before k_start = 2 are at rest."""
+    poses = np.zeros((1, 7, 2, 3))
+    moving = np.arange(5)  # steps 2..6
+    poses[0, :, 1, 0] = 1.0
+    poses[0, 2:, 0, 0] = 0.01 * moving
+    poses[0, 2:, 1, 0] += 0.03 * moving
+    poses[0, 2:, 1, 1] = 0.04 * moving
+    poses[0, :, :, 2] = 1.0  # headings play no part in the speed
+    assert mean_speed(poses, 0.1, 2) == pytest.approx(0.3)
+    assert mean_speed(poses, 0.1, 0) == pytest.approx(0.3 * 4 / 6)  # two resting steps in
+    assert fit_transitions(poses, 2, D, EPS, R_S, 2, 0.1)["speed"].tolist() == pytest.approx(
+        [0.3] * 9
+    )
+
+
+@pytest.mark.parametrize(
+    "counts, expected",
+    [
+        # zone F never visited: its row is NaN, the others are normalised
+        ([[0, 2, 0], [0, 0, 0], [2, 2, 4]], [[0, 1, 0], [np.nan] * 3, [0.25, 0.25, 0.5]]),
+        # a single neighbour-step leaving zone R: p_R-F = 1
+        ([[0, 1, 0], [1, 1, 2], [0, 0, 0]], [[0, 1, 0], [0.25, 0.25, 0.5], [np.nan] * 3]),
+        # weighted (fractional) counts with row sums below 1
+        ([[0.25, 0.25, 0.0], [0.1, 0.3, 0.0], [0.0, 0.5, 0.5]],
+         [[0.5, 0.5, 0], [0.25, 0.75, 0], [0, 0.5, 0.5]]),
+    ],
+)  # fmt: skip
+def test_probabilities_by_hand(counts, expected):
+    """p_X-Y = counts[X, Y] / sum_Y counts[X, Y], NaN for a zone never visited."""
+    p = probabilities(np.array(counts))
+    assert p.dtype == np.float64
+    np.testing.assert_allclose(p, expected, rtol=1e-15)
+
+
+def test_probabilities_of_float32_counts_are_float64():
+    """p is a float64 column of the transitions table, whatever the dtype of the counts."""
+    counts = np.array([[1, 2, 0], [0, 3, 3], [1, 1, 1]], dtype=np.float32)
+    p = probabilities(counts)
+    assert p.dtype == np.float64
+    assert p[0, 0] == 1 / 3 and p[2, 1] == 1 / 3
+
+
+def test_fit_transitions_columns_and_default_trajectory():
+    """Columns of the transitions table in schema order; the default trajectory is ``eight``."""
+    df = fit_transitions(two_robots(HAND), 2, D, EPS, R_S, 0, 0.05)
+    assert list(df.columns) == ["traj", "n", "source", "target", "count", "total", "p", "speed"]
+    assert set(df["traj"]) == {"eight"} and set(df["n"]) == {2}
+    assert list(zip(df["source"], df["target"], strict=True)) == [
+        (a, b) for a in "RFA" for b in "RFA"
+    ]
+    assert df["count"].tolist() == [0, 2, 0, 0, 2, 2, 2, 2, 2]
+    assert df["total"].tolist() == [2, 2, 2, 4, 4, 4, 6, 6, 6]
+
+
+def test_recorded_probabilities_message_lists_the_table():
+    """A missing (N, trajectory) names what the table holds, N as an integer."""
+    table = both_trajectories(True)
+    msg = (
+        "no recorded transition probabilities for N = 5, eight; "
+        "table has [('eight', 2), ('static', 2)]"
+    )
+    with pytest.raises(ValueError, match=f"^{re.escape(msg)}$"):
+        recorded_probabilities(table, 5)
+
+
+def test_recorded_probabilities_are_float64_from_whole_number_p():
+    """A Table 1 whose p are all 0 or 1 (stored as integers) still yields float64 p."""
+    table = fit_transitions(two_robots(HAND), 2, D, EPS, R_S, 0, 0.05)
+    table["p"] = table["p"].fillna(0).round().astype(int)
+    got = recorded_probabilities(table, 2)
+    assert got.dtype == np.float64
+    np.testing.assert_array_equal(got, [1.0, 0.0, 0.0, 0.0])
+
+
+def test_table1_rows_and_default_trajectory():
+    """Table 1 of the main trajectory by default: p rows, count rows "count/total", the R-A and
+    A-R count (transitions that skip zone F) and the mean speed V."""
+    table = both_trajectories(True)
+    t1 = table1(table)
+    assert t1.columns.tolist() == ["N=2"]
+    assert t1.index.tolist() == [
+        "p_R-F", "p_F-R", "p_F-A", "p_A-F",
+        "count_R-F", "count_F-R", "count_F-A", "count_A-F",
+        "count_R-A+A-R", "V [m/s]",
+    ]  # fmt: skip
+    assert t1.loc["p_F-A", "N=2"] == 0.25  # the eight (OTHER) run
+    static = table1(table, "static")["N=2"]
+    assert static["count_R-F"] == "2/2" and static["count_F-A"] == "2/4"
+    assert static["count_R-A+A-R"] == 2  # HAND ends with A (1.0) -> R (0.4)
+    assert static["V [m/s]"] == mean_speed(two_robots(HAND), 0.05, 0)
