@@ -439,3 +439,16 @@ def test_lattice_spacing_without_a_fixed_point_ends_on_the_jump():
     assert n_ngb == 6
     assert d == pytest.approx(1.0, abs=1e-12)
     assert residual == pytest.approx(1.0 - 1.2 * (2 * math.pi / 6) ** (1 / 7), abs=1e-12)
+
+
+def test_lattice_spacing_never_evaluates_a_spacing_without_neighbours():
+    """Beyond 2 R_w / sqrt(3) a lattice robot has no neighbour and eq. 21 is undefined: a start
+    there is refused by name, and a search from any start with neighbours stays where there are
+    (it once divided by N_ngb = 0 when Nelder-Mead stepped out)."""
+    with pytest.raises(ValueError, match=r"the start d0 = 3\.5 m leaves no neighbour within R_w"):
+        lattice_spacing(10, 0.6, 1.5, 3.5)
+    with pytest.raises(ValueError, match="eq. 21 needs at least one neighbour, got N_ngb = 0"):
+        edge_spacing(0, 0.6)
+    for d0 in np.linspace(0.05, 1.7, 12):
+        d, n_ngb, _ = lattice_spacing(10, 0.6, 1.5, float(d0))
+        assert d > 0 and n_ngb >= 1

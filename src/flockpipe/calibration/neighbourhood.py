@@ -233,7 +233,10 @@ def gmm_components(table: pd.DataFrame, n_robots: int, traj: str):
 
 def edge_spacing(n_ngb: int, D: float) -> float:
     """d of eq. 21: the spacing at which a robot at the flock's edge with N_ngb neighbours balances
-    attraction N_ngb / pi against the repulsion of its three first-order neighbours (eq. 20)."""
+    attraction N_ngb / pi against the repulsion of its three first-order neighbours (eq. 20).
+    Undefined without a neighbour (N_ngb = 0): a ValueError."""
+    if n_ngb < 1:
+        raise ValueError(f"eq. 21 needs at least one neighbour, got N_ngb = {n_ngb}")
     repulsion = 1.0 + math.cos(math.pi / 3.0) + math.cos(-math.pi / 3.0)
     return (D**7 * repulsion / (n_ngb / math.pi)) ** (1.0 / 7.0)
 
@@ -243,14 +246,25 @@ def lattice_spacing(n_robots: int, D: float, R_w: float, d0: float) -> tuple[flo
 
     Nelder-Mead (SciPy) from ``d0`` on (d - d_21(N_ngb(d)))^2. N_ngb(d) is a step function, so a
     fixed point need not exist; the residual d - d_21(N_ngb(d)) is returned with (d, N_ngb).
+    Spacings with no neighbour within R_w (d > 2 R_w / sqrt(3)) are outside the search (the
+    objective is infinite there), as are d <= 0.
     """
     from scipy.optimize import minimize
 
     def residual(d: float) -> float:
         return d - edge_spacing(n_neighbours(n_robots, d, R_w), D)
 
+    def objective(v) -> float:
+        d = float(v[0])
+        return residual(d) ** 2 if d > 0 and n_neighbours(n_robots, d, R_w) > 0 else np.inf
+
+    if not np.isfinite(objective([d0])):
+        raise ValueError(
+            f"lattice spacing: the start d0 = {d0} m leaves no neighbour within R_w = {R_w} m"
+            " (or is not positive); start from a spacing with neighbours"
+        )
     res = minimize(
-        lambda v: residual(float(v[0])) ** 2 if v[0] > 0 else np.inf,
+        objective,
         x0=[d0],
         method="Nelder-Mead",
         options={"xatol": 1e-10, "fatol": 1e-14},
