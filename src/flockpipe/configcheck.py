@@ -201,9 +201,10 @@ def _k_start_before_end(k_start: int, n_steps: int) -> None:
 
 
 def _period_multiple_of_timestep(period: float, dt: float) -> None:
-    """sub-uM advances the physics a whole number of timesteps per control period."""
+    """sub-uM advances the physics a whole number (at least one) of timesteps per control
+    period."""
     ratio = period / dt
-    if abs(ratio - round(ratio)) > 1e-6:
+    if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-6:
         raise ConfigError(
             f"sensing.control_period = {period} must be a multiple of "
             f"submicro.physics_timestep = {dt}"
