@@ -337,3 +337,46 @@ def test_open_loop_gain_of_one_level_has_no_standard_error():
     commands, poses, dt = _straight_run([(0.3, 4, 0.9)])
     gain, stderr, n = fit_open_loop_gain(commands, poses, 0.1, dt)
     assert gain == pytest.approx(0.9) and np.isnan(stderr) and n == 8
+
+
+def test_calibration_effect_columns_and_an_exact_tie():
+    """The table's columns, in order; calibrated uM-A exactly as far from sub-uM as the
+    uncalibrated one (errors +0.25 and -0.25, binary fractions) is not closer."""
+    from flockpipe.calibration.effect import calibration_effect
+
+    def binary(level_mc, level_md):
+        """Two runs whose eq. 5 means are level and level + 0.5 (exact in binary)."""
+        table = _metrics(level_mc, level_md, runs=2)
+        offset = table["run"] * 0.5
+        return table.assign(mc=level_mc + offset, md=level_md + offset)
+
+    key = ("static", 4)
+    runs = {
+        "submicro": {key: binary(0.5, 0.5)},
+        "calibrated": {key: binary(0.75, 0.5)},
+        "uncalibrated": {key: binary(0.25, 1.0)},
+    }
+    table = calibration_effect(runs, k_start=0, k=3)
+    assert list(table.columns) == [
+        "traj",
+        "n",
+        "k",
+        "metric",
+        "submicro_mean",
+        "submicro_std",
+        "calibrated_mean",
+        "calibrated_std",
+        "uncalibrated_mean",
+        "uncalibrated_std",
+        "calibrated_error",
+        "uncalibrated_error",
+        "calibrated_closer",
+    ]
+    assert table[["traj", "n", "k", "metric"]].values.tolist() == [
+        ["static", 4, 3, "mc"],
+        ["static", 4, 3, "md"],
+    ]
+    mc = table.set_index("metric").loc["mc"]
+    assert (mc["calibrated_error"], mc["uncalibrated_error"]) == (0.25, -0.25)
+    assert not mc["calibrated_closer"]
+    assert table.set_index("metric").loc["md", "calibrated_closer"]

@@ -1,5 +1,8 @@
 """Mann-Whitney tests, model errors and speed-ups on synthetic samples with known answers."""
 
+import math
+import warnings
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -129,3 +132,128 @@ def test_speedup_table_has_ours_and_the_papers_side_by_side():
     assert list(tab["N"]) == [4, 10]
     assert tab.loc[0, "mma"] == 200 and tab.loc[1, "mma (paper)"] == 67
     assert tab.loc[0, "meanfield"] == 12000 and np.isnan(tab.loc[1, "meanfield"])
+
+
+# --- mann_whitney: missing values, single runs and constant samples --------------------------
+
+
+@pytest.mark.parametrize(
+    "a, b",
+    [([None, 1.0, 2.0], [3.0, 4.0]), ([1.0, 2.0], [3.0, None, 4.0])],
+    ids=["None-in-a", "None-in-b"],
+)
+def test_none_counts_as_a_missing_value(a, b):
+    """None (a missing value in a list or an object column) is dropped like NaN: the test of
+    {1, 2} against {3, 4} is U = 0, exact two-sided p = 1/3."""
+    u, p = stats.mann_whitney(a, b)
+    assert u == 0.0 and p == pytest.approx(1 / 3)
+
+
+def test_a_single_reference_run_is_tested():
+    """One value in b is a valid sample: {1, 2, 3} below 5 gives U = 0 and the exact two-sided
+    p = 2 * 1/4 (b's value is the largest in 1 of the 4 equally likely rank orders)."""
+    u, p = stats.mann_whitney([1.0, 2.0, 3.0], [5.0])
+    assert (u, p) == (0.0, pytest.approx(0.5))
+
+
+def test_single_equal_values_give_no_shift():
+    """One run each, equal: U = 1 * 1 / 2 and p = 1."""
+    assert stats.mann_whitney([0.5], [0.5]) == (0.5, 1.0)
+
+
+def test_a_constant_sample_against_a_varying_one_is_tested():
+    """Only equal values in *both* samples mean 'no shift': a constant a = {1, 1, 1} below
+    b = {2, 3, 4} gives U = 0 and the tie-corrected normal approximation with continuity
+    correction, z = (0 - 4.5 + 0.5) / sqrt(9/12 * (7 - 24/30)), p = 2 Phi(z) = 0.0636."""
+    u, p = stats.mann_whitney([1.0, 1.0, 1.0], [2.0, 3.0, 4.0])
+    z = (0 - 4.5 + 0.5) / np.sqrt(9 / 12 * (7 - 24 / 30))
+    assert u == 0.0
+    assert p == pytest.approx(2 * 0.5 * (1 + math.erf(z / np.sqrt(2))))
+    assert p == pytest.approx(0.0636, abs=1e-4)
+
+
+# --- compare: every column hand-computed -------------------------------------------------------
+
+
+def hand_per_run():
+    """uM-A M_c {1, 2, 3} at N = 2, 4, 10, 20 (k = 3); sub-uM M_c {0.5, 1.5} at N = 4,
+    {-2} at N = 10 and {-1, 1} at N = 20, none at N = 2 (uM-A's N = 2 has no reference)."""
+    ref = {4: [0.5, 1.5], 10: [-2.0], 20: [-1.0, 1.0]}
+    rows = [("mma", n, r, v) for n in (2, 4, 10, 20) for r, v in enumerate((1.0, 2.0, 3.0))]
+    rows += [("submicro", n, r, v) for n, vals in ref.items() for r, v in enumerate(vals)]
+    return pd.DataFrame(
+        [
+            {"model": m, "traj": "eight", "n": n, "run": r, "k": 3, "mc": v, "md": 0.5}
+            for m, n, r, v in rows
+        ]
+    )
+
+
+def test_compare_every_column_hand_computed():
+    """Means, sample stds (ddof = 1; NaN for one run), error, |error|, error / |mean_ref| (NaN
+    when the reference mean is 0), U and p per N, in the comparison columns' order; an N the
+    reference lacks is skipped without stopping the later ones."""
+    out = stats.compare(hand_per_run(), "mma", "submicro", metrics=["mc"])
+    assert list(out.columns) == list(stats.COMPARISON_COLUMNS)
+    assert out["n"].tolist() == [4, 10, 20]
+    assert out["n_model"].tolist() == [3, 3, 3] and out["n_ref"].tolist() == [2, 1, 2]
+    assert out["mean_model"].tolist() == [2.0, 2.0, 2.0]
+    assert out["mean_ref"].tolist() == [1.0, -2.0, 0.0]
+    assert out["std_model"].tolist() == [1.0, 1.0, 1.0]
+    assert out["std_ref"].iloc[0] == pytest.approx(np.sqrt(0.5))
+    assert np.isnan(out["std_ref"].iloc[1]) and out["std_ref"].iloc[2] == pytest.approx(np.sqrt(2))
+    assert out["error"].tolist() == [1.0, 4.0, 2.0]
+    assert out["abs_error"].tolist() == [1.0, 4.0, 2.0]
+    assert out["rel_error"].iloc[:2].tolist() == [1.0, 2.0] and np.isnan(out["rel_error"].iloc[2])
+    # U of uM-A: 5 of the 6 pairs above {0.5, 1.5}, 3 of 3 above -2; exact p 2 * 2/10, 2 * 1/4
+    assert out["u"].iloc[:2].tolist() == [5.0, 3.0]
+    assert out["p"].iloc[:2].tolist() == [pytest.approx(0.4), pytest.approx(0.5)]
+
+
+def test_compare_of_single_runs_warns_nothing():
+    """One run per model: the stds are NaN, without numpy's 'Degrees of freedom <= 0' warning."""
+    per_run = hand_per_run()
+    single = per_run[(per_run["run"] == 0) & (per_run["n"] == 10)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        out = stats.compare(single, "mma", "submicro", metrics=["mc"])
+    assert np.isnan(out["std_model"].iloc[0]) and np.isnan(out["std_ref"].iloc[0])
+
+
+def test_compare_std_of_two_runs():
+    """Two runs are enough for a sample std: uM-A {1, 3} gives sqrt(2); one sub-uM run, NaN."""
+    per_run = hand_per_run()
+    two = per_run[(per_run["n"] == 10) & (per_run["run"] != 1)]
+    out = stats.compare(two, "mma", "submicro", metrics=["mc"])
+    assert out["n_model"].iloc[0] == 2 and out["std_model"].iloc[0] == pytest.approx(np.sqrt(2))
+    assert np.isnan(out["std_ref"].iloc[0])
+
+
+def test_compare_reads_an_object_metric_column_as_floats():
+    """A metric column of Python objects (after concatenating a table whose M_c is None) is
+    compared as floats, its None dropped as missing."""
+    per_run = hand_per_run()
+    extra = per_run[per_run["model"] == "submicro"].assign(model="mmc-recorded", mc=None)
+    mixed = pd.concat([per_run, extra], ignore_index=True)
+    assert mixed["mc"].dtype == object
+    out = stats.compare(mixed, "mma", "submicro", metrics=["mc"])
+    assert out["mean_ref"].tolist() == [1.0, -2.0, 0.0]
+    assert stats.compare(mixed, "mmc-recorded", "mma", metrics=["mc"]).empty
+
+
+def test_compare_without_a_common_group_keeps_the_columns():
+    """No (traj, N, k) in common: an empty table that still has the comparison columns."""
+    per_run = hand_per_run()
+    out = stats.compare(per_run[per_run["n"] == 2], "mma", "submicro")
+    assert out.empty and list(out.columns) == list(stats.COMPARISON_COLUMNS)
+
+
+def test_model_errors_and_sensitivity_number_their_rows_from_zero():
+    """The concatenated and the selected tables have a fresh 0..n-1 index and exactly the
+    comparison columns (no leftover 'index' column)."""
+    per_run = per_run_table({"submicro": 0.0, "mma": 0.01, "mmr-gmm": 0.02}, ns=(4, 20))
+    errors = stats.model_errors(per_run)
+    assert errors.index.tolist() == list(range(len(errors))) == list(range(8))
+    sens = stats.sensitivity(errors, 20, [3])
+    assert list(sens.columns) == list(stats.COMPARISON_COLUMNS)
+    assert sens.index.tolist() == [0, 1, 2, 3]

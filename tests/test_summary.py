@@ -377,6 +377,23 @@ def test_kinematics_saving_within_15_to_35_percent(inside, outside):
     flips("Omitting kinematics", make, inside, outside)
 
 
+@pytest.mark.parametrize(
+    "kin",
+    [
+        # 1 - kin / 1000 averages to exactly 0.15 (the float nearest 15 %) over these N = 4, 10, 20
+        (849.9999999999993, 850.0000000000001, 850.0000000000007),
+        (650.0, 650.0),  # exactly 0.35 at two N
+    ],
+    ids=["exactly-15%", "exactly-35%"],
+)
+def test_kinematics_saving_bounds_are_inclusive(kin):
+    """A mean saving of exactly 15 % or exactly 35 % is within the 15-35 % criterion."""
+    speed = {}
+    for n, k in zip((4, 10, 20), kin, strict=False):
+        speed |= {("mma", n): k, ("mma-nokin", n): 1000.0}
+    assert verdict(claim_inputs(speed=speed), "Omitting kinematics") == summary.REPRODUCED
+
+
 MATCH_CLAIMS = {
     "uM-A matches the sub-uM": [("mma", "mc"), ("mma", "md")],
     "Calibrated uM-R and uM-C": [("mmr-gmm", "mc"), ("mmr-gmm", "md"), ("mmc-recorded", "md")],
