@@ -105,7 +105,8 @@ rule table3:
 
 rule cohesion:
     """Is each flock one flock? Runs that are one connected group at the first and the last
-    step, per spatial model, trajectory and N (from the per-run summaries), and its figure."""
+    step, per spatial model, trajectory and N (from the per-run summaries), and its figure.
+    """
     input:
         runs=run_summaries([m for m in SPATIAL_MODELS if m in AVAILABLE_MODELS]),
     output:
