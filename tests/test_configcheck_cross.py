@@ -158,6 +158,11 @@ def test_sysid_n_need_not_be_simulated_elsewhere():
         ("mmc.init", "one of paper, area"),
         ("mma.calibrate", "true or false"),
         ("metrics.k", "a list of at least 1 distinct items, each an integer >= 1"),
+        ("analysis.alpha", "a number > 0 and < 1"),
+        ("controller", "a mapping"),
+        ("mmc.sysid.n_eval", "a list of items, each an integer >= 2"),
+        ("mmc.sysid.gamma0", "a list of at least 4 items, each a number >= 0 and <= 1"),
+        ("trajectory.kinds", "a list of at least 1 distinct items, each one of static, eight"),
     ],
 )
 def test_describe_schema_entry(key, text):
@@ -372,20 +377,6 @@ def test_schema_of_unknown_key(key):
 def test_describe_hand_made_spec(spec, text):
     """The words for each type, a missing type, an array without size or items, and `<`."""
     assert describe(spec) == text
-
-
-@pytest.mark.parametrize(
-    ("key", "text"),
-    [
-        ("analysis.alpha", "a number > 0 and < 1"),
-        ("controller", "a mapping"),
-        ("mmc.sysid.n_eval", "a list of items, each an integer >= 2"),
-        ("mmc.sysid.gamma0", "a list of at least 4 items, each a number >= 0 and <= 1"),
-        ("trajectory.kinds", "a list of at least 1 distinct items, each one of static, eight"),
-    ],
-)
-def test_describe_more_schema_entries(key, text):
-    assert describe(schema_of(key)) == text
 
 
 @pytest.mark.parametrize(

@@ -132,10 +132,9 @@ def judge(
         row["passes"] = row["cohesive"] and row["tracks"]
         rows.append(row)
     out = pd.DataFrame(rows)
-    order = out.sort_values(["passes", "md_n20"], ascending=[False, False]).index
-    out.loc[order, "rank"] = np.arange(1, len(out) + 1)
-    out.loc[~out["passes"], "rank"] = np.nan
-    return out.sort_values(["passes", "md_n20"], ascending=[False, False]).reset_index(drop=True)
+    out = out.sort_values(["passes", "md_n20"], ascending=[False, False]).reset_index(drop=True)
+    out["rank"] = np.where(out["passes"], np.arange(1, len(out) + 1), np.nan)
+    return out
 
 
 def sweep(

@@ -85,15 +85,8 @@ def cohesion_table(runs: pd.DataFrame) -> pd.DataFrame:
             "split_fraction_mean": g["split_fraction"].mean(),
         }
     ).reset_index()
-    return out[list(COHESION_COLUMNS)].astype(
-        {
-            "n": "int32",
-            "runs": "int32",
-            "groups_max": "int32",
-            "one_group": "int32",
-            "one_group_start": "int32",
-        }
-    )
+    ints = {c: "int32" for c, t in COHESION_COLUMNS.items() if t == pa.int32()}
+    return out[list(COHESION_COLUMNS)].astype(ints)
 
 
 def mann_whitney(a: Sequence[float], b: Sequence[float]) -> tuple[float, float]:
