@@ -37,7 +37,7 @@ controller:
   k_u: 0.6
   k_w: 2.0
   k_mig: 2.0
-  k_nav: 0.0
+  k_nav: 0.1
 
 trajectory:
   kinds: [static, eight]

@@ -21,6 +21,8 @@ def flock10(scenario):
 
 def test_single_robot_straight_covers_v_t(scenario):
     # a lone robot with a pure migration target straight ahead drives straight at K_u k_mig |v|
+    # (velocity-only migration, k_nav = 0)
+    scenario = scenario.with_(k_nav=0.0)
     scen = scenario.with_(kind="static", n_steps=200)
     pose0 = np.array([[[0.5, -0.2, 0.7]]])
     _, _, poses = absolute.run_arrays(scen, pose0, kernel_states(1, "t", n_runs=1), True, True, [])
@@ -94,7 +96,8 @@ def test_kinematics_change_the_trajectories(scenario):
 
 
 def test_simulate_without_kinematics_moves_a_lone_robot_holonomically(scenario):
-    """``simulate(kinematics=False)``: a lone robot moves by exactly g K_u k_mig v_ref(kT) T.
+    """``simulate(kinematics=False)``: a lone robot moves by exactly g K_u k_mig v_ref(kT) T
+    (velocity-only migration, k_nav = 0).
 
     Catches ``absolute.simulate`` passing kinematics=True to the kernel whatever it is asked
     (planted bug). With no neighbour the target is X = k_mig v_ref; a holonomic robot moves along
@@ -102,7 +105,7 @@ def test_simulate_without_kinematics_moves_a_lone_robot_holonomically(scenario):
     eight); a differential-drive robot drives along its own start heading and has to turn first.
     Hand-computed from the reference velocity; positions are float32 in the trajectory table.
     """
-    scen = scenario.with_(n_steps=40, motor_gain=0.8)
+    scen = scenario.with_(n_steps=40, motor_gain=0.8, k_nav=0.0)
     c = scen.controller
     hol = absolute.simulate(scen, 1, 2, seed=7, kinematics=False)
     kin = absolute.simulate(scen, 1, 2, seed=7, kinematics=True)
@@ -231,7 +234,8 @@ def test_one_step_is_the_robot_by_robot_sensor_and_controller(scenario):
 def test_lone_robot_without_target_rests_whatever_its_heading(scenario, heading):
     # no neighbour and a static reference: F + M = 0, whose body-frame rotation has signed
     # zeros; atan2(+0, -0) = pi once made a robot heading into the third quadrant spin
-    scen = scenario.with_(kind="static", n_steps=50)
+    # (velocity-only migration: with k_nav > 0 the static reference would pull it home)
+    scen = scenario.with_(kind="static", n_steps=50, k_nav=0.0)
     pose0 = np.array([[[0.5, -0.2, heading]]])
     _, _, poses = absolute.run_arrays(scen, pose0, kernel_states(1, "t", n_runs=1), True, True, [])
     np.testing.assert_array_equal(poses[0, :, 0, :], np.broadcast_to(pose0[0, 0], (51, 3)))

@@ -32,7 +32,9 @@ from flockpipe.models.base import metrics_frame, traj_frame
 from flockpipe.rng import kernel_states
 from flockpipe.sensing import noisy_offset
 
-QUIET = {"range_noise": 0.0, "bearing_noise": 0.0}  # exact readings: hand-computable steps
+# exact readings and the velocity-only migration (k_nav = 0): hand-computable steps, in which a
+# static reference does not pull the robots towards the origin
+QUIET = {"range_noise": 0.0, "bearing_noise": 0.0, "k_nav": 0.0}
 
 
 def scen(scenario, steps=5, kind="static", **changes):

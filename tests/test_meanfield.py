@@ -133,11 +133,13 @@ def transitions_file(path, p_rf):
         {
             "traj": "eight",
             "n": 10,
+            "n_ngb": 9,
             "source": s,
             "target": t,
             "count": 1,
             "total": 10,
             "p": p.get(f"{s}-{t}", 0.0),
+            "occupancy": 3.0,
             "speed": 0.2,
         }
         for s in "RFA"

@@ -70,7 +70,7 @@ def test_um_a_kernel_realises_the_sensor_sigmas(scenario):
     Catches the planted bug "sensing.noisy_rotation range noise doubled" as the model feels it,
     and a kernel passing the wrong sigmas (e.g. range and bearing swapped) to its sensor.
     """
-    scen = scenario.with_(kind="static", n_steps=1, motor_gain=1.0)
+    scen = scenario.with_(kind="static", n_steps=1, motor_gain=1.0, k_nav=0.0)
     c, se = scen.controller, scen.sensing
     runs, z, b = 10_000, 1.0, 0.4
     poses0 = np.zeros((runs, 2, 3))
@@ -92,11 +92,14 @@ def test_um_a_kernel_realises_the_sensor_sigmas(scenario):
 
 def _straight(scenario, speed):
     """The scenario with a reference velocity (c, c) constant to 1e-10 over 10 s (an eight of
-    huge period), c chosen so that the migration target asks for ``speed``: K_u k_mig |v_ref|."""
+    huge period), c chosen so that the migration target asks for ``speed``: K_u k_mig |v_ref|.
+    Without navigational feedback (k_nav = 0), so the target is the velocity feed-forward only."""
     ctl = scenario.controller
     c = speed / (ctl.k_u * ctl.k_mig * math.sqrt(2.0))
     period = 1e7
-    return scenario.with_(amplitude=c * period / (2 * math.pi), period=period, n_steps=200)
+    return scenario.with_(
+        amplitude=c * period / (2 * math.pi), period=period, n_steps=200, k_nav=0.0
+    )
 
 
 def _table(gain, scenario):
@@ -172,15 +175,15 @@ def test_motor_gain_below_one_slows_the_flock(scenario, kinematics):
     """A calibrated uM-A (g = 0.5 from a calibration table) moves a flock of 10 on the eight
     more slowly than the uncalibrated one (g = 1), and g = 1.5 faster, from identical starts.
 
-    Quantified with the flock's centroid over 20 s: the flocking terms nearly cancel over the
-    flock, so in the holonomic model the centroid follows g K_u k_mig (p(t) - p(0)), within 10 %
-    on average over the runs and 15 % in each (measured: 3 to 12 %, the flock lagging a little
-    more at g = 1.5); the displacement ratio of g = 0.5 to g = 1 is 0.5 within 0.1 in both
-    models (measured 0.46 kin, 0.50 nokin).
+    Quantified with the flock's centroid over 20 s, without navigational feedback (k_nav = 0):
+    the flocking terms nearly cancel over the flock, so in the holonomic model the centroid
+    follows g K_u k_mig (p(t) - p(0)), within 10 % on average over the runs and 15 % in each
+    (measured: 3 to 12 %, the flock lagging a little more at g = 1.5); the displacement ratio
+    of g = 0.5 to g = 1 is 0.5 within 0.1 in both models (measured 0.46 kin, 0.50 nokin).
     Catches a motor coefficient applied the wrong way round (d = v T / g), not applied to the
     flock, or lost by ``apply_motor_calibration``.
     """
-    base = scenario.with_(n_steps=400)
+    base = scenario.with_(n_steps=400, k_nav=0.0)
     poses0 = _compact_starts(5, 4)
     states = kernel_states(5, "gain", n_runs=4)
     net = {}

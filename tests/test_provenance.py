@@ -103,7 +103,7 @@ EXPECTED: dict[str, tuple | str] = {
     ),
     "controller.z_min": (0.15, SCENARIO_READERS | {"figure_potential"}),
     **{f"controller.{k}": ("x1.1", SCENARIO_READERS) for k in ("k_u", "k_w", "k_mig")},
-    "controller.k_nav": (0.1, SCENARIO_READERS),
+    "controller.k_nav": (0.2, SCENARIO_READERS),
     "trajectory.kinds": "must hold both trajectories (configcheck), and their order is free",
     "trajectory.amplitude": (2.2, SCENARIO_READERS),
     "trajectory.period": (132.0, SCENARIO_READERS),

@@ -39,40 +39,42 @@ def two_robots(distances):
     return poses
 
 
-# R, F, F, A, A, F, out, A, R: transitions R-F, F-F, F-A, A-A, A-F, (F-out), (out-A), A-R
+# R, F, F, A, A, F, A (beyond R_S), A, R: transitions R-F, F-F, F-A, A-A, A-F, F-A, A-A, A-R
 HAND = [0.3, 0.5, 0.6, 0.8, 1.0, 0.7, 2.0, 1.0, 0.4]
 
 
 def test_hand_built_two_robot_counts():
-    counts = transition_counts(two_robots(HAND), D, EPS, R_S, k_start=0)
-    # each pair is two neighbour-steps (seen from either robot); leaving/entering R_S not counted
-    expected = np.array([[0, 2, 0], [0, 2, 2], [2, 2, 2]])
+    counts, occupancy = transition_counts(two_robots(HAND), 1, D, EPS, k_start=0)
+    # each pair is two neighbour-steps (seen from either robot); zone A is not bounded by R_S
+    expected = np.array([[0, 2, 0], [0, 2, 4], [2, 2, 4]])
     np.testing.assert_array_equal(counts, expected)
+    np.testing.assert_array_equal(occupancy, [2, 6, 8])  # steps 0..7 of both robots
     p = probabilities(counts)
-    assert p[0, 1] == 1.0 and p[1, 0] == 0.0 and p[1, 2] == 0.5
-    assert p[2, 1] == pytest.approx(1 / 3)
+    assert p[0, 1] == 1.0 and p[1, 0] == 0.0 and p[1, 2] == pytest.approx(2 / 3)
+    assert p[2, 1] == 0.25
 
 
 def test_k_start_drops_early_steps():
-    counts = transition_counts(two_robots(HAND), D, EPS, R_S, k_start=2)
-    np.testing.assert_array_equal(counts, [[0, 0, 0], [0, 0, 2], [2, 2, 2]])
+    counts, occupancy = transition_counts(two_robots(HAND), 1, D, EPS, k_start=2)
+    np.testing.assert_array_equal(counts, [[0, 0, 0], [0, 0, 4], [2, 2, 4]])
+    np.testing.assert_array_equal(occupancy, [0, 4, 8])
 
 
 def test_zone_boundaries():
     r_r, r_a = D - EPS, D + EPS
-    assert zone_code(r_r - 1e-9, r_r, r_a, R_S) == 0
-    assert zone_code(r_r, r_r, r_a, R_S) == 1
-    assert zone_code(r_a, r_r, r_a, R_S) == 1
-    assert zone_code(R_S, r_r, r_a, R_S) == 2
-    assert zone_code(R_S + 1e-9, r_r, r_a, R_S) == -1
+    assert zone_code(r_r - 1e-9, r_r, r_a) == 0
+    assert zone_code(r_r, r_r, r_a) == 1
+    assert zone_code(r_a, r_r, r_a) == 1
+    assert zone_code(r_a + 1e-9, r_r, r_a) == 2
+    assert zone_code(R_S + 1e-9, r_r, r_a) == 2  # zone A is not bounded by R_S
 
 
 def test_table_rows_and_table1():
     df = fit_transitions(two_robots(HAND), 2, D, EPS, R_S, 0, 0.05, traj="eight")
     assert len(df) == 9 and set(df["traj"]) == {"eight"}
-    np.testing.assert_allclose(recorded_probabilities(df, 2), [1.0, 0.0, 0.5, 1 / 3])
+    np.testing.assert_allclose(recorded_probabilities(df, 2), [1.0, 0.0, 2 / 3, 0.25])
     t1 = table1(df)
-    assert t1.loc["p_F-A", "N=2"] == 0.5 and t1.loc["count_A-F", "N=2"] == "2/6"
+    assert t1.loc["p_F-A", "N=2"] == pytest.approx(2 / 3) and t1.loc["count_A-F", "N=2"] == "2/8"
     with pytest.raises(ValueError, match="N = 5"):
         recorded_probabilities(df, 5)
 
@@ -80,7 +82,7 @@ def test_table_rows_and_table1():
 # A second hand-built run, for the other trajectory: F, F, R, F, A, A, F, R, R: transitions F-F,
 # F-R, R-F, F-A, A-A, A-F, F-R, R-R, so p_R-F = 1/2, p_F-R = 2/4, p_F-A = 1/4, p_A-F = 1/2
 OTHER = [0.7, 0.7, 0.3, 0.5, 0.8, 0.8, 0.5, 0.3, 0.3]
-HAND_P = [1.0, 0.0, 0.5, 1 / 3]
+HAND_P = [1.0, 0.0, 2 / 3, 0.25]
 OTHER_P = [0.5, 0.5, 0.25, 0.5]  # every one differs from HAND_P
 
 
@@ -112,7 +114,7 @@ def test_recorded_probabilities_are_those_of_the_trajectory_asked_for(static_fir
     np.testing.assert_allclose(recorded_probabilities(table, 2), OTHER_P)  # default: eight
     with pytest.raises(ValueError, match="no recorded transition probabilities for N = 2, eight"):
         recorded_probabilities(table[table["traj"] == "static"], 2, "eight")
-    assert table1(table, "static").loc["p_F-A", "N=2"] == 0.5
+    assert table1(table, "static").loc["p_F-A", "N=2"] == pytest.approx(2 / 3)
     assert table1(table, "eight").loc["p_F-A", "N=2"] == 0.25
 
 
@@ -323,13 +325,11 @@ def test_initial_fractions_default_mode_and_message():
 def test_counts_are_int64_and_summed_over_runs():
     """Counts are integer neighbour-steps, added up over the runs of ``poses``."""
     both = np.concatenate([two_robots(HAND), two_robots(OTHER)])
-    counts = transition_counts(both, D, EPS, R_S, k_start=0)
-    assert counts.dtype == np.int64
-    np.testing.assert_array_equal(
-        counts,
-        transition_counts(two_robots(HAND), D, EPS, R_S, 0)
-        + transition_counts(two_robots(OTHER), D, EPS, R_S, 0),
-    )
+    counts, occupancy = transition_counts(both, 1, D, EPS, k_start=0)
+    assert counts.dtype == occupancy.dtype == np.int64
+    hand, other = (transition_counts(two_robots(x), 1, D, EPS, 0) for x in (HAND, OTHER))
+    np.testing.assert_array_equal(counts, hand[0] + other[0])
+    np.testing.assert_array_equal(occupancy, hand[1] + other[1])
 
 
 def test_float32_poses_are_measured_in_double_precision():
@@ -339,7 +339,7 @@ def test_float32_poses_are_measured_in_double_precision():
     poses = np.zeros((1, 2, 2, 3), dtype=np.float32)
     poses[0, :, 1, 0] = 0.75
     poses[0, :, 1, 1] = [0.0, 1e-4]
-    counts = transition_counts(poses, D, EPS, R_S, k_start=0)
+    counts, _ = transition_counts(poses, 1, D, EPS, k_start=0)
     np.testing.assert_array_equal(counts, [[0, 0, 0], [0, 0, 2], [0, 0, 0]])  # F -> A
 
 
@@ -397,13 +397,17 @@ def test_probabilities_of_float32_counts_are_float64():
 def test_fit_transitions_columns_and_default_trajectory():
     """Columns of the transitions table in schema order; the default trajectory is ``eight``."""
     df = fit_transitions(two_robots(HAND), 2, D, EPS, R_S, 0, 0.05)
-    assert list(df.columns) == ["traj", "n", "source", "target", "count", "total", "p", "speed"]
+    assert list(df.columns) == [
+        "traj", "n", "n_ngb", "source", "target", "count", "total", "p", "occupancy", "speed",
+    ]  # fmt: skip
     assert set(df["traj"]) == {"eight"} and set(df["n"]) == {2}
     assert list(zip(df["source"], df["target"], strict=True)) == [
         (a, b) for a in "RFA" for b in "RFA"
     ]
-    assert df["count"].tolist() == [0, 2, 0, 0, 2, 2, 2, 2, 2]
-    assert df["total"].tolist() == [2, 2, 2, 4, 4, 4, 6, 6, 6]
+    assert df["count"].tolist() == [0, 2, 0, 0, 2, 4, 2, 2, 4]
+    assert df["total"].tolist() == [2, 2, 2, 6, 6, 6, 8, 8, 8]
+    assert df["n_ngb"].tolist() == [1] * 9
+    assert df["occupancy"].tolist() == [2 / 16] * 3 + [6 / 16] * 3 + [8 / 16] * 3
 
 
 def test_recorded_probabilities_message_lists_the_table():
@@ -423,7 +427,7 @@ def test_recorded_probabilities_are_float64_from_whole_number_p():
     table["p"] = table["p"].fillna(0).round().astype(int)
     got = recorded_probabilities(table, 2)
     assert got.dtype == np.float64
-    np.testing.assert_array_equal(got, [1.0, 0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(got, [1.0, 0.0, 1.0, 0.0])
 
 
 def test_table1_rows_and_default_trajectory():
@@ -435,10 +439,11 @@ def test_table1_rows_and_default_trajectory():
     assert t1.index.tolist() == [
         "p_R-F", "p_F-R", "p_F-A", "p_A-F",
         "count_R-F", "count_F-R", "count_F-A", "count_A-F",
-        "count_R-A+A-R", "V [m/s]",
+        "count_R-A+A-R", "V [m/s]", "N_ngb",
+        "N_R uM-A", "N_R chains", "N_F uM-A", "N_F chains", "N_A uM-A", "N_A chains",
     ]  # fmt: skip
     assert t1.loc["p_F-A", "N=2"] == 0.25  # the eight (OTHER) run
     static = table1(table, "static")["N=2"]
-    assert static["count_R-F"] == "2/2" and static["count_F-A"] == "2/4"
+    assert static["count_R-F"] == "2/2" and static["count_F-A"] == "4/6"
     assert static["count_R-A+A-R"] == 2  # HAND ends with A (1.0) -> R (0.4)
     assert static["V [m/s]"] == mean_speed(two_robots(HAND), 0.05, 0)

@@ -29,15 +29,16 @@ descriptions, not this file.
 
 ## How the controller gains were chosen
 
-K_u, K_w and k_mig were chosen once, before any comparison between models, by a sweep of uM-A
-(with kinematics, 2 runs per setting, N in {4, 20, 100}, figure eight): a grid K_u in {0.3, 0.6,
-1.0} x K_w in {1, 3} x k_mig in {1, 2}, then (K_u, K_w, k_mig) = (0.5, 1, 2), (0.6, 2, 2),
-(0.6, 1, 2.5), (0.8, 1, 1.5) around the best grid point. Criteria: the flock stays one connected
-group (1.5 m links) for N <= 20, and the flock centroid follows the reference displacement of the
-figure eight (mean distance over k >= 400). K_u = 0.6, K_w = 2, k_mig = 2 gave the best tracking
-(0.13-0.35 m mean centroid error on a 4 m x 2 m figure eight) with cohesive flocks of 4 and 20
-robots. Flocks of 100 started in a 10 m x 10 m square with 1.5 m sensing split into several groups
-for every setting tried: the split comes from the initial placement (SCENARIO.md), not the gains.
+K_u, K_w, k_mig and k_nav were chosen once, before any comparison between models, by a sweep of
+uM-A with kinematics (60 settings, 20 runs, N in {4, 10, 20, 40, 100}, both trajectories),
+confirmed in sub-uM, against criteria fixed beforehand, in order: (1) one connected group
+(1.5 m links) at the last step in at least 19 of 20 runs at every N, (2) the flock centroid within
+0.3 m of p_ref(t) on the figure eight (mean over k >= 400), (3) the least compressed flock (largest
+M_d at N = 20). Without navigational feedback (k_nav = 0) no setting keeps N = 100 together (0 of
+20 runs). K_u = 0.6, K_w = 2, k_mig = 2, k_nav = 0.1 passes (1) and (2) in uM-A and is the least
+compressed of those that do; sub-uM confirms (1) in every cell, but its centroid lags p_ref by
+0.37-0.82 m from N = 10 on. The tables and the commands:
+[docs/gain-sweep.md](../docs/gain-sweep.md).
 
 ## Keys
 """

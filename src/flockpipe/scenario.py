@@ -64,7 +64,7 @@ class Controller:
     k_u: float = 0.6
     k_w: float = 2.0
     k_mig: float = 2.0
-    k_nav: float = 0.0
+    k_nav: float = 0.1
 
 
 @dataclass(frozen=True)

@@ -306,12 +306,12 @@ MUTANTS: tuple[Mutant, ...] = (
         "recorded_probabilities ignores the trajectory (takes whichever rows come last)",
     ),
     Mutant(
-        "transitions-pair-counted-once",
+        "transitions-population-not-closed",
         "src/flockpipe/calibration/transitions.py",
-        "counts[a, b] += 2",
-        "counts[a, b] += 1",
-        ("tests/test_transitions.py::test_hand_built_two_robot_counts",),
-        "a pair's zone transition counts one neighbour-step instead of two (Table 1 counts)",
+        "            if near1[i, j]:",
+        "            if True:",
+        ("tests/test_mmc_population.py::test_only_neighbours_nearest_at_both_steps_are_counted",),
+        "a neighbour that leaves the N_ngb nearest at k + 1 is still counted (Table 1 counts)",
     ),
     Mutant(
         "summary-speedups-order",

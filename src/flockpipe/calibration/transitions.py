@@ -1,9 +1,13 @@
 """Recorded uM-C transition probabilities (Table 1) from uM-A trajectories (Section 4.2).
 
-For every ordered pair (robot i, neighbour j) and step k >= k_start, the zone of z_ij[k] and of
-z_ij[k+1] is looked up (R: z < D - eps, F: D - eps <= z <= D + eps, A: D + eps < z <= R_S);
-p_X-Y = (neighbour-steps from X to Y) / (neighbour-steps starting in X). Pairs outside R_S at k or
-at k+1 are not counted: the model's population of neighbours is closed (SCENARIO.md, uM-C).
+The model and its calibration describe the same population: each robot's
+N_ngb nearest neighbours (eq. 18). For every robot i, step k >= k_start and neighbour j among i's
+N_ngb nearest at both k and k + 1, the zone of z_ij[k] and of z_ij[k+1] is looked up (R:
+z < D - eps, F: D - eps <= z <= D + eps, A: beyond D + eps, not bounded by R_S);
+p_X-Y = (neighbour-steps from X to Y) / (neighbour-steps starting in X). Pairs that enter or leave
+the nearest set are not counted: the model's population is closed. The population's mean zone
+counts (per robot and step) are recorded beside the probabilities, so that the chains' stationary
+counts can be checked against them.
 """
 
 from __future__ import annotations
@@ -13,6 +17,7 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 
+from flockpipe.geometry import n_neighbours
 from flockpipe.io import register_schema
 
 ZONES = ("R", "F", "A")
@@ -24,21 +29,21 @@ register_schema(
     {
         "traj": pa.string(),
         "n": pa.int32(),
+        "n_ngb": pa.int32(),
         "source": pa.string(),
         "target": pa.string(),
         "count": pa.int64(),
         "total": pa.int64(),
         "p": pa.float64(),
+        "occupancy": pa.float64(),
         "speed": pa.float64(),
     },
 )
 
 
 @nb.njit(cache=True)
-def zone_code(z, r_r, r_a, r_s):
-    """0 for zone R, 1 for F, 2 for A, -1 beyond R_S (Figure 6)."""
-    if z > r_s:
-        return -1
+def zone_code(z, r_r, r_a):
+    """0 for zone R (z < R_R), 1 for F (R_R <= z <= R_A), 2 for A (z > R_A) (Figure 6)."""
     if z < r_r:
         return 0
     if z <= r_a:
@@ -47,29 +52,124 @@ def zone_code(z, r_r, r_a, r_s):
 
 
 @nb.njit(cache=True)
-def _count_transitions(xy, k_start, r_r, r_a, r_s, counts):
-    """Add the zone transitions of every pair of one run, xy of shape (S+1, N, 2), to counts."""
-    n_t, n = xy.shape[0], xy.shape[1]
-    for k in range(k_start, n_t - 1):
-        for i in range(n):
-            for j in range(i + 1, n):
-                z0 = np.hypot(xy[k, j, 0] - xy[k, i, 0], xy[k, j, 1] - xy[k, i, 1])
-                z1 = np.hypot(xy[k + 1, j, 0] - xy[k + 1, i, 0], xy[k + 1, j, 1] - xy[k + 1, i, 1])
-                a = zone_code(z0, r_r, r_a, r_s)
-                b = zone_code(z1, r_r, r_a, r_s)
-                if a >= 0 and b >= 0:
-                    counts[a, b] += 2  # the pair seen from i and from j: two neighbour-steps
+def _nearest(z, n_ngb, member):
+    """member[i, j] = True for the n_ngb robots j nearest to i, z (N, N); z[i, i] is ignored."""
+    n = z.shape[0]
+    member[:] = False
+    row = np.empty(n)
+    for i in range(n):
+        row[:] = z[i]
+        row[i] = np.inf
+        order = np.argsort(row, kind="mergesort")  # stable: ties go to the lower index
+        for r in range(n_ngb):
+            member[i, order[r]] = True
+
+
+@nb.njit(cache=True)
+def _count_step(z0, z1, near0, near1, r_r, r_a, counts, occupancy):
+    """Add one step's transitions to counts (3, 3) and the zone counts of each robot's N_ngb
+    nearest at k to occupancy (3,); z0, z1 (N, N) distances at k and k + 1, near0, near1 the
+    matching :func:`_nearest` sets."""
+    n = z0.shape[0]
+    for i in range(n):
+        for j in range(n):
+            if not near0[i, j]:
+                continue
+            a = zone_code(z0[i, j], r_r, r_a)
+            occupancy[a] += 1
+            if near1[i, j]:
+                counts[a, zone_code(z1[i, j], r_r, r_a)] += 1
+
+
+@nb.njit(cache=True)
+def _distances(xy, out):
+    """out[i, j] = |xy[j] - xy[i]|, xy (N, 2)."""
+    n = xy.shape[0]
+    for i in range(n):
+        for j in range(n):
+            out[i, j] = np.hypot(xy[j, 0] - xy[i, 0], xy[j, 1] - xy[i, 1])
+
+
+@nb.njit(cache=True)
+def _count_run(xy, k_start, n_ngb, r_r, r_a, counts, occupancy):
+    """:func:`_count_step` over steps k_start .. S-1 of one run, xy (S+1, N, 2); each step's
+    distances and nearest sets are computed once and kept for the next step."""
+    n = xy.shape[1]
+    z0, z1 = np.empty((n, n)), np.empty((n, n))
+    near0, near1 = np.empty((n, n), dtype=np.bool_), np.empty((n, n), dtype=np.bool_)
+    _distances(xy[k_start], z0)
+    _nearest(z0, n_ngb, near0)
+    for k in range(k_start, xy.shape[0] - 1):
+        _distances(xy[k + 1], z1)
+        _nearest(z1, n_ngb, near1)
+        _count_step(z0, z1, near0, near1, r_r, r_a, counts, occupancy)
+        z0, z1 = z1, z0
+        near0, near1 = near1, near0
+
+
+def _check_population(n_robots: int, n_ngb: int) -> None:
+    if not 1 <= n_ngb <= n_robots - 1:
+        raise ValueError(f"N_ngb must be in [1, N - 1] = [1, {n_robots - 1}], got {n_ngb}")
+
+
+def population_counts(
+    distances: np.ndarray, n_ngb: int, D: float, eps: float, k_start: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """(3 x 3 transition counts, 3 zone counts) of the N_ngb-nearest population.
+
+    ``distances`` (S+1, N, N) in m, one matrix per step (the diagonal is ignored); counts[X, Y]
+    are the neighbour-steps from zone X (row: R, F, A) at k to Y at k + 1, k >= k_start, of
+    neighbours nearest at both steps; the zone counts sum each robot's N_ngb nearest at k per zone.
+    """
+    z = np.ascontiguousarray(distances, dtype=np.float64)
+    if z.ndim != 3 or z.shape[1] != z.shape[2]:
+        raise ValueError(f"distances must have shape (steps, N, N), got {z.shape}")
+    _check_population(z.shape[1], n_ngb)
+    counts = np.zeros((3, 3), dtype=np.int64)
+    occupancy = np.zeros(3, dtype=np.int64)
+    near = np.empty((z.shape[0], z.shape[1], z.shape[1]), dtype=np.bool_)
+    for k in range(int(k_start), z.shape[0]):
+        _nearest(z[k], int(n_ngb), near[k])
+    for k in range(int(k_start), z.shape[0] - 1):
+        _count_step(z[k], z[k + 1], near[k], near[k + 1], D - eps, D + eps, counts, occupancy)
+    return counts, occupancy
 
 
 def transition_counts(
-    poses: np.ndarray, D: float, eps: float, R_S: float, k_start: int
-) -> np.ndarray:
-    """3 x 3 counts from zone X (row: R, F, A) to zone Y (column); poses (R, S+1, N, 3)."""
-    counts = np.zeros((3, 3), dtype=np.int64)
+    poses: np.ndarray, n_ngb: int, D: float, eps: float, k_start: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`population_counts` of uM-A runs, poses (R, S+1, N, 3), summed over runs."""
     xy = np.ascontiguousarray(np.asarray(poses, dtype=np.float64)[..., :2])
+    _check_population(xy.shape[2], n_ngb)
+    counts = np.zeros((3, 3), dtype=np.int64)
+    occupancy = np.zeros(3, dtype=np.int64)
     for run in range(xy.shape[0]):
-        _count_transitions(xy[run], int(k_start), D - eps, D + eps, R_S, counts)
-    return counts
+        _count_run(xy[run], int(k_start), int(n_ngb), D - eps, D + eps, counts, occupancy)
+    return counts, occupancy
+
+
+def mean_occupancy(occupancy: np.ndarray, n_ngb: int) -> np.ndarray:
+    """Mean number of a robot's N_ngb nearest in zones R, F, A: zone counts / robot-steps."""
+    occupancy = np.asarray(occupancy, dtype=np.float64)
+    total = occupancy.sum()
+    if total == 0:
+        return np.full(3, np.nan)
+    return n_ngb * occupancy / total
+
+
+def stationary_counts(p, n_ngb: int) -> np.ndarray:
+    """Stationary mean zone counts (R, F, A) of the uM-C chains with p = (p_RF, p_FR, p_FA, p_AF).
+
+    Each of the N_ngb neighbours moves on its own between R <-> F <-> A, so the counts' stationary
+    mean is N_ngb times the stationary law of that chain: pi_R p_RF = pi_F p_FR and
+    pi_A p_AF = pi_F p_FA (detailed balance of a birth-death chain). NaN when p_R-F or p_A-F is
+    not positive (a zone never left, or never visited, has no such law).
+    """
+    p_rf, p_fr, p_fa, p_af = (float(v) for v in p)
+    if not (p_rf > 0 and p_af > 0):
+        return np.full(3, np.nan)
+    weights = np.array([p_fr / p_rf, 1.0, p_fa / p_af])
+    return n_ngb * weights / weights.sum()
 
 
 def mean_speed(poses: np.ndarray, dt: float, k_start: int) -> float:
@@ -98,20 +198,27 @@ def fit_transitions(
 ) -> pd.DataFrame:
     """Table 1 column of one N and trajectory: one row per (source, target) zone pair, counts, p.
 
-    ``speed`` (the same in every row) is the mean robot speed over k >= k_start, V of eq. 8.
+    The population is each robot's N_ngb nearest (eq. 18 with R_w = R_S). ``occupancy`` is the
+    population's mean count of neighbours in the source zone per robot and step (the three sum
+    to N_ngb); ``speed`` (the same in every row) is the mean robot speed over k >= k_start, V of
+    eq. 8.
     """
-    counts = transition_counts(poses, D, eps, R_S, k_start)
+    n_ngb = n_neighbours(n_robots, D, R_S)
+    counts, occupancy = transition_counts(poses, n_ngb, D, eps, k_start)
     p = probabilities(counts)
+    mean_counts = mean_occupancy(occupancy, n_ngb)
     speed = mean_speed(poses, dt, k_start)
     rows = [
         {
             "traj": traj,
             "n": n_robots,
+            "n_ngb": n_ngb,
             "source": a,
             "target": b,
             "count": int(counts[i, j]),
             "total": int(counts[i].sum()),
             "p": float(p[i, j]),
+            "occupancy": float(mean_counts[i]),
             "speed": speed,
         }
         for i, a in enumerate(ZONES)
@@ -133,7 +240,8 @@ def recorded_probabilities(table: pd.DataFrame, n_robots: int, traj: str = "eigh
 
 
 def table1(table: pd.DataFrame, traj: str = "eight") -> pd.DataFrame:
-    """Table 1 layout: rows p_R-F, p_F-R, p_F-A, p_A-F (and their counts, and V), columns N."""
+    """Table 1 layout, columns N: rows p_R-F, p_F-R, p_F-A, p_A-F, their counts, V, N_ngb, and per
+    zone the population's mean count in uM-A beside the chains' stationary mean count."""
     out = {}
     for n, sub in table[table["traj"] == traj].groupby("n"):
         lookup = {(r.source, r.target): r for r in sub.itertuples()}
@@ -145,5 +253,11 @@ def table1(table: pd.DataFrame, traj: str = "eight") -> pd.DataFrame:
             col[f"count_{t}"] = f"{r.count}/{r.total}"
         col["count_R-A+A-R"] = int(lookup[("R", "A")].count + lookup[("A", "R")].count)
         col["V [m/s]"] = sub["speed"].iloc[0]
+        n_ngb = int(sub["n_ngb"].iloc[0])
+        col["N_ngb"] = n_ngb
+        stationary = stationary_counts([col[f"p_{t}"] for t in TRANSITIONS], n_ngb)
+        for z, chains in zip(ZONES, stationary, strict=True):
+            col[f"N_{z} uM-A"] = lookup[(z, z)].occupancy
+            col[f"N_{z} chains"] = chains
         out[f"N={n}"] = col
     return pd.DataFrame(out)
