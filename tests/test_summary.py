@@ -170,6 +170,40 @@ def test_sensitivity_claim_needs_urm_to_degrade_most_with_k():
     assert status_of(summary.conclusions(shrinks), "k in the metric") == summary.NOT_REPRODUCED
 
 
+def test_a_csv_table_gets_headers_and_4_significant_digits():
+    """Table 1 as read from its CSV: the blank header of the row labels ('Unnamed: 0') becomes
+    'quantity', numbers read as text (the column mixes them with counts) get 4 significant
+    digits, the counts stay as they are."""
+    csv = pd.DataFrame(
+        {
+            "Unnamed: 0": ["p_R-F", "count_R-F", "V [m/s]"],
+            "N=4": [np.nan, "0/0", "0.15702648449445025"],
+            "N=10": ["0.48677248677248675", "368/756", "0.180975494628373"],
+        }
+    )
+    table = summary.markdown_table(summary.tidy_table(csv))
+    assert table == (
+        "| quantity | N=4 | N=10 |\n"
+        "|---|---|---|\n"
+        "| p_R-F | – | 0.4868 |\n"
+        "| count_R-F | 0/0 | 368/756 |\n"
+        "| V [m/s] | 0.157 | 0.181 |\n"
+    )
+
+
+def test_a_table_indexed_by_its_row_labels_keeps_them():
+    indexed = pd.DataFrame({"N=4": [0.123456]}, index=pd.Index(["p_F-R"], name="p"))
+    assert summary.markdown_table(summary.tidy_table(indexed)).splitlines() == [
+        "| p | N=4 |",
+        "|---|---|",
+        "| p_F-R | 0.1235 |",
+    ]
+    unnamed = pd.DataFrame({"N=4": [1.0]}, index=["p_F-R"])
+    assert summary.markdown_table(summary.tidy_table(unnamed)).splitlines()[0] == (
+        "| quantity | N=4 |"
+    )
+
+
 def test_pipes_inside_cells_are_escaped():
     text = summary.markdown_table(pd.DataFrame({"criterion": ["|a - b| < 1"]}))
     assert text.splitlines()[2] == "| \\|a - b\\| < 1 |"
@@ -196,6 +230,8 @@ def assert_well_formed(tables):
     for table in tables:
         header, rule, *rows = table
         assert len(header) >= 1 and rule == ["---"] * len(header), (header, rule)
+        assert all(header), header  # every column has a header
+        assert not any(h.startswith("Unnamed") for h in header), header
         assert rows, header
         for row in rows:
             assert len(row) == len(header), (header, row)
@@ -231,7 +267,11 @@ def test_summary_of_every_model_has_well_formed_tables():
         speedups=speedups(speed),
         sensitivity=stats.sensitivity(errors, 20, [3, 5, 19]),
         models=list(models),
-        extra_tables={"Table 1: test": pd.DataFrame({"p": [0.1, 0.2], "q": ["a|b", "c"]})},
+        extra_tables={
+            "Table 1: test": pd.DataFrame(
+                {"Unnamed: 0": ["x", "y"], "p": ["0.123456789", "0.2"], "q": ["a|b", "c"]}
+            )
+        },
     )
     concl = summary.conclusions(inp)
     assert not (concl["status"] == summary.NOT_AVAILABLE).any(), concl

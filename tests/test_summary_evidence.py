@@ -39,6 +39,7 @@ def evidence(module, inp, claim_start):
     "value, cell",
     [
         (0.0, "0"),  # zero is not written in scientific notation
+        (-0.0, "0"),
         (1.0, "1"),
         (0.5, "0.5"),
         (0.001, "0.001"),  # the smallest plain number
@@ -46,15 +47,20 @@ def evidence(module, inp, claim_start):
         (-0.000999, "-9.99e-04"),
         (1234.5678, "1235"),  # 4 significant digits
         (9999.0, "9999"),
-        (10000.0, "10,000"),  # from 1e4 on: whole numbers with thousands separators
-        (12345.6, "12,346"),
-        (999999999.0, "999,999,999"),
-        (1e9, "1.00e+09"),  # from 1e9 on: scientific notation
+        (0.00099996, "0.001"),  # rounds to 4 digits first: a plain number
+        (9999.6, "10,000"),  # rounds up into the separated range
+        (10000.0, "10,000"),  # from 1e4 on: 4 significant digits with thousands separators
+        (12345.6, "12,350"),
+        (-309449.0, "-309,400"),
+        (999_949_999.0, "999,900,000"),
+        (999_999_999.0, "1.00e+09"),  # rounds to 1e9: scientific notation from there on
+        (1e9, "1.00e+09"),
         (np.float32(0.25), "0.25"),  # numpy floats are numbers too
         (np.inf, "inf"),  # an infinite speed-up (zero wall time) is shown as such
         (-np.inf, "-inf"),
         (np.nan, "–"),  # a missing value is a dash
         (7, "7"),  # integers and text as they are
+        (33048, "33048"),
         ("x", "x"),
     ],
 )
@@ -176,7 +182,7 @@ def test_speedup_evidence_at_the_common_n(fresh):
 
 @pytest.mark.parametrize(
     "value, status, shown",
-    [(12345.0, summary.REPRODUCED, "12,345"), (999.0, summary.NOT_REPRODUCED, "999")],
+    [(12345.0, summary.REPRODUCED, "12,340"), (999.0, summary.NOT_REPRODUCED, "999")],
 )
 def test_speedup_evidence_of_a_single_model(fresh, value, status, shown):
     """One model's speed-up per N, with the verdict of its criterion (>= 1000)."""

@@ -42,12 +42,17 @@ class Inputs:
 
 
 def _fmt(v) -> str:
+    """A cell: floats to 4 significant digits (3 in scientific notation below 1e-3 and from 1e9
+    on, thousands separated from 1e4 on), NaN as a dash; integers and text as they are."""
     if isinstance(v, (float, np.floating)):
         if not np.isfinite(v):
             return "–" if np.isnan(v) else str(v)
-        if v != 0 and (abs(v) < 1e-3 or abs(v) >= 1e9):
+        if v == 0:
+            return "0"
+        rounded = float(f"{v:.4g}")
+        if abs(rounded) < 1e-3 or abs(rounded) >= 1e9:
             return f"{v:.2e}"
-        return f"{v:,.0f}" if abs(v) >= 1e4 else f"{v:.4g}"
+        return f"{rounded:,.0f}" if abs(rounded) >= 1e4 else f"{v:.4g}"
     return str(v)
 
 
@@ -60,6 +65,32 @@ def markdown_table(df: pd.DataFrame) -> str:
     for row in df.itertuples(index=False):
         lines.append("| " + " | ".join(_fmt(v).replace("|", "\\|") for v in row) + " |")
     return "\n".join(lines) + "\n"
+
+
+def _number_or_text(v):
+    """A number written as text (as a CSV column mixing numbers and counts such as '68/8420' is
+    read) made a number again, so that it is printed to 4 significant digits."""
+    if isinstance(v, str):
+        try:
+            return float(v)
+        except ValueError:
+            return v
+    return v
+
+
+def _header(name) -> str:
+    """A column's header; a blank one (pandas' 'Unnamed: 0' of a CSV's index column, or the
+    'index' of an unnamed index) is the row labels: 'quantity'."""
+    name = str(name)
+    return "quantity" if name.startswith("Unnamed:") or name in ("", "index") else name
+
+
+def tidy_table(df: pd.DataFrame) -> pd.DataFrame:
+    """An extra table (Table 1, Table 2, ...) ready to print: row labels of the index kept as a
+    column, every column with a header, and numbers stored as text made numbers."""
+    out = df.copy() if isinstance(df.index, pd.RangeIndex) else df.reset_index()
+    out.columns = [_header(c) for c in out.columns]
+    return out.apply(lambda column: column.map(_number_or_text))
 
 
 def table3_markdown(speedups: pd.DataFrame) -> str:
@@ -407,7 +438,7 @@ def build_summary(inp: Inputs) -> str:
     out.append(table3_markdown(inp.speedups))
     for name, table in (inp.extra_tables or {}).items():
         out.append(f"## {name}\n")
-        out.append(markdown_table(table))
+        out.append(markdown_table(tidy_table(table)))
     sens_n = sorted(inp.sensitivity["n"].unique())
     out.append(
         f"## Section 6: sensitivity to k (N = {', '.join(map(str, sens_n))})\n"
