@@ -1,6 +1,9 @@
-"""results/summary.md builds from small synthetic inputs, and marks each conclusion correctly."""
+"""results/summary.md builds from small synthetic inputs, and judges each of the paper's claims
+by its direction and magnitude tests: every claim is tried on one input just inside and one just
+outside each of its two criteria, with the verdict and the cause asserted."""
 
 import re
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -8,12 +11,14 @@ import pytest
 from synthetic_runs import per_run_table
 
 from flockpipe import stats, summary
-from flockpipe.speedups import SPEEDUP_COLUMNS
+from flockpipe.speedups import PAPER_SPEEDUPS, SPEEDUP_COLUMNS
+from flockpipe.summary import DIFFERS, NOT_AVAILABLE, NOT_REPRODUCED, REPRODUCED
 
 SMALL = {"ns": (4, 10, 20), "sens_n": 20, "n_runs": 12, "sd": 0.005}
 
 
-def speedups(values):
+def speedups(values, paper=None):
+    """A speed-up table: ``values`` and ``paper`` map (model, N) to our and the paper's figure."""
     rows = [
         {
             "model": m,
@@ -21,83 +26,120 @@ def speedups(values):
             "steps": 2400,
             "warmup_s": 0.1,
             "wall_s": 120 / v,
+            "cpu_s": 120 / v,
             "speedup": v,
-            "paper_speedup": np.nan,
+            "paper_speedup": (paper or {}).get((m, n), np.nan),
         }
         for (m, n), v in values.items()
     ]
     return pd.DataFrame(rows, columns=list(SPEEDUP_COLUMNS))
 
 
-@pytest.fixture(scope="module")
-def inputs():
-    # uM-A within 0.01 of sub-uM; nokin clearly shifted from uM-A; uM-R far off and widest
-    per_run = per_run_table(
-        {"submicro": 0.0, "mma": 0.01, "mma-nokin": 0.03, "mmr-gmm": 0.2},
-        **SMALL,
-        sd_of={"mmr-gmm": 0.05},
-    )
+def every_model_inputs(**kw):
+    """Synthetic runs of every model (uM-R widest), with the paper's Table 3 as our speed-ups."""
+    models = {
+        "submicro": 0.0,
+        "submicro-kin": 0.0,
+        "mma": 0.01,
+        "mma-nokin": 0.03,
+        "mmr-gmm": 0.2,
+        "mmr-lattice": 0.05,
+        "mmc-recorded": 0.02,
+        "mmc-geometric": 0.04,
+        "meanfield": 0.02,
+    }
+    per_run = per_run_table(models, **SMALL, sd_of={"mmr-gmm": 0.05})
     errors = stats.model_errors(per_run)
-    speed = {}
-    for n in (4, 10, 20):
-        speed |= {
-            ("submicro", n): 20 / n,
-            ("mma", n): 400 / n,
-            ("mma-nokin", n): 530 / n,
-            ("mmr-gmm", n): 1000.0,
-        }
+    table3 = {(m, n): float(v) for m, by_n in PAPER_SPEEDUPS.items() for n, v in by_n.items()}
+    table3 |= {("mma-nokin", n): v / 0.75 for (m, n), v in table3.items() if m == "mma"}
     return summary.Inputs(
         errors=errors,
         kinematics=stats.kinematics_test(per_run),
-        speedups=speedups(speed),
+        speedups=speedups(table3),
         sensitivity=stats.sensitivity(errors, 20, [3, 5, 19]),
-        models=["submicro", "mma", "mma-nokin", "mmr-gmm"],
-        extra_tables={"Table 1: test": pd.DataFrame({"p": [0.1, 0.2]})},
+        models=list(models),
+        **kw,
     )
 
 
-def status_of(concl, claim_start):
-    row = concl[concl["claim"].str.startswith(claim_start)]
-    assert len(row) == 1, claim_start
-    return row["status"].iloc[0]
+CLAIM_NAMES = [
+    "kinematics-significant",
+    "kinematics-cost",
+    "mma-matches",
+    "calibrated-match",
+    "geometric-similar",
+    "mmr-precision",
+    "submicro-scales-badly",
+    "kinematic-mode-gain",
+    "mma-one-order",
+    "mmr-further",
+    "mmc-four-orders",
+    "k-sensitivity",
+]
+BEYOND_NAMES = ["meanfield", "lattice-md"]
 
 
-def test_conclusions_are_marked_from_the_numbers(inputs):
-    concl = summary.conclusions(inputs)
-    assert len(concl) == len(summary.CLAIMS)
-    assert status_of(concl, "Modelling kinematics") == summary.REPRODUCED
-    assert status_of(concl, "uM-A matches the sub-uM") == summary.REPRODUCED
-    assert status_of(concl, "The sub-uM vs uM-A discrepancy") == summary.NOT_REPRODUCED
-    assert status_of(concl, "Omitting kinematics") == summary.REPRODUCED  # 1 - 400/530 = 25 %
-    assert status_of(concl, "uM-R has the highest") == summary.REPRODUCED
-    assert status_of(concl, "uM-A is about one order") == summary.REPRODUCED
-    assert status_of(concl, "uM-R's gain over uM-A grows") == summary.REPRODUCED
-    # uM-C and the mean field were not run
-    assert status_of(concl, "Calibrated uM-R and uM-C") == summary.NOT_AVAILABLE
-    assert status_of(concl, "Speed-ups order") == summary.NOT_AVAILABLE
-    assert status_of(concl, "A macroscopic") == summary.NOT_AVAILABLE
-    # every conclusion carries the numbers behind it
-    assert concl["evidence"].str.len().min() > 10
+def test_claims_are_built_per_call_with_their_quotes_and_models():
+    """claims() builds a new table at each call (no table at import), one claim per name; each
+    quotes its sentence, names its models and states both criteria."""
+    first, second = summary.claims(), summary.claims()
+    assert [c.name for c in first] == CLAIM_NAMES
+    assert [c.name for c in summary.beyond_the_paper()] == BEYOND_NAMES
+    assert first[0] is not second[0]
+    for c in first + summary.beyond_the_paper():
+        assert c.quote and all(len(q) > 20 for q in c.quote), c.name
+        assert c.models and c.direction and c.magnitude, c.name
 
 
-def test_a_far_off_model_is_not_reproduced(inputs):
-    per_run = per_run_table({"mma": 0.0, "mmr-gmm": 0.2, "mmc-recorded": 0.0}, **SMALL)
-    inp = summary.Inputs(
-        errors=stats.model_errors(per_run),
-        kinematics=inputs.kinematics,
-        speedups=inputs.speedups,
-        sensitivity=inputs.sensitivity,
-        models=["mma", "mmr-gmm", "mmc-recorded"],
-    )
-    concl = summary.conclusions(inp)
-    assert status_of(concl, "Calibrated uM-R and uM-C") == summary.NOT_REPRODUCED
+def test_section6_claims_concern_the_gmm_and_recorded_variants():
+    """Section 6's uM-R is the GMM variant and its uM-C the recorded one: the lattice and the
+    geometric variants are rivals of no Section 6 claim (only of 'geometric reasoning')."""
+    for c in summary.claims():
+        if c.name != "geometric-similar":
+            assert not {"mmr-lattice", "mmc-geometric", "meanfield"} & set(c.models), c.name
 
 
-def test_summary_markdown_has_every_section(inputs):
-    text = summary.build_summary(inputs)
+# --- the paper's own evidence passes each criterion it reports -------------------------------
+
+SPEED_CLAIMS = [
+    "submicro-scales-badly",
+    "kinematic-mode-gain",
+    "mma-one-order",
+    "mmr-further",
+    "mmc-four-orders",
+]
+
+
+@pytest.mark.parametrize("name", SPEED_CLAIMS)
+def test_the_papers_table3_reproduces_every_speedup_claim(name):
+    """Table 3 of the paper, taken as our speed-ups, passes every speed-up claim: the paper does
+    not find every effect at every N (the kinematic mode gains nothing at N = 40 and 100; uM-A is
+    200x faster than sub-uM at N = 100), and the criteria say 'at most N'."""
+    table3 = {(m, n): float(v) for m, by_n in PAPER_SPEEDUPS.items() for n, v in by_n.items()}
+    assert verdict(claim_inputs(speed=table3), name) == (REPRODUCED, "–")
+
+
+# --- the document ----------------------------------------------------------------------------
+
+
+def test_conclusions_table_has_a_row_per_claim():
+    concl = summary.conclusions(every_model_inputs())
+    assert list(concl.columns) == list(summary.CLAIM_COLUMNS)
+    assert len(concl) == len(CLAIM_NAMES)
+    assert set(concl["verdict"]) <= set(summary.VERDICTS)
+    assert not (concl["verdict"] == NOT_AVAILABLE).any(), concl
+    assert concl["the paper says"].str.startswith("“").all()
+    assert (concl.loc[concl["verdict"] == REPRODUCED, "cause"] == "–").all()
+    assert (concl.loc[concl["verdict"] != REPRODUCED, "cause"].str.len() > 20).all()
+
+
+def test_summary_markdown_has_every_section():
+    inp = every_model_inputs(extra_tables={"Table 1: test": pd.DataFrame({"p": [0.1, 0.2]})})
+    text = summary.build_summary(inp)
     for heading in (
         "## Models",
         "## Conclusions of the paper",
+        "## Beyond the paper (not counted)",
         "## Section 3.2",
         "## Table 3",
         "## Table 1: test",
@@ -105,12 +147,29 @@ def test_summary_markdown_has_every_section(inputs):
         "## Model errors",
     ):
         assert heading in text
-    assert "| meanfield | mean field | not available |" in text
+    assert "| meanfield | mean field | available |" in text
     assert "| mma | µM-A | available |" in text
-    assert "x 100 |" in text  # uM-A at N = 4: 400 / 4
+    assert "x 200 |" in text  # uM-A at N = 4 in Table 3
     tables = markdown_tables(text)
-    assert len(tables) == 7  # models, conclusions, 3.2, Table 3, Table 1: test, 6, errors
+    assert len(tables) == 8  # models, conclusions, beyond, 3.2, Table 3, Table 1, 6, errors
     assert_well_formed(tables)
+    assert tables[1][0] == list(summary.CLAIM_COLUMNS)
+    assert len(tables[1]) == 2 + len(CLAIM_NAMES)
+    assert len(tables[2]) == 2 + len(BEYOND_NAMES)
+
+
+def test_beyond_the_paper_is_not_counted():
+    """A reproduced mean field adds nothing to 'N of M reproduced', and no row of the paper's
+    conclusions is about it."""
+    rows = [match_row("meanfield", n, "md", 0.5, 0.5) for n in (4, 10)]
+    rows += [match_row("mmc-recorded", n, "md", 0.5, 0.5) for n in (4, 10)]
+    inp = claim_inputs(errors=rows)
+    assert verdict(inp, "meanfield") == (REPRODUCED, "–")
+    text = summary.build_summary(inp)
+    assert f"## Conclusions of the paper (0 of {len(CLAIM_NAMES)} reproduced)" in text
+    beyond = summary.judged(inp, summary.beyond_the_paper())
+    assert list(beyond["verdict"]) == [REPRODUCED, NOT_AVAILABLE]
+    assert "mean field" not in " ".join(summary.conclusions(inp)["models"])
 
 
 def test_summary_builds_when_nothing_is_available():
@@ -120,8 +179,9 @@ def test_summary_builds_when_nothing_is_available():
     )
     text = summary.build_summary(inp)
     concl = summary.conclusions(inp)
-    assert (concl["status"] == summary.NOT_AVAILABLE).all()
-    assert "0 of" in text
+    assert (concl["verdict"] == NOT_AVAILABLE).all()
+    assert f"0 of {len(CLAIM_NAMES)} reproduced" in text
+    assert_well_formed(markdown_tables(text))
 
 
 def test_markdown_table_formats_numbers():
@@ -133,41 +193,13 @@ def test_markdown_table_formats_numbers():
 
 
 def test_table3_markdown_puts_the_paper_beside_ours():
-    df = pd.DataFrame(
-        {
-            "model": ["mma"],
-            "n": [4],
-            "steps": [2400],
-            "warmup_s": [0.1],
-            "wall_s": [0.5],
-            "speedup": [240.0],
-            "paper_speedup": [200.0],
-        }
-    )
+    df = speedups({("mma", 4): 240.0}, paper={("mma", 4): 200.0})
     assert "| 4 | x 240 (paper x 200) |" in summary.table3_markdown(df)
 
 
-def test_sensitivity_claim_needs_urm_to_degrade_most_with_k():
-    per_run = per_run_table({"submicro": 0.0, "mma": 0.01, "mmr-gmm": 0.3}, **SMALL)
-    is_mmr = per_run["model"] == "mmr-gmm"
-    models = ["submicro", "mma", "mmr-gmm"]
-
-    def inputs_with_mmr_trend(slope):
-        runs = per_run.copy()
-        for metric in ("mc", "md"):
-            runs.loc[is_mmr, metric] += slope * runs.loc[is_mmr, "k"]
-        errors = stats.model_errors(runs)
-        return summary.Inputs(
-            errors=errors,
-            kinematics=errors.iloc[:0],
-            speedups=speedups({}),
-            sensitivity=stats.sensitivity(errors, 20, [3, 5, 19]),
-            models=models,
-        )
-
-    grows, shrinks = inputs_with_mmr_trend(0.01), inputs_with_mmr_trend(-0.01)
-    assert status_of(summary.conclusions(grows), "k in the metric") == summary.REPRODUCED
-    assert status_of(summary.conclusions(shrinks), "k in the metric") == summary.NOT_REPRODUCED
+def test_pipes_inside_cells_are_escaped():
+    text = summary.markdown_table(pd.DataFrame({"criterion": ["|a - b| < 1"]}))
+    assert text.splitlines()[2] == "| \\|a - b\\| < 1 |"
 
 
 def test_a_csv_table_gets_headers_and_4_significant_digits():
@@ -202,11 +234,6 @@ def test_a_table_indexed_by_its_row_labels_keeps_them():
     assert summary.markdown_table(summary.tidy_table(unnamed)).splitlines()[0] == (
         "| quantity | N=4 |"
     )
-
-
-def test_pipes_inside_cells_are_escaped():
-    text = summary.markdown_table(pd.DataFrame({"criterion": ["|a - b| < 1"]}))
-    assert text.splitlines()[2] == "| \\|a - b\\| < 1 |"
 
 
 # --- Markdown tables: every row has as many cells as its header ------------------------------
@@ -244,48 +271,20 @@ def test_markdown_table_cells_are_counted_with_escaped_pipes():
         assert_well_formed([[["a", "b"], ["---", "---"], ["1", "2", "3"]]])
 
 
-def test_summary_of_every_model_has_well_formed_tables():
-    """With every model present, every claim's evidence is written (pipes included), and every
-    table row still has its header's cell count."""
-    models = {
-        "submicro": 0.0,
-        "submicro-kin": 0.0,
-        "mma": 0.01,
-        "mma-nokin": 0.03,
-        "mmr-gmm": 0.2,
-        "mmr-lattice": 0.05,
-        "mmc-recorded": 0.02,
-        "mmc-geometric": 0.04,
-        "meanfield": 0.02,
-    }
-    per_run = per_run_table(models, **SMALL, sd_of={"mmr-gmm": 0.05})
-    errors = stats.model_errors(per_run)
-    speed = {(m, n): (i + 1) * 100.0 / n for i, m in enumerate(models) for n in SMALL["ns"]}
-    inp = summary.Inputs(
-        errors=errors,
-        kinematics=stats.kinematics_test(per_run),
-        speedups=speedups(speed),
-        sensitivity=stats.sensitivity(errors, 20, [3, 5, 19]),
-        models=list(models),
-        extra_tables={
-            "Table 1: test": pd.DataFrame(
-                {"Unnamed: 0": ["x", "y"], "p": ["0.123456789", "0.2"], "q": ["a|b", "c"]}
-            )
-        },
-    )
-    concl = summary.conclusions(inp)
-    assert not (concl["status"] == summary.NOT_AVAILABLE).any(), concl
-    text = summary.build_summary(inp)
-    assert "\\|sub-uM - uM-A\\|" in text  # evidence with pipes, escaped
-    tables = markdown_tables(text)
-    assert len(tables) == 7
-    assert_well_formed(tables)
-    conclusions_table = tables[1]
-    assert conclusions_table[0] == ["section", "claim", "criterion", "status", "evidence"]
-    assert len(conclusions_table) == 2 + len(summary.CLAIMS)
+def test_no_table_cell_has_more_than_4_significant_digits():
+    """Every number in every table of a full summary, Table 1 from its CSV included, has at most
+    4 significant digits (integers such as N, k and counts excepted)."""
+    csv = pd.DataFrame({"Unnamed: 0": ["p"], "N=4": ["0.48677248677248675"]})
+    text = summary.build_summary(every_model_inputs(extra_tables={"Table 1": csv}))
+    for table in markdown_tables(text):
+        for row in table[2:]:
+            for cell in row:
+                for number in re.findall(r"\d[\d,]*\.\d+(?:e[+-]\d+)?", cell):
+                    digits = re.sub(r"e.*", "", number).replace(",", "").replace(".", "")
+                    assert len(digits.lstrip("0")) <= 4, (cell, number)
 
 
-# --- each claim at the boundary of its criterion: one input just inside, one just outside ----
+# --- each claim at the boundary of its criteria ----------------------------------------------
 
 TOL = {"mc": 0.0625, "md": 0.125}  # binary fractions: a boundary value is exactly the tolerance
 COLUMNS = list(stats.COMPARISON_COLUMNS)
@@ -301,10 +300,10 @@ def down(x):
     return float(np.nextafter(x, -np.inf))
 
 
-def comparison_row(model, n, metric, abs_error=0.0, **fields):
+def comparison_row(model, n, metric, error=0.0, **fields):
     """One row of a comparison table (stats.compare): ``model`` against its reference."""
     mean_model = fields.pop("mean_model", 0.5)
-    mean_ref = mean_model - abs_error
+    mean_ref = mean_model - error
     row = {
         "model": model,
         "reference": stats.REFERENCES.get(model, "submicro"),
@@ -318,9 +317,9 @@ def comparison_row(model, n, metric, abs_error=0.0, **fields):
         "std_model": 0.01,
         "mean_ref": mean_ref,
         "std_ref": 0.01,
-        "error": abs_error,
-        "abs_error": abs_error,
-        "rel_error": abs_error / abs(mean_ref) if mean_ref else np.nan,
+        "error": error,
+        "abs_error": abs(error),
+        "rel_error": error / abs(mean_ref) if mean_ref else np.nan,
         "u": 50.0,
         "p": 0.5,
     }
@@ -328,15 +327,20 @@ def comparison_row(model, n, metric, abs_error=0.0, **fields):
     return row
 
 
+def match_row(model, n, metric, mean_model, mean_ref, **fields):
+    """A comparison row with the two means given (error = their difference)."""
+    return comparison_row(model, n, metric, mean_model - mean_ref, mean_model=mean_model, **fields)
+
+
 def table(rows):
     return pd.DataFrame(rows, columns=COLUMNS)
 
 
-def claim_inputs(errors=(), kinematics=(), speed=None, sensitivity=(), **kw):
+def claim_inputs(errors=(), kinematics=(), speed=None, sensitivity=(), paper=None, **kw):
     return summary.Inputs(
         errors=table(list(errors)),
         kinematics=table(list(kinematics)),
-        speedups=speedups(speed or {}),
+        speedups=speedups(speed or {}, paper),
         sensitivity=table(list(sensitivity)),
         models=[],
         tol=TOL,
@@ -344,77 +348,114 @@ def claim_inputs(errors=(), kinematics=(), speed=None, sensitivity=(), **kw):
     )
 
 
-def verdict(inp, claim_start):
-    return status_of(summary.conclusions(inp), claim_start)
+def judge(inp, name):
+    """The verdict of the claim (or result beyond the paper) called ``name``."""
+    (claim,) = [c for c in summary.claims() + summary.beyond_the_paper() if c.name == name]
+    return claim.judge(inp)
 
 
-def flips(claim_start, make, inside, outside):
-    """The claim is reproduced on make(inside) and not reproduced on make(outside)."""
-    assert verdict(make(inside), claim_start) == summary.REPRODUCED, inside
-    assert verdict(make(outside), claim_start) == summary.NOT_REPRODUCED, outside
+def verdict(inp, name):
+    """(status, cause) of the claim called ``name``."""
+    v = judge(inp, name)
+    return v.status, v.cause
 
 
-def test_every_claim_has_a_boundary_test():
-    tested = {
-        "Modelling kinematics",
-        "The sub-uM vs uM-A discrepancy",
-        "Omitting kinematics",
-        "uM-A matches the sub-uM",
-        "Calibrated uM-R and uM-C",
-        "Geometric reasoning",
-        "uM-R has the highest",
-        "Speed-ups order",
-        "sub-uM kinematic mode",
-        "uM-A is about one order",
-        "uM-R's gain over uM-A grows",
-        "uM-C reaches speed-ups",
-        "k in the metric",
-        "A macroscopic",
-    }
-    claims = [c[1] for c in summary.CLAIMS]
-    assert len(claims) == len(tested)
-    for start in tested:
-        assert sum(c.startswith(start) for c in claims) == 1, start
+def flips(name, make, inside, outside, expected, inside_status=REPRODUCED):
+    """Just inside the criterion, ``make(inside)`` gets ``inside_status`` (reproduced, or
+    differing in magnitude where the other test cannot hold at the same boundary); just outside,
+    ``make(outside)`` gets ``expected``: (status, cause)."""
+    assert judge(make(inside), name).status == inside_status, inside
+    assert verdict(make(outside), name) == expected, outside
 
 
-def test_kinematics_significance_at_alpha():
-    """p < alpha on M_c at every N; p = alpha is not significant; M_d's p is not looked at."""
-
-    def make(p):
-        rows = [
-            comparison_row("mma-nokin", 4, "mc", p=0.001, reference="mma"),
-            comparison_row("mma-nokin", 10, "mc", p=p, reference="mma"),
-            comparison_row("mma-nokin", 10, "md", p=0.9, reference="mma"),
-        ]
-        return claim_inputs(kinematics=rows, alpha=0.05)
-
-    flips("Modelling kinematics", make, down(0.05), 0.05)
+# --- Section 3.2 -----------------------------------------------------------------------------
 
 
-def test_discrepancy_larger_than_kinematics_difference():
-    """|sub-uM - uM-A| > |kin - nokin| on M_c at every N: equality is not larger."""
+def kinematics_inputs(p=(0.5, 0.001, 0.001), gap=(0.5, 0.5, 0.01)):
+    """uM-A without vs with kinematics at N = 4, 10, 20 (shift 0.02 on M_c, p-values ``p``) and
+    uM-A against sub-uM (misses ``gap``); M_d's p-value is 0.9 and not looked at."""
+    ns = (4, 10, 20)
+    kin = [
+        comparison_row("mma-nokin", n, "mc", 0.02, reference="mma", p=pn)
+        for n, pn in zip(ns, p, strict=True)
+    ]
+    kin.append(comparison_row("mma-nokin", 10, "md", 0.0, reference="mma", p=0.9))
+    misses = [match_row("mma", n, "mc", g, 0.0) for n, g in zip(ns, gap, strict=True)]
+    return claim_inputs(errors=misses, kinematics=kin, alpha=0.05)
 
-    def make(gap):
-        kin = [comparison_row("mma-nokin", n, "mc", 0.02, reference="mma") for n in (4, 10)]
-        errors = [comparison_row("mma", 4, "mc", 0.5), comparison_row("mma", 10, "mc", gap)]
-        return claim_inputs(errors=errors, kinematics=kin)
 
-    flips("The sub-uM vs uM-A discrepancy", make, up(0.02), 0.02)
+def test_kinematics_significant_at_one_n_at_least():
+    """Direction: p < alpha on M_c at one N at least (p = alpha is not significant)."""
+    flips(
+        "kinematics-significant",
+        lambda p: kinematics_inputs(p=(0.5, p, 0.5)),
+        down(0.05),
+        0.05,
+        (
+            NOT_REPRODUCED,
+            "µM-A with and without kinematics do not differ significantly on M_c at any N: "
+            "N = 4: p = 0.5, no kin - kin 0.02 m = 2 std over runs (10 and 10 runs), "
+            "N = 10: p = 0.05, no kin - kin 0.02 m = 2 std over runs (10 and 10 runs), "
+            "N = 20: p = 0.5, no kin - kin 0.02 m = 2 std over runs (10 and 10 runs)",
+        ),
+    )
+
+
+def test_kinematics_smaller_than_the_model_gap_at_most_n():
+    """Magnitude: |no kin - kin| < |uM-A - sub-uM| at most N: smaller at N = 4 (0.02 vs 0.5),
+    not at N = 20 (0.02 vs 0.01); equal at N = 10 is not smaller."""
+    flips(
+        "kinematics-significant",
+        lambda g: kinematics_inputs(gap=(0.5, g, 0.01)),
+        up(0.02),
+        0.02,
+        (
+            DIFFERS,
+            "the kinematics change M_c by more than µM-A misses sub-µM at 2 of 3 N: "
+            "N = 10: 0.02 vs 0.02 (1x), N = 20: 0.02 vs 0.01 (2x)",
+        ),
+    )
+
+
+def saving_inputs(kin, nokin=1000.0, ns=(4, 10)):
+    """uM-A timed at ``kin`` with and ``nokin`` without kinematics at each N of ``ns``."""
+    speed = {}
+    for n, k in zip(ns, np.broadcast_to(kin, len(ns)), strict=True):
+        speed |= {("mma", n): float(k), ("mma-nokin", n): nokin}
+    return claim_inputs(speed=speed)
+
+
+def test_omitting_kinematics_saves_cost():
+    """Direction: the mean saving 1 - t(no kin)/t(kin) is above 0 (none is no saving)."""
+    assert verdict(saving_inputs(down(1000.0)), "kinematics-cost")[0] == DIFFERS
+    assert verdict(saving_inputs(1000.0), "kinematics-cost") == (
+        NOT_REPRODUCED,
+        "omitting kinematics makes µM-A 0 % slower on average, not cheaper "
+        "(N = 4: 0 %, N = 10: 0 %)",
+    )
+    assert verdict(saving_inputs(1100.0), "kinematics-cost")[1] == (
+        "omitting kinematics makes µM-A 10 % slower on average, not cheaper "
+        "(N = 4: -10 %, N = 10: -10 %)"
+    )
 
 
 @pytest.mark.parametrize(
-    "inside, outside",
-    [(849.0, 851.0), (651.0, 649.0)],  # savings 15.1 % | 14.9 %, and 34.9 % | 35.1 %
+    "inside, outside, cause",
+    [
+        (849.0, 851.0, "14.9 % on average, 10.1 points below"),  # savings 15.1 % | 14.9 %
+        (651.0, 649.0, "35.1 % on average, 10.1 points above"),  # 34.9 % | 35.1 %
+    ],
     ids=["lower-15%", "upper-35%"],
 )
-def test_kinematics_saving_within_15_to_35_percent(inside, outside):
-    def make(kin):
-        speed = {}
-        for n in (4, 10):
-            speed |= {("mma", n): kin, ("mma-nokin", n): 1000.0}
-        return claim_inputs(speed=speed)
-
-    flips("Omitting kinematics", make, inside, outside)
+def test_kinematics_saving_within_15_to_35_percent(inside, outside, cause):
+    """Magnitude: "~25%" is a mean saving within 15-35 %."""
+    flips(
+        "kinematics-cost",
+        saving_inputs,
+        inside,
+        outside,
+        (DIFFERS, f"omitting kinematics saves {cause} the paper's ~25 % (15 %-35 %)"),
+    )
 
 
 @pytest.mark.parametrize(
@@ -422,143 +463,377 @@ def test_kinematics_saving_within_15_to_35_percent(inside, outside):
     [
         # 1 - kin / 1000 averages to exactly 0.15 (the float nearest 15 %) over these N = 4, 10, 20
         (849.9999999999993, 850.0000000000001, 850.0000000000007),
-        (650.0, 650.0),  # exactly 0.35 at two N
+        (650.0, 650.0, 650.0),  # exactly 0.35
     ],
     ids=["exactly-15%", "exactly-35%"],
 )
 def test_kinematics_saving_bounds_are_inclusive(kin):
     """A mean saving of exactly 15 % or exactly 35 % is within the 15-35 % criterion."""
-    speed = {}
-    for n, k in zip((4, 10, 20), kin, strict=False):
-        speed |= {("mma", n): k, ("mma-nokin", n): 1000.0}
-    assert verdict(claim_inputs(speed=speed), "Omitting kinematics") == summary.REPRODUCED
+    assert verdict(saving_inputs(kin, ns=(4, 10, 20)), "kinematics-cost") == (REPRODUCED, "–")
 
+
+# --- Section 6: accuracy ---------------------------------------------------------------------
 
 MATCH_CLAIMS = {
-    "uM-A matches the sub-uM": [("mma", "mc"), ("mma", "md")],
-    "Calibrated uM-R and uM-C": [("mmr-gmm", "mc"), ("mmr-gmm", "md"), ("mmc-recorded", "md")],
-    "Geometric reasoning": [("mmr-lattice", "mc"), ("mmr-lattice", "md"), ("mmc-geometric", "md")],
+    "mma-matches": [("mma", "submicro", "mc"), ("mma", "submicro", "md")],
+    "calibrated-match": [("mmr-gmm", "mma", "mc"), ("mmr-gmm", "mma", "md")]
+    + [("mmc-recorded", "mma", "md")],
+    "geometric-similar": [("mmr-lattice", "mma", "mc"), ("mmc-geometric", "mma", "md")],
+    "meanfield": [("meanfield", "mmc-recorded", "md")],
+    "lattice-md": [("mmr-lattice", "mma", "md")],
 }
+MATCH_CASES = [(c, *pair) for c, pairs in MATCH_CLAIMS.items() for pair in pairs]
 
 
-@pytest.mark.parametrize(
-    "claim, model, metric",
-    [(c, m, met) for c, parts in MATCH_CLAIMS.items() for m, met in parts],
-)
-def test_match_claims_at_their_tolerance(claim, model, metric):
-    """|error| <= tol at every N on each metric of each model: |error| = tol matches, the next
-    float above does not; rows of the other trajectory or another k are not looked at."""
+def match_inputs(claim, changed, model_at_10=None, ref_at_10=0.0):
+    """Every pair of ``claim`` at N = 4 and 10 with means 0, but: the reference of the pair
+    ``changed`` is ``ref_at_10`` at N = 10 (the models compared with it follow it) and its model
+    ``model_at_10`` (None: it follows too). A reference that is itself a model of the paper gets
+    its own rows; rows of the other trajectory and another k are far off."""
+    model_c, ref_c, metric_c = changed
 
-    def make(err):
-        rows = []
-        for m, met in MATCH_CLAIMS[claim]:
-            for n in (4, 10):
-                rows.append(
-                    comparison_row(m, n, met, err if (m, met, n) == (model, metric, 10) else 0)
+    def ref_mean(ref, metric, n):
+        return ref_at_10 if (ref, metric, n) == (ref_c, metric_c, 10) else 0.0
+
+    def model_mean(model, ref, metric, n):
+        moved = (model, metric, n) == (model_c, metric_c, 10) and model_at_10 is not None
+        return model_at_10 if moved else ref_mean(ref, metric, n)
+
+    pairs = MATCH_CLAIMS[claim]
+    rows = []
+    for model, ref, metric in pairs:
+        for n in (4, 10):
+            rows.append(
+                match_row(
+                    model, n, metric, model_mean(model, ref, metric, n), ref_mean(ref, metric, n)
                 )
-                rows.append(comparison_row(m, n, met, 1.0, traj="static"))
-                rows.append(comparison_row(m, n, met, 1.0, k=5))
-        return claim_inputs(errors=rows)
+            )
+            rows.append(match_row(model, n, metric, 1.0, 0.0, traj="static"))
+            rows.append(match_row(model, n, metric, 1.0, 0.0, k=5))
+    for ref, metric in sorted({(r, m) for _, r, m in pairs if r != "submicro"}):
+        rows += [match_row(ref, n, metric, ref_mean(ref, metric, n), 0.0) for n in (4, 10)]
+    return claim_inputs(errors=rows)
 
-    flips(claim, make, TOL[metric], up(TOL[metric]))
+
+def label(model):
+    return summary.MODEL_LABELS[model]
+
+
+@pytest.mark.parametrize("claim, model, ref, metric", MATCH_CASES)
+def test_match_follows_the_reference_over_n(claim, model, ref, metric):
+    """Direction: from the smallest to the largest N the model moves the way its reference does
+    (the reference rises by twice the tolerance: the model rising by the least float follows it,
+    staying put does not; it then misses by about twice the tolerance, so the magnitude differs)."""
+    m, rise = summary.METRICS[metric], 2 * TOL[metric]
+    flips(
+        claim,
+        lambda v: match_inputs(claim, (model, ref, metric), v, rise),
+        up(0.0),
+        0.0,
+        (
+            NOT_REPRODUCED,
+            f"{label(model)}'s {m} stays put from N = 4 to 10 while {label(ref)}'s rises by {rise}",
+        ),
+        inside_status=DIFFERS,
+    )
+
+
+def test_a_reference_moving_by_the_tolerance_gives_no_direction():
+    """A reference that moves by the tolerance or less has no direction to follow: uM-A staying
+    put while sub-uM's M_c rises by the tolerance is reproduced, by the next float above not."""
+    pair = ("mma", "submicro", "mc")
+    flips(
+        "mma-matches",
+        lambda r: match_inputs("mma-matches", pair, 0.0, r),
+        TOL["mc"],
+        up(TOL["mc"]),
+        (NOT_REPRODUCED, "µM-A's M_c stays put from N = 4 to 10 while sub-µM's rises by 0.0625"),
+    )
+
+
+@pytest.mark.parametrize("claim, model, ref, metric", MATCH_CASES)
+def test_match_within_the_tolerance_at_every_n(claim, model, ref, metric):
+    """Magnitude: |model - reference| <= tol at every N: = tol matches, the next float above
+    does not; rows of the other trajectory or another k are not looked at."""
+    m, tol = summary.METRICS[metric], TOL[metric]
+    flips(
+        claim,
+        lambda e: match_inputs(claim, (model, ref, metric), e),
+        tol,
+        up(tol),
+        (
+            DIFFERS,
+            f"{label(model)} misses {label(ref)} on {m} beyond the tolerance {tol} at "
+            f"N = 10 by {tol} ({tol} vs 0, 1x)",
+        ),
+    )
+
+
+def test_match_needs_two_n_for_a_trend():
+    rows = [match_row("mma", 4, metric, 0.0, 0.0) for metric in ("mc", "md")]
+    assert verdict(claim_inputs(errors=rows), "mma-matches") == (
+        NOT_AVAILABLE,
+        "needs µM-A and sub-µM at two N at least",
+    )
+
+
+# --- Section 6: precision --------------------------------------------------------------------
+
+
+def precision_inputs(mmr_std_at_10, rival, rival_std=0.1):
+    """uM-R (GMM) and uM-C (recorded) against uM-A, uM-A against sub-uM, on M_d at N = 4, 10, 20,
+    10 runs each: uM-R is far widest at N = 4, ``mmr_std_at_10`` at N = 10 against ``rival``'s
+    ``rival_std`` (the others 0.01), and narrowest at N = 20."""
+    std = {"submicro": 0.01, "mma": 0.01, "mmc-recorded": 0.01}
+    rows = []
+    for n, mmr in ((4, 1.0), (10, mmr_std_at_10), (20, 0.001)):
+        at_n = std | ({rival: rival_std} if n == 10 else {})
+        rows += [
+            comparison_row("mma", n, "md", std_model=at_n["mma"], std_ref=at_n["submicro"]),
+            comparison_row("mmc-recorded", n, "md", std_model=at_n["mmc-recorded"]),
+            comparison_row("mmr-gmm", n, "md", std_model=mmr, std_ref=at_n["mma"]),
+            comparison_row("mmr-lattice", n, "md", std_model=10.0),  # not a rival
+            comparison_row("mmr-gmm", n, "md", std_model=0.0, traj="static"),
+        ]
+    return claim_inputs(errors=rows)
 
 
 @pytest.mark.parametrize("rival", ["submicro", "mma", "mmc-recorded"])
-def test_urm_widest_at_every_n_and_metric(rival):
-    """uM-R (GMM) has the largest std over runs in every (N, metric) of the main trajectory and
-    k, among models and references alike: one rival just above it in one case is enough to fail
-    (a reference of another model, uM-R's own reference, or another model)."""
-    std = {"submicro": 0.01, "mma": 0.02, "mmc-recorded": 0.03}
-    std[rival] = 0.1
-
-    def make(s):
-        rows = [
-            comparison_row("mma", 4, "md", std_model=std["mma"], std_ref=std["submicro"]),
-            comparison_row("mmr-gmm", 4, "md", std_model=s, std_ref=std["mma"]),
-            comparison_row(
-                "mmc-recorded", 4, "md", std_model=std["mmc-recorded"], std_ref=std["mma"]
-            ),
-            comparison_row("mma", 4, "mc", std_model=0.05, std_ref=0.03),
-            comparison_row("mmr-gmm", 4, "mc", std_model=0.2, std_ref=0.05),
-            comparison_row("mmr-gmm", 4, "mc", std_model=0.0, std_ref=0.05, traj="static"),
-            comparison_row("mmr-gmm", 4, "mc", std_model=0.0, std_ref=0.05, k=5),
-        ]
-        return claim_inputs(errors=rows)
-
-    flips("uM-R has the highest", make, up(0.1), down(0.1))
+def test_mmr_widest_in_most_cases(rival):
+    """Direction: uM-R (GMM) has the largest std in most (N, metric) cases, against Figure 14's
+    models (a reference included); the lattice variant and the other trajectory do not count.
+    Just inside, its std at N = 10 is not significantly larger: the magnitude differs."""
+    flips(
+        "mmr-precision",
+        lambda s: precision_inputs(s, rival),
+        up(0.1),
+        0.1,
+        (
+            NOT_REPRODUCED,
+            "µM-R (GMM) has the largest std over runs in 1 of 3 cases; "
+            f"N = 10 M_d: {label(rival)} 0.1 vs 0.1 (1x), N = 20 M_d: sub-µM 0.01 vs 0.001 (10x)",
+        ),
+        inside_status=DIFFERS,
+    )
 
 
-ORDER = ["submicro", "mma", "mmr-gmm", "mmc-recorded"]
+def test_mmr_significantly_wider_in_most_cases():
+    """Magnitude: uM-R's variance is above the widest rival's with a one-sided F-test p < alpha
+    in most cases; at N = 10 the std ratio is set just above and just below p = alpha."""
+    from scipy.stats import f
+
+    critical = float(np.sqrt(f.isf(0.05, 9, 9)))  # std ratio with p = 0.05 at 10 vs 10 runs
+    flips(
+        "mmr-precision",
+        lambda ratio: precision_inputs(0.1 * ratio, "mma"),
+        critical * (1 + 1e-9),
+        critical * (1 - 1e-9),
+        (
+            DIFFERS,
+            "µM-R (GMM)'s std is not significantly above the widest rival's in 2 of 3 cases: "
+            f"N = 10 M_d: {0.1 * critical:.4g} vs µM-A 0.1 ({critical:.3g}x, 10 vs 10 runs), "
+            "p = 0.05, N = 20 M_d: 0.001 vs sub-µM 0.01 (0.1x, 10 vs 10 runs), p = 1",
+        ),
+    )
 
 
-@pytest.mark.parametrize("pair", [0, 1, 2], ids=["subuM<uMA", "uMA<uMR", "uMR<uMC"])
-def test_speedups_order_is_strict(pair):
-    """sub-uM < uM-A < uM-R < uM-C at every N: one pair equal at one N breaks the order."""
-
-    def make(value):
-        speed = {(m, 4): v for m, v in zip(ORDER, (1.0, 10.0, 100.0, 1000.0), strict=True)}
-        vals = [1.0, 10.0, 100.0, 1000.0]
-        vals[pair + 1] = value
-        speed |= {(m, 10): v for m, v in zip(ORDER, vals, strict=True)}
-        return claim_inputs(speed=speed)
-
-    base = [1.0, 10.0, 100.0, 1000.0][pair]
-    flips("Speed-ups order", make, up(base), base)
+def test_mmr_variance_with_p_equal_to_alpha_is_not_significant():
+    """p = alpha is not p < alpha: alpha set to the very p-value of the case at N = 10."""
+    inp = precision_inputs(0.2, "mma")
+    own, rival = summary.Spread("mmr-gmm", 0.2, 10), summary.Spread("mma", 0.1, 10)
+    p = summary._f_test(own, rival)
+    assert judge(replace(inp, alpha=p), "mmr-precision").status == DIFFERS
+    assert judge(replace(inp, alpha=up(p)), "mmr-precision").status == REPRODUCED
 
 
-def test_speedups_order_reversed_is_not_reproduced():
-    reversed_order = (1000.0, 100.0, 10.0, 1.0)
-    speed = {(m, n): v for n in (4, 10) for m, v in zip(ORDER, reversed_order, strict=True)}
-    assert verdict(claim_inputs(speed=speed), "Speed-ups order") == summary.NOT_REPRODUCED
+# --- Section 6: speed-ups --------------------------------------------------------------------
 
 
-def test_submicro_kinematic_mode_gain():
-    """speed-up of sub-uM (kin) > sub-uM at every N: equal is no gain."""
-
-    def make(kin):
-        speed = {("submicro", 4): 10.0, ("submicro", 10): 10.0}
-        speed |= {("submicro-kin", 4): 12.0, ("submicro-kin", 10): kin}
-        return claim_inputs(speed=speed)
-
-    flips("sub-uM kinematic mode", make, up(10.0), 10.0)
+def ratio_inputs(fast, slow, ratios, paper=None):
+    """Speed-ups of ``slow`` 1 and of ``fast`` ``ratios[N]`` (so that their ratio is exact)."""
+    speed = {(slow, n): 1.0 for n in ratios} | {(fast, n): float(r) for n, r in ratios.items()}
+    return claim_inputs(speed=speed, paper=paper)
 
 
-def test_uma_order_of_magnitude_at_ratio_5():
-    """uM-A / sub-uM >= 5 at every N: exactly 5 passes, just under 5 does not."""
-
-    def make(mma):
-        speed = {("submicro", 4): 2.0, ("submicro", 10): 2.0}
-        speed |= {("mma", 4): 100.0, ("mma", 10): mma}
-        return claim_inputs(speed=speed)
-
-    flips("uM-A is about one order", make, 10.0, down(10.0))
+def submicro_inputs(values, paper=None):
+    return claim_inputs(speed={("submicro", n): v for n, v in values.items()}, paper=paper)
 
 
-def test_urm_gain_grows_from_smallest_to_largest_n():
-    """uM-R / uM-A at the largest N > at the smallest; the N between do not count."""
-
-    def make(mmr_at_20):
-        speed = {("mma", n): 100.0 for n in (4, 10, 20)}
-        speed |= {("mmr-gmm", 4): 200.0, ("mmr-gmm", 10): 50.0, ("mmr-gmm", 20): mmr_at_20}
-        return claim_inputs(speed=speed)
-
-    flips("uM-R's gain over uM-A grows", make, up(200.0), 200.0)
-
-
-def test_urm_gain_claim_does_not_depend_on_row_order():
-    """The claim compares the smallest and the largest N, not the table's first and last rows."""
-    speed = {("mma", 20): 10.0, ("mma", 4): 100.0, ("mmr-gmm", 20): 30.0, ("mmr-gmm", 4): 100.0}
-    # ratio 1 at N = 4, 3 at N = 20: the gain grows, whatever order the rows come in
-    assert verdict(claim_inputs(speed=speed), "uM-R's gain over uM-A grows") == summary.REPRODUCED
+def test_submicro_speedup_falls_with_n():
+    """Direction: sub-uM's speed-up at the largest N is below that at the smallest."""
+    flips(
+        "submicro-scales-badly",
+        lambda v: submicro_inputs({4: 9.0, 10: 2.0, 20: v}),
+        down(9.0),
+        9.0,
+        (
+            NOT_REPRODUCED,
+            "sub-µM's speed-up does not fall with N: sub-µM x 9 at N = 4, x 9 at N = 20",
+        ),
+    )
 
 
-def test_umc_speedups_of_thousands():
-    """uM-C (recorded) >= 1000 at every N: exactly 1000 passes."""
+def test_submicro_speedup_low_above_the_smallest_n():
+    """Magnitude: below x 10 at most N above the smallest (x 10 is one order of magnitude); the
+    cause compares with the paper's Table 3."""
+    flips(
+        "submicro-scales-badly",
+        lambda v: submicro_inputs({4: 100.0, 10: 5.0, 20: v, 40: 50.0}, {("submicro", 40): 0.5}),
+        down(10.0),
+        10.0,
+        (
+            DIFFERS,
+            "sub-µM still runs N = 20: x 10, N = 40: x 50, not below x 10 (one order of "
+            "magnitude); our sub-µM runs 100x as fast as the paper's (Table 3)",
+        ),
+    )
 
-    def make(v):
-        return claim_inputs(speed={("mmc-recorded", 4): 5000.0, ("mmc-recorded", 10): v})
 
-    flips("uM-C reaches speed-ups", make, 1000.0, down(1000.0))
+def test_kinematic_mode_gain_at_most_n():
+    """Direction: sub-uM (kin) faster than sub-uM at most N (equal is no gain)."""
+    flips(
+        "kinematic-mode-gain",
+        lambda r: ratio_inputs("submicro-kin", "submicro", {4: 1.2, 10: r, 20: 1.0}),
+        up(1.0),
+        1.0,
+        (
+            NOT_REPRODUCED,
+            "sub-µM (kin) is not faster than sub-µM at most N: N = 4: 1.2x, N = 10: 1x, N = 20: 1x",
+        ),
+    )
+
+
+def test_kinematic_mode_gain_is_slight():
+    """Magnitude: less than 1.5x faster at most N; the cause names the mechanism."""
+    flips(
+        "kinematic-mode-gain",
+        lambda r: ratio_inputs("submicro-kin", "submicro", {4: 1.2, 10: r, 20: 25.0}),
+        down(1.5),
+        1.5,
+        (
+            DIFFERS,
+            "sub-µM (kin) is 1.5x to 25x faster than sub-µM, not slightly (< 1.5x): without MuJoCo "
+            "and its contact dynamics, the kinematic mode skips the physics",
+        ),
+    )
+
+
+@pytest.mark.parametrize(
+    "name, fast, slow, inside_status",
+    [
+        # just inside, the ratio at N = 10 is about 1: not one order of magnitude
+        ("mma-one-order", "mma", "submicro", DIFFERS),
+        ("mmr-further", "mmr-gmm", "mma", REPRODUCED),
+    ],
+)
+def test_faster_at_most_n(name, fast, slow, inside_status):
+    """Direction of uM-A over sub-uM and of uM-R over uM-A: faster at most N."""
+    flips(
+        name,
+        lambda r: ratio_inputs(fast, slow, {4: 0.5, 10: r, 20: 5.0}),
+        up(1.0),
+        1.0,
+        (
+            NOT_REPRODUCED,
+            f"{label(fast)} is not faster than {label(slow)} at most N: N = 4: 0.5x, "
+            "N = 10: 1x, N = 20: 5x",
+        ),
+        inside_status,
+    )
+
+
+@pytest.mark.parametrize(
+    "inside, outside, shown, orders",
+    [(10**0.5, down(10**0.5), "3.16x", "0.5"), (down(10**1.5), 10**1.5, "31.6x", "1.5")],
+    ids=["lower", "upper"],
+)
+def test_mma_one_order_of_magnitude_over_submicro(inside, outside, shown, orders):
+    """Magnitude: the uM-A / sub-uM ratio rounds to one order of magnitude (10^0.5 included,
+    10^1.5 not) at most N; the cause compares both models with the paper's Table 3."""
+    paper = {("mma", 20): 26.0, ("submicro", 20): 2.0}
+    flips(
+        "mma-one-order",
+        lambda r: ratio_inputs("mma", "submicro", {4: 10.0, 10: r, 20: 1000.0}, paper),
+        inside,
+        outside,
+        (
+            DIFFERS,
+            f"µM-A is {shown} to 1000x faster than sub-µM at N = 10, N = 20, "
+            f"{orders} to 3 orders of magnitude, not 1; our µM-A runs 38.5x as fast as the "
+            "paper's (Table 3), our sub-µM runs 0.5x as fast as the paper's (Table 3)",
+        ),
+    )
+
+
+def test_mmr_gain_grows_from_the_smallest_to_the_largest_n():
+    """Magnitude: uM-R / uM-A larger at the largest N than at the smallest; the N between do not
+    count, whatever the order of the rows."""
+    flips(
+        "mmr-further",
+        lambda r: ratio_inputs("mmr-gmm", "mma", {20: r, 10: 0.5, 4: 2.0}),
+        up(2.0),
+        2.0,
+        (DIFFERS, "µM-R (GMM)'s gain over µM-A does not grow with N: 2x at N = 4, 2x at N = 20"),
+    )
+
+
+def test_mmr_gain_needs_two_n():
+    assert verdict(ratio_inputs("mmr-gmm", "mma", {4: 2.0}), "mmr-further") == (
+        NOT_AVAILABLE,
+        "needs the speed-ups of µM-A and µM-R (GMM) at two N at least",
+    )
+
+
+def mmc_inputs(mmc, mmr_at_10=10.0, paper=None):
+    """uM-C (recorded) timed at ``mmc[N]``; Table 3's other models slower (x 1 to x 200), but
+    uM-R (GMM) at N = 10, ``mmr_at_10``."""
+    speed = {("mmc-recorded", n): v for n, v in mmc.items()}
+    for n in mmc:
+        speed |= {("submicro", n): 1.0, ("submicro-kin", n): 1.1, ("mma", n): 10.0}
+        speed |= {("mmr-gmm", n): mmr_at_10 if n == 10 else 200.0}
+    return claim_inputs(speed=speed, paper=paper)
+
+
+def test_mmc_fastest_at_most_n():
+    """Direction: uM-C (recorded) has Table 3's largest speed-up at most N."""
+    flips(
+        "mmc-four-orders",
+        lambda v: mmc_inputs({4: 5000.0, 10: v, 20: 100.0}, mmr_at_10=4000.0),
+        up(4000.0),
+        4000.0,
+        (
+            NOT_REPRODUCED,
+            "µM-C (recorded) is not the fastest at most N: N = 10: µM-R (GMM) x 4000 vs x 4000, "
+            "N = 20: µM-R (GMM) x 200 vs x 100",
+        ),
+    )
+
+
+@pytest.mark.parametrize(
+    "inside, outside, shown, orders, ours",
+    [
+        (down(10**4.5), 10**4.5, "x 31,620", "4.5", "3.72x"),
+        (10**3.5, down(10**3.5), "x 3162", "3.5", "0.372x"),
+    ],
+    ids=["upper", "lower"],
+)
+def test_mmc_four_orders_of_magnitude(inside, outside, shown, orders, ours):
+    """Magnitude: uM-C's speed-up rounds to four orders of magnitude (10^3.5 included, 10^4.5
+    not) at most N; the cause compares it with the paper's Table 3."""
+    flips(
+        "mmc-four-orders",
+        lambda v: mmc_inputs({4: 5000.0, 10: v, 20: 300.0}, paper={("mmc-recorded", 10): 8500.0}),
+        inside,
+        outside,
+        (
+            DIFFERS,
+            f"µM-C (recorded) runs x 300 to {shown} at N = 10, N = 20, 2.5 to {orders} orders of "
+            f"magnitude, not 4; our µM-C (recorded) runs {ours} as fast as the paper's (Table 3)",
+        ),
+    )
+
+
+# --- Section 6: sensitivity to k -------------------------------------------------------------
 
 
 def sensitivity_rows(growth):
@@ -571,47 +846,74 @@ def sensitivity_rows(growth):
     return rows
 
 
-def test_sensitivity_other_models_grow_at_most_the_tolerance():
-    """Every model but uM-R: growth of |error| from the smallest to the largest k <= tol; uM-R
-    (lattice) may exceed it (it is excepted), as long as uM-R (GMM) grows most."""
+IGNORED_VARIANTS = {  # Section 6 does not discuss these: their growth is not looked at
+    ("mmr-lattice", "mc"): 5.0,
+    ("mmc-geometric", "md"): 5.0,
+    ("mma-nokin", "mc"): 5.0,
+}
+
+
+def test_sensitivity_mmr_degrades_most():
+    """Direction: uM-R (GMM)'s |error| grows from the smallest to the largest k more than uM-A's
+    and uM-C (recorded)'s, in most (N, metric) cases (here both): equal is not more."""
 
     def make(g):
-        growth = {
-            ("mma", "mc"): g,
-            ("mma", "md"): 0.0,
-            ("mmr-lattice", "mc"): 0.25,
-            ("mmr-gmm", "mc"): 0.5,
-            ("mmr-gmm", "md"): 0.5,
-        }
+        growth = {("mma", "mc"): 0.0, ("mma", "md"): 0.0, ("mmc-recorded", "md"): 0.125}
+        growth |= {("mmr-gmm", "mc"): 0.5, ("mmr-gmm", "md"): g} | IGNORED_VARIANTS
         return claim_inputs(sensitivity=sensitivity_rows(growth))
 
-    flips("k in the metric", make, TOL["mc"], up(TOL["mc"]))
+    flips(
+        "k-sensitivity",
+        make,
+        up(0.125),
+        0.125,
+        (
+            NOT_REPRODUCED,
+            "N = 20 M_d: µM-R (GMM)'s |error| grows by 0.125, not more than "
+            "µM-C (recorded)'s 0.125",
+        ),
+    )
 
 
-def test_sensitivity_urm_must_grow_most():
-    """uM-R (GMM) grows at least as much as every other model on every metric: equal is enough,
-    the next float below is not."""
+def test_sensitivity_others_within_the_tolerance():
+    """Magnitude: uM-A's and uM-C (recorded)'s growth within the tolerance ('no significant
+    impact'), uM-R (GMM)'s beyond it, in most cases: uM-A's M_c growth = tol passes, the next
+    float above does not."""
 
     def make(g):
-        growth = {("mma", "mc"): 0.0, ("mma", "md"): 0.03125, ("mmr-gmm", "mc"): 0.5}
-        growth[("mmr-gmm", "md")] = g
+        growth = {("mma", "mc"): g, ("mma", "md"): 0.0, ("mmc-recorded", "md"): 0.0}
+        growth |= {("mmr-gmm", "mc"): 0.5, ("mmr-gmm", "md"): 0.5} | IGNORED_VARIANTS
         return claim_inputs(sensitivity=sensitivity_rows(growth))
 
-    flips("k in the metric", make, 0.03125, down(0.03125))
+    flips(
+        "k-sensitivity",
+        make,
+        TOL["mc"],
+        up(TOL["mc"]),
+        (
+            DIFFERS,
+            "N = 20 M_c: µM-A's |error| grows by 0.0625 from k = 3 to 19, beyond the tolerance "
+            "0.0625",
+        ),
+    )
 
 
-def test_meanfield_within_the_md_tolerance_of_umc():
-    """|mean field - uM-C (recorded)| on M_d <= tol at every N: = tol passes, above does not."""
+def test_sensitivity_the_exception_must_exceed_the_tolerance():
+    """Magnitude: uM-R (GMM)'s growth beyond the tolerance, in most cases."""
 
-    def make(mf):
-        rows = [
-            comparison_row("mmc-recorded", 4, "md", mean_model=0.5),
-            comparison_row("mmc-recorded", 10, "md", mean_model=0.5),
-            comparison_row("meanfield", 4, "md", mean_model=0.5),
-            comparison_row("meanfield", 10, "md", mean_model=mf),
-            comparison_row("meanfield", 10, "md", mean_model=0.0, traj="static"),
-            comparison_row("meanfield", 10, "md", mean_model=0.0, k=5),
-        ]
-        return claim_inputs(errors=rows)
+    def make(g):
+        growth = {("mma", "mc"): 0.0, ("mma", "md"): 0.0}
+        growth |= {("mmr-gmm", "mc"): g, ("mmr-gmm", "md"): 0.5}
+        return claim_inputs(sensitivity=sensitivity_rows(growth))
 
-    flips("A macroscopic", make, 0.625, up(0.625))
+    flips(
+        "k-sensitivity",
+        make,
+        up(TOL["mc"]),
+        TOL["mc"],
+        (
+            DIFFERS,
+            "N = 20 M_c: µM-R (GMM)'s |error| grows by 0.0625 from k = 3 to 19, within the "
+            "tolerance 0.0625",
+        ),
+    )

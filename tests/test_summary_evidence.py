@@ -1,35 +1,40 @@
 """results/summary.md, word for word: the headings and their order, the tables' headers and
-number formats, and the exact evidence and 'not available' phrases of each conclusion.
+number formats, and the exact evidence and 'not available' phrases of each claim.
 
 The conclusions table is what a reader checks a claim against, so its evidence strings are
-asserted whole (labels, separators, numbers as formatted), not by a keyword.
+asserted whole (labels, separators, numbers as formatted), not by a keyword. The claims table is
+built by ``summary.claims()`` at each call, so these tests see the code as it stands (mutmut's
+active mutant included) without reloading the module.
 """
-
-import importlib
 
 import numpy as np
 import pandas as pd
 import pytest
-from test_summary import claim_inputs, comparison_row, speedups
+from test_summary import (
+    CLAIM_NAMES,
+    claim_inputs,
+    comparison_row,
+    judge,
+    kinematics_inputs,
+    markdown_tables,
+    match_row,
+    mmc_inputs,
+    precision_inputs,
+    ratio_inputs,
+    saving_inputs,
+    sensitivity_rows,
+    speedups,
+    submicro_inputs,
+)
 
 from flockpipe import summary
+from flockpipe.summary import DIFFERS, NOT_AVAILABLE, NOT_REPRODUCED, REPRODUCED
 
 
-@pytest.fixture
-def fresh():
-    """The summary module with its claim table built now. ``CLAIMS`` is built once, when the
-    module is first imported, and the speed-up claims are closures a factory made then; reloading
-    rebuilds them from the code as it stands (under mutmut, with the active mutant, which a module
-    imported before the mutant was chosen would never run)."""
-    return importlib.reload(summary)
-
-
-def evidence(module, inp, claim_start):
-    """(status, evidence) of the one conclusion whose claim starts with ``claim_start``."""
-    concl = module.conclusions(inp)
-    row = concl[concl["claim"].str.startswith(claim_start)]
-    assert len(row) == 1, claim_start
-    return row["status"].iloc[0], row["evidence"].iloc[0]
+def evidence(inp, name):
+    """(status, cause, evidence) of the claim called ``name``."""
+    v = judge(inp, name)
+    return v.status, v.cause, v.evidence
 
 
 # --- numbers in table cells ----------------------------------------------------------------
@@ -45,9 +50,9 @@ def evidence(module, inp, claim_start):
         (0.001, "0.001"),  # the smallest plain number
         (0.000999, "9.99e-04"),
         (-0.000999, "-9.99e-04"),
+        (0.00099996, "0.001"),  # rounds to 4 digits first: a plain number
         (1234.5678, "1235"),  # 4 significant digits
         (9999.0, "9999"),
-        (0.00099996, "0.001"),  # rounds to 4 digits first: a plain number
         (9999.6, "10,000"),  # rounds up into the separated range
         (10000.0, "10,000"),  # from 1e4 on: 4 significant digits with thousands separators
         (12345.6, "12,350"),
@@ -67,6 +72,31 @@ def evidence(module, inp, claim_start):
 def test_number_formats_in_cells(value, cell):
     text = summary.markdown_table(pd.DataFrame({"v": [value]}, dtype=object))
     assert text == f"| v |\n|---|\n| {cell} |\n"
+
+
+@pytest.mark.parametrize(
+    "fmt, value, shown",
+    [
+        (summary._times, 19.666, "19.7x"),
+        (summary._times, 1000.4, "1000x"),  # no scientific notation for a 4-digit ratio
+        (summary._times, 31622.8, "31,600x"),
+        (summary._pct, 0.2512, "25.1 %"),
+        (summary._pct, -0.1, "-10 %"),
+        (summary._x, 217.49, "x 217.5"),
+        (summary._signed, 0.02, "+0.02"),
+        (summary._signed, -0.02, "-0.02"),
+        (summary._signed, 0.0, "0"),
+    ],
+)
+def test_number_formats_in_evidence(fmt, value, shown):
+    assert fmt(value) == shown
+
+
+def test_ratio_of_zero():
+    assert summary._ratio(1.0, 0.0) == np.inf
+    assert summary._ratio(-1.0, 0.0) == -np.inf
+    assert np.isnan(summary._ratio(0.0, 0.0))
+    assert summary._ratio(1.0, 4.0) == 0.25
 
 
 # --- Table 3 ---------------------------------------------------------------------------------
@@ -91,117 +121,270 @@ def test_table3_rows_columns_and_missing_cells():
     )
 
 
-# --- the conclusions' evidence, word for word ------------------------------------------------
+# --- each claim's evidence, word for word ----------------------------------------------------
 
 
-def test_match_evidence_and_not_available_phrases(fresh):
-    """Per model and metric: the largest |error| with its N and the tolerance, then the signed
-    error per N; metrics joined by '; '. A missing comparison names the model and metric, and
-    every missing model of a claim is named."""
+def test_match_evidence():
+    """Direction: each metric's means at the smallest and the largest N, model then reference;
+    magnitude: the signed error per N and the tolerance; metrics joined by '; '."""
     rows = [
-        comparison_row("mma", 4, "mc", 0.01),
-        comparison_row("mma", 10, "mc", 0.03, error=-0.03),
-        comparison_row("mma", 4, "md", 0.0),
-        comparison_row("mma", 10, "md", 0.125),
+        match_row("mma", 4, "mc", 0.51, 0.5),
+        match_row("mma", 10, "mc", 0.47, 0.5),
+        match_row("mma", 4, "md", 0.5, 0.5),
+        match_row("mma", 10, "md", 0.625, 0.5),
     ]
+    assert evidence(claim_inputs(errors=rows), "mma-matches") == (
+        REPRODUCED,
+        "–",
+        "direction: M_c from N = 4 to 10: µM-A 0.51 -> 0.47, sub-µM 0.5 -> 0.5; "
+        "M_d from N = 4 to 10: µM-A 0.5 -> 0.625, sub-µM 0.5 -> 0.5; "
+        "magnitude: µM-A - sub-µM on M_c: N = 4: 0.01, N = 10: -0.03 (tolerance 0.0625); "
+        "µM-A - sub-µM on M_d: N = 4: 0, N = 10: 0.125 (tolerance 0.125)",
+    )
+
+
+def test_match_not_available_names_every_missing_comparison():
+    rows = [match_row("mmr-gmm", 4, "mc", 0.5, 0.5)]
+    assert evidence(claim_inputs(errors=rows), "calibrated-match") == (
+        NOT_AVAILABLE,
+        "no µM-R (GMM) comparison on M_d (eight, k = 3); "
+        "no µM-C (recorded) comparison on M_d (eight, k = 3)",
+        "–",
+    )
+
+
+def test_a_model_that_is_only_a_reference_is_read_from_its_comparisons():
+    """uM-A's means come from its own rows (against sub-uM), not from the rows of the models
+    compared with it; sub-uM's, which is only a reference, from the rows it is the reference of."""
+    rows = [
+        match_row("mmr-gmm", n, "mc", 0.5, 9.0)  # its reference mean is ignored
+        for n in (4, 10)
+    ] + [match_row("mma", n, "mc", 0.5, 0.25) for n in (4, 10)]
     inp = claim_inputs(errors=rows)
-    assert evidence(fresh, inp, "uM-A matches the sub-uM") == (
-        summary.REPRODUCED,
-        "µM-A mc: max |error| 0.03 at N = 10 (tolerance 0.0625); per N 4: 0.01, 10: -0.03; "
-        "µM-A md: max |error| 0.125 at N = 10 (tolerance 0.125); per N 4: 0, 10: 0.125",
-    )
-    assert evidence(fresh, inp, "Calibrated uM-R and uM-C") == (
-        summary.NOT_AVAILABLE,
-        "no mmr-gmm vs reference comparison on mc; no mmc-recorded vs reference comparison on md",
-    )
+    assert list(summary._of_model(inp, "mma", "mc")) == [0.5, 0.5]
+    assert list(summary._of_model(inp, "submicro", "mc")) == [0.25, 0.25]
 
 
-def test_match_evidence_of_two_models(fresh):
-    """A claim on two models joins their evidence with '; ', each under its label."""
-    rows = [
-        comparison_row("mmr-gmm", 4, "mc", 0.5),
-        comparison_row("mmr-gmm", 4, "md", 0.0),
-        comparison_row("mmc-recorded", 4, "md", 0.25),
-    ]
-    assert evidence(fresh, claim_inputs(errors=rows), "Calibrated uM-R and uM-C") == (
-        summary.NOT_REPRODUCED,
-        "µM-R (GMM) mc: max |error| 0.5 at N = 4 (tolerance 0.0625); per N 4: 0.5; "
-        "µM-R (GMM) md: max |error| 0 at N = 4 (tolerance 0.125); per N 4: 0; "
-        "µM-C (recorded) md: max |error| 0.25 at N = 4 (tolerance 0.125); per N 4: 0.25",
-    )
-
-
-def test_kinematics_evidence(fresh):
-    """The p-value of M_c per N and alpha; without the comparison, what is missing."""
-    kin = [
-        comparison_row("mma-nokin", 4, "mc", 0.02, reference="mma", p=0.001),
-        comparison_row("mma-nokin", 10, "mc", 0.02, reference="mma", p=0.0004),
-    ]
-    gap = [comparison_row("mma", 4, "mc", 0.5), comparison_row("mma", 10, "mc", 0.015)]
-    inp = claim_inputs(errors=gap, kinematics=kin)
-    assert evidence(fresh, inp, "Modelling kinematics") == (
-        summary.REPRODUCED,
-        "p(M_c) per N: 4: 0.001, 10: 4.00e-04 (alpha = 0.05)",
-    )
-    assert evidence(fresh, inp, "The sub-uM vs uM-A discrepancy") == (
-        summary.NOT_REPRODUCED,
-        "N=4: |sub-uM - uM-A| 0.5 vs |kin - nokin| 0.02, "
-        "N=10: |sub-uM - uM-A| 0.015 vs |kin - nokin| 0.02",
-    )
-    empty = claim_inputs()
-    assert evidence(fresh, empty, "Modelling kinematics") == (
-        summary.NOT_AVAILABLE,
-        "uM-A with or without kinematics missing",
-    )
-    assert evidence(fresh, empty, "The sub-uM vs uM-A discrepancy") == (
-        summary.NOT_AVAILABLE,
-        "needs sub-uM and uM-A with and without kinematics",
-    )
-
-
-ORDER = ["submicro", "mma", "mmr-gmm", "mmc-recorded"]
-
-
-def test_speedup_evidence_at_the_common_n(fresh):
-    """The speed-ups of every model of the claim per N, at the N all of them were timed at
-    (sorted, whatever the row order): N = 20 lacks uM-A, N = 40 lacks sub-uM."""
-    speed = {}
-    for n, values in (
-        (40, (None, 1e4, 1e5, 1e6)),
-        (10, (2.0, 20.0, 200.0, 2000.0)),
-        (20, (3.0, None, 300.0, 3000.0)),
-        (4, (1.0, 10.0, 100.0, 1000.0)),
-    ):
-        speed |= {(m, n): v for m, v in zip(ORDER, values, strict=True) if v is not None}
-    assert evidence(fresh, claim_inputs(speed=speed), "Speed-ups order") == (
-        summary.REPRODUCED,
-        "speed-ups: N=4: sub-µM x 1 / µM-A x 10 / µM-R (GMM) x 100 / µM-C (recorded) x 1000, "
-        "N=10: sub-µM x 2 / µM-A x 20 / µM-R (GMM) x 200 / µM-C (recorded) x 2000",
+def test_kinematics_evidence():
+    """The p-value of M_c per N and alpha, then the kinematics' change against uM-A's miss."""
+    assert evidence(kinematics_inputs(), "kinematics-significant")[2] == (
+        "direction: p(M_c) < 0.05 at 2 of 3 N: N = 4: 0.5, N = 10: 0.001, N = 20: 0.001; "
+        "magnitude: |µM-A (no kin) - µM-A| vs |µM-A - sub-µM| on M_c: N = 4: 0.02 vs 0.5, "
+        "N = 10: 0.02 vs 0.5, N = 20: 0.02 vs 0.01; smaller at 2 of 3 N"
     )
 
 
 @pytest.mark.parametrize(
-    "value, status, shown",
-    [(12345.0, summary.REPRODUCED, "12,340"), (999.0, summary.NOT_REPRODUCED, "999")],
+    "inp, cause",
+    [
+        (claim_inputs(), "needs µM-A with and without kinematics"),
+        (
+            claim_inputs(kinematics=[comparison_row("mma-nokin", 4, "mc", reference="mma")]),
+            "no µM-A comparison on M_c (eight, k = 3)",
+        ),
+    ],
+    ids=["no-kinematics-test", "no-sub-uM"],
 )
-def test_speedup_evidence_of_a_single_model(fresh, value, status, shown):
-    """One model's speed-up per N, with the verdict of its criterion (>= 1000)."""
-    inp = claim_inputs(speed={("mmc-recorded", 4): value})
-    expected = f"speed-ups: N=4: µM-C (recorded) x {shown}"
-    assert evidence(fresh, inp, "uM-C reaches") == (status, expected)
+def test_kinematics_not_available(inp, cause):
+    assert evidence(inp, "kinematics-significant") == (NOT_AVAILABLE, cause, "–")
 
 
-def test_speedup_claims_not_available(fresh):
-    """Without speed-ups, every model the claim needs is named; with no N in common, so is that."""
-    assert evidence(fresh, claim_inputs(), "Speed-ups order") == (
-        summary.NOT_AVAILABLE,
-        "needs speed-ups of submicro, mma, mmr-gmm, mmc-recorded",
+def test_kinematics_saving_evidence():
+    """The saving 1 - t(no kin)/t(kin) per N and its mean, to 3 significant digits."""
+    assert evidence(saving_inputs((800.0, 750.0)), "kinematics-cost") == (
+        REPRODUCED,
+        "–",
+        "direction: cost saved without kinematics, 1 - t(no kin)/t(kin): N = 4: 20 %, "
+        "N = 10: 25 %; mean 22.5 %; magnitude: mean 22.5 % against 15 %-35 %",
     )
+    only_kin = claim_inputs(speed={("mma", 4): 1.0})
+    assert evidence(only_kin, "kinematics-cost") == (
+        NOT_AVAILABLE,
+        "needs the speed-ups of µM-A, µM-A (no kin)",
+        "–",
+    )
+
+
+def test_precision_evidence():
+    assert evidence(precision_inputs(0.5, "mma"), "mmr-precision") == (
+        REPRODUCED,
+        "–",
+        "direction: µM-R (GMM) has the largest std over runs in 2 of 3 cases; magnitude: "
+        "F-test p of µM-R (GMM)'s variance against the widest rival's: N = 4 M_d: 6.62e-17, "
+        "N = 10 M_d: 2.54e-05, N = 20 M_d: 1; p < 0.05 in 2 of 3 cases",
+    )
+
+
+def test_precision_cases_need_a_rival():
+    """A (N, metric) case without any of Figure 14's other models is no case: only uM-R (GMM)
+    and the lattice variant here."""
+    rows = [comparison_row("mmr-gmm", 4, "md", std_model=0.5, reference="mmr-lattice")]
+    rows.append(comparison_row("mmr-lattice", 4, "md", reference="none"))
+    assert evidence(claim_inputs(errors=rows), "mmr-precision") == (
+        NOT_AVAILABLE,
+        "needs µM-R (GMM) and one of sub-µM, µM-A, µM-C (recorded) at a common N",
+        "–",
+    )
+
+
+@pytest.mark.parametrize(
+    "own, rival, p",
+    [((0.2, 10), (0.0, 10), 0.0), ((0.0, 10), (0.0, 10), 1.0), ((0.1, 10), (0.1, 10), 0.5)],
+)
+def test_f_test_edge_cases(own, rival, p):
+    """A rival without spread is beaten by any spread; two equal variances give p = 0.5."""
+    got = summary._f_test(summary.Spread("mmr-gmm", *own), summary.Spread("mma", *rival))
+    assert got == pytest.approx(p)
+
+
+SPEED_EVIDENCE = [
+    (
+        ratio_inputs("submicro-kin", "submicro", {4: 1.2, 10: 30.0}),
+        "kinematic-mode-gain",
+        DIFFERS,
+        "sub-µM (kin) is 30x faster than sub-µM, not slightly (< 1.5x): without MuJoCo and its "
+        "contact dynamics, the kinematic mode skips the physics",
+        "direction: sub-µM (kin) / sub-µM speed-up: N = 4: 1.2x, N = 10: 30x; "
+        "magnitude: below 1.5x at 1 of 2 N",
+    ),
+    (
+        ratio_inputs("mma", "submicro", {4: 100.0, 10: 200.0}),
+        "mma-one-order",
+        DIFFERS,
+        "µM-A is 100x to 200x faster than sub-µM at N = 4, N = 10, 2 to 2.3 orders of "
+        "magnitude, not 1",
+        "direction: µM-A / sub-µM speed-up: N = 4: 100x, N = 10: 200x; "
+        "magnitude: N = 4: 100x, N = 10: 200x; 10^1 (3.16x to 31.6x) at 0 of 2 N",
+    ),
+    (
+        ratio_inputs("mmr-gmm", "mma", {4: 2.0, 10: 3.0}),
+        "mmr-further",
+        REPRODUCED,
+        "–",
+        "direction: µM-R (GMM) / µM-A speed-up: N = 4: 2x, N = 10: 3x; "
+        "magnitude: µM-R (GMM)'s gain over µM-A: 2x at N = 4, 3x at N = 10",
+    ),
+    (
+        mmc_inputs({4: 5000.0, 10: 300000.0}, paper={("mmc-recorded", 10): 8500.0}),
+        "mmc-four-orders",
+        DIFFERS,
+        "µM-C (recorded) runs x 300,000 at N = 10, 5.5 orders of magnitude, not 4; "
+        "our µM-C (recorded) runs 35.3x as fast as the paper's (Table 3)",
+        "direction: µM-C (recorded) fastest at 2 of 2 N; "
+        "magnitude: N = 4: x 5000, N = 10: x 300,000; 10^4 (x 3162 to x 31,620) at 1 of 2 N",
+    ),
+    (
+        submicro_inputs({4: 100.0, 10: 50.0}),
+        "submicro-scales-badly",
+        DIFFERS,
+        "sub-µM still runs N = 10: x 50, not below x 10 (one order of magnitude)",
+        "direction: sub-µM x 100 at N = 4, x 50 at N = 10; "
+        "magnitude: below x 10 at 0 of 1 N above N = 4",
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    "inp, name, status, cause, shown", SPEED_EVIDENCE, ids=[e[1] for e in SPEED_EVIDENCE]
+)
+def test_speedup_evidence(inp, name, status, cause, shown):
+    assert evidence(inp, name) == (status, cause, shown)
+
+
+def test_speedups_at_the_common_n_only():
+    """A speed claim reads the N that all its models were timed at, sorted whatever the row
+    order: N = 20 lacks sub-uM, N = 40 uM-A."""
+    speed = {("submicro", 10): 1.0, ("mma", 10): 20.0, ("mma", 20): 30.0}
+    speed |= {("submicro", 4): 1.0, ("mma", 4): 10.0, ("submicro", 40): 5.0}
+    assert evidence(claim_inputs(speed=speed), "mma-one-order")[2] == (
+        "direction: µM-A / sub-µM speed-up: N = 4: 10x, N = 10: 20x; "
+        "magnitude: N = 4: 10x, N = 10: 20x; 10^1 (3.16x to 31.6x) at 2 of 2 N"
+    )
+
+
+def test_speedup_claims_not_available():
+    """Without speed-ups every model the claim needs is named; with no N in common, so is that;
+    uM-C needs one of Table 3's other models beside it."""
+    assert judge(claim_inputs(), "mma-one-order").cause == "needs the speed-ups of sub-µM, µM-A"
     apart = claim_inputs(speed={("submicro", 4): 1.0, ("mma", 10): 10.0})
-    assert evidence(fresh, apart, "uM-A is about one order") == (
-        summary.NOT_AVAILABLE,
-        "needs speed-ups of submicro, mma at a common N",
+    assert judge(apart, "mma-one-order").cause == (
+        "needs the speed-ups of sub-µM, µM-A at a common N"
     )
+    alone = claim_inputs(speed={("mmc-recorded", 4): 1e4, ("mmc-geometric", 4): 1e5})
+    assert judge(alone, "mmc-four-orders").cause == (
+        "needs the speed-ups of µM-C (recorded) and of another model of Table 3"
+    )
+    one_n = claim_inputs(speed={("submicro", 4): 1.0})
+    assert judge(one_n, "submicro-scales-badly").cause == (
+        "needs the speed-ups of sub-µM at two N at least"
+    )
+
+
+def test_sensitivity_evidence():
+    """|error| at the smallest and the largest k, and its change, per (N, metric) case and model
+    of Figure 15; then the count of cases where only uM-R (GMM) goes beyond the tolerance."""
+    growth = {("mma", "mc"): 0.0, ("mma", "md"): 0.01, ("mmc-recorded", "md"): 0.0}
+    growth |= {("mmr-gmm", "mc"): 0.5, ("mmr-gmm", "md"): 0.25}
+    assert evidence(claim_inputs(sensitivity=sensitivity_rows(growth)), "k-sensitivity") == (
+        REPRODUCED,
+        "–",
+        "direction: N = 20 M_c |error|: µM-A 0 -> 0 from k = 3 to 19 (0), "
+        "µM-R (GMM) 0 -> 0.5 from k = 3 to 19 (+0.5); N = 20 M_d |error|: "
+        "µM-A 0 -> 0.01 from k = 3 to 19 (+0.01), µM-C (recorded) 0 -> 0 from k = 3 to 19 (0), "
+        "µM-R (GMM) 0 -> 0.25 from k = 3 to 19 (+0.25); "
+        "magnitude: within the tolerance but for µM-R (GMM) in 2 of 2 cases",
+    )
+
+
+def test_sensitivity_shrinking_error_is_said_so():
+    """uM-R's |error| falling from 0.3 at k = 3 to 0.05 at k = 19 shrinks by 0.25."""
+    rows = sensitivity_rows({("mma", "mc"): 0.01})
+    rows += [comparison_row("mmr-gmm", 20, "mc", e, k=k) for k, e in ((3, 0.3), (19, -0.05))]
+    assert judge(claim_inputs(sensitivity=rows), "k-sensitivity").cause == (
+        "N = 20 M_c: µM-R (GMM)'s |error| shrinks by 0.25, not more than µM-A's 0.01"
+    )
+
+
+@pytest.mark.parametrize(
+    "rows, cause",
+    [
+        ([], "needs the sensitivity comparisons of µM-R (GMM)"),
+        (
+            # uM-R (lattice) is no Figure 15 model of Section 6
+            sensitivity_rows({("mmr-gmm", "mc"): 0.5, ("mmr-lattice", "mc"): 0.0}),
+            "needs the sensitivity comparisons of µM-A or µM-C (recorded)",
+        ),
+        (
+            [comparison_row("mmr-gmm", 20, "mc", k=3), comparison_row("mma", 20, "mc", k=3)],
+            "needs µM-A at two k at least",
+        ),
+        (
+            sensitivity_rows({("mmr-gmm", "mc"): 0.5, ("mmc-recorded", "md"): 0.0}),
+            "needs µM-R (GMM) and µM-A or µM-C (recorded) at a common N and metric",
+        ),
+    ],
+    ids=["empty", "only-geometric", "one-k", "no-common-metric"],
+)
+def test_sensitivity_not_available(rows, cause):
+    assert evidence(claim_inputs(sensitivity=rows), "k-sensitivity") == (NOT_AVAILABLE, cause, "–")
+
+
+def test_every_claim_is_not_available_without_inputs():
+    concl = summary.conclusions(claim_inputs())
+    assert list(concl["verdict"]) == [NOT_AVAILABLE] * len(CLAIM_NAMES)
+    assert (concl["evidence"] == "–").all()
+
+
+def test_a_claims_row_quotes_its_sentences():
+    """The paper's sentences in typographic quotes, two of them joined by ' … '; the models by
+    their labels."""
+    concl = summary.conclusions(claim_inputs()).set_index("section", append=True)
+    row = concl.iloc[[c.name for c in summary.claims()].index("mmr-precision")]
+    assert row["the paper says"] == (
+        "“µM-R includes a significant standard deviation” … "
+        "“µM-R has the highest standard deviation”"
+    )
+    assert row["models"] == "µM-R (GMM), sub-µM, µM-A, µM-C (recorded)"
 
 
 # --- the document ----------------------------------------------------------------------------
@@ -213,10 +396,12 @@ def headings(text):
 
 def test_document_opening_and_headings_in_order():
     """The title, the paragraph that states the tolerances and alpha, and every heading in
-    order: the count of reproduced conclusions (here only uM-A's match), the sensitivity N."""
+    order: the count of reproduced conclusions (here only uM-A's match; the kinematics' p = 0.5
+    is not significant), the sensitivity N."""
     sens = [comparison_row("mma", n, "mc", 0.0, k=k) for n in (20, 10) for k in (3, 19)]
+    errors = [match_row("mma", n, m, 0.5, 0.5) for n in (4, 10) for m in ("mc", "md")]
     inp = claim_inputs(
-        errors=[comparison_row("mma", 4, "mc", 0.01), comparison_row("mma", 4, "md", 0.01)],
+        errors=errors,
         kinematics=[comparison_row("mma-nokin", 4, "mc", 0.02, reference="mma")],
         speed={("mma", 4): 100.0},
         sensitivity=sens,
@@ -234,7 +419,8 @@ def test_document_opening_and_headings_in_order():
     assert headings(text) == [
         "# flockpipe: the paper, reproduced (summary)",
         "## Models",
-        "## Conclusions of the paper (1 of 14 reproduced)",
+        "## Conclusions of the paper (1 of 12 reproduced)",
+        "## Beyond the paper (not counted)",
         "## Section 3.2: uM-A with vs without kinematics (Mann-Whitney U)",
         "## Table 3: speed-ups (one run, one thread, JIT excluded)",
         "## Table 1: test",
@@ -243,101 +429,54 @@ def test_document_opening_and_headings_in_order():
     ]
     assert "| model | label | status |" in lines
     assert "| mmr-gmm | µM-R (GMM) | not available |" in lines
+    counts = next(line for line in lines if "Verdicts:" in line)
+    assert counts.endswith(
+        "Verdicts: 1 reproduced, 0 reproduced in direction, magnitude differs, "
+        "1 not reproduced, 10 not available."
+    )
 
 
 def test_document_with_nothing_available():
     """Each absent part is marked '_not available_' (not an empty table), Table 3 says no
-    speed-ups were measured, and the sensitivity heading names no N."""
+    speed-ups were measured, and the sensitivity heading names no N; the two verdict tables are
+    there, every row not available."""
     text = summary.build_summary(claim_inputs())
     blocks = text.split("\n## ")
-    assert blocks[3:] == [
+    assert blocks[4:] == [
         "Section 3.2: uM-A with vs without kinematics (Mann-Whitney U)\n\n_not available_\n",
         "Table 3: speed-ups (one run, one thread, JIT excluded)\n\n_(no speed-ups measured)_\n",
         "Section 6: sensitivity to k\n\n_not available_\n",
         "Model errors against their references (every N, metric, trajectory, k)\n\n"
         "_not available_\n",
     ]
+    conclusions, beyond = markdown_tables(text)[1:3]
+    assert [row[5] for row in conclusions[2:]] == [NOT_AVAILABLE] * len(CLAIM_NAMES)
+    assert [row[5] for row in beyond[2:]] == [NOT_AVAILABLE] * 2
 
 
-def test_widest_evidence_counts_only_the_cases_with_urm(fresh):
-    """The (N, metric) cases without uM-R (GMM) are skipped, not an end to the count: here N = 4
-    has uM-A only, and uM-R is widest at N = 10 on M_c but not on M_d."""
-    rows = [
-        comparison_row("mma", 4, "mc", std_model=0.5),
-        comparison_row("mmr-gmm", 10, "mc", std_model=0.5, std_ref=0.01),
-        comparison_row("mmr-gmm", 10, "md", std_model=0.01, std_ref=0.5),
+def test_verdict_table_columns_and_cells():
+    """The verdict, its cause (a dash when reproduced) and the evidence of a claim, in the order
+    of CLAIM_COLUMNS; the criteria are the claim's own."""
+    rows = [match_row("meanfield", n, "md", 0.5, 0.5) for n in (4, 10)]
+    rows += [match_row("mmc-recorded", n, "md", 0.5, 0.5) for n in (4, 10)]
+    beyond = summary.judged(claim_inputs(errors=rows), summary.beyond_the_paper())
+    first = beyond.iloc[0]
+    claim = summary.beyond_the_paper()[0]
+    assert list(first) == [
+        "6 (not derived there)",
+        f"“{claim.quote[0]}”",
+        "mean field, µM-C (recorded)",
+        claim.direction,
+        claim.magnitude,
+        REPRODUCED,
+        "–",
+        "direction: M_d from N = 4 to 10: mean field 0.5 -> 0.5, µM-C (recorded) 0.5 -> 0.5; "
+        "magnitude: mean field - µM-C (recorded) on M_d: N = 4: 0, N = 10: 0 (tolerance 0.125)",
     ]
-    assert evidence(fresh, claim_inputs(errors=rows), "uM-R has the highest") == (
-        summary.NOT_REPRODUCED,
-        "uM-R (GMM) has the largest std over runs in 1 of 2 (N, metric) cases",
-    )
 
 
-def test_sensitivity_evidence(fresh):
-    """|error| per k (sorted) for each model and metric, under its label (its id when it has
-    none), joined by '; '."""
-    rows = [
-        comparison_row(model, 20, metric, e, k=k)
-        for model, growth in (("mmr-gmm", 0.5), ("custom", 0.0))
-        for metric in ("mc", "md")
-        for k, e in ((19, growth), (3, 0.0), (5, growth / 2))
-    ]
-    assert evidence(fresh, claim_inputs(sensitivity=rows), "k in the metric") == (
-        summary.REPRODUCED,
-        "custom mc: k=3: 0, k=5: 0, k=19: 0; µM-R (GMM) mc: k=3: 0, k=5: 0.25, k=19: 0.5; "
-        "custom md: k=3: 0, k=5: 0, k=19: 0; µM-R (GMM) md: k=3: 0, k=5: 0.25, k=19: 0.5",
-    )
-
-
-@pytest.mark.parametrize("rows", [[], [comparison_row("mma", 20, "mc", 0.0, k=3)]])
-def test_sensitivity_needs_urm(fresh, rows):
-    """No sensitivity table, or one without uM-R (GMM): not available, whatever the others."""
-    assert evidence(fresh, claim_inputs(sensitivity=rows), "k in the metric") == (
-        summary.NOT_AVAILABLE,
-        "needs the sensitivity comparisons of uM-R (GMM)",
-    )
-
-
-def test_meanfield_evidence(fresh):
-    """|M_d of the mean field - M_d of uM-C (recorded)| per N."""
-    rows = [
-        comparison_row(model, n, "md", mean_model=m)
-        for model, means in (("mmc-recorded", (0.5, 0.5)), ("meanfield", (0.75, 0.5)))
-        for n, m in zip((4, 10), means, strict=True)
-    ]
-    assert evidence(fresh, claim_inputs(errors=rows), "A macroscopic") == (
-        summary.NOT_REPRODUCED,
-        "|M_d mean field - M_d uM-C| per N: 4: 0.25, 10: 0",
-    )
-
-
-@pytest.mark.parametrize("present", ["meanfield", "mmc-recorded"])
-def test_meanfield_needs_both_models(fresh, present):
-    rows = [comparison_row(present, 4, "md", 0.0)]
-    assert evidence(fresh, claim_inputs(errors=rows), "A macroscopic") == (
-        summary.NOT_AVAILABLE,
-        "needs the mean-field model and uM-C (recorded)",
-    )
-
-
-def test_kinematics_saving_evidence(fresh):
-    """The saving 1 - t(nokin)/t(kin) per N and its mean, in whole percent; without both
-    models, what is missing."""
-    speed = {("mma", 4): 200.0, ("mma-nokin", 4): 1000.0}
-    speed |= {("mma", 10): 100.0, ("mma-nokin", 10): 1000.0}
-    assert evidence(fresh, claim_inputs(speed=speed), "Omitting kinematics") == (
-        summary.NOT_REPRODUCED,
-        "cost saved without kinematics: N=4: 80 %, N=10: 90 %; mean 85 %",
-    )
-    assert evidence(fresh, claim_inputs(speed={("mma", 4): 1.0}), "Omitting kinematics") == (
-        summary.NOT_AVAILABLE,
-        "needs speed-ups of uM-A with and without kinematics",
-    )
-
-
-def test_widest_claim_needs_urm(fresh):
-    rows = [comparison_row("mma", 4, "mc", std_model=0.5)]
-    assert evidence(fresh, claim_inputs(errors=rows), "uM-R has the highest") == (
-        summary.NOT_AVAILABLE,
-        "uM-R (GMM) missing",
-    )
+def test_a_not_reproduced_claim_gives_the_direction_cause_first():
+    """When the direction fails, the cause is the direction's, whatever the magnitude."""
+    inp = ratio_inputs("submicro-kin", "submicro", {4: 0.5, 10: 30.0, 20: 0.9})
+    assert judge(inp, "kinematic-mode-gain").status == NOT_REPRODUCED
+    assert judge(inp, "kinematic-mode-gain").cause.startswith("sub-µM (kin) is not faster")
