@@ -114,7 +114,7 @@ SPEED_CLAIMS = [
 def test_the_papers_table3_reproduces_every_speedup_claim(name):
     """Table 3 of the paper, taken as our speed-ups, passes every speed-up claim: the paper does
     not find every effect at every N (the kinematic mode gains nothing at N = 40 and 100; uM-A is
-    200x faster than sub-uM at N = 100), and the criteria say 'at most N'."""
+    200x faster than sub-uM at N = 100), and the criteria say 'for most N'."""
     table3 = {(m, n): float(v) for m, by_n in PAPER_SPEEDUPS.items() for n, v in by_n.items()}
     assert verdict(claim_inputs(speed=table3), name) == (REPRODUCED, "–")
 
@@ -402,7 +402,7 @@ def test_kinematics_significant_at_one_n_at_least():
 
 
 def test_kinematics_smaller_than_the_model_gap_at_most_n():
-    """Magnitude: |no kin - kin| < |uM-A - sub-uM| at most N: smaller at N = 4 (0.02 vs 0.5),
+    """Magnitude: |no kin - kin| < |uM-A - sub-uM| for most N: smaller at N = 4 (0.02 vs 0.5),
     not at N = 20 (0.02 vs 0.01); equal at N = 10 is not smaller."""
     flips(
         "kinematics-significant",
@@ -674,7 +674,7 @@ def test_submicro_speedup_falls_with_n():
 
 
 def test_submicro_speedup_low_above_the_smallest_n():
-    """Magnitude: below x 10 at most N above the smallest (x 10 is one order of magnitude); the
+    """Magnitude: below x 10 for most N above the smallest (x 10 is one order of magnitude); the
     cause compares with the paper's Table 3."""
     flips(
         "submicro-scales-badly",
@@ -690,7 +690,7 @@ def test_submicro_speedup_low_above_the_smallest_n():
 
 
 def test_kinematic_mode_gain_at_most_n():
-    """Direction: sub-uM (kin) faster than sub-uM at most N (equal is no gain)."""
+    """Direction: sub-uM (kin) faster than sub-uM for most N (equal is no gain)."""
     flips(
         "kinematic-mode-gain",
         lambda r: ratio_inputs("submicro-kin", "submicro", {4: 1.2, 10: r, 20: 1.0}),
@@ -698,13 +698,14 @@ def test_kinematic_mode_gain_at_most_n():
         1.0,
         (
             NOT_REPRODUCED,
-            "sub-µM (kin) is not faster than sub-µM at most N: N = 4: 1.2x, N = 10: 1x, N = 20: 1x",
+            "sub-µM (kin) is not faster than sub-µM for most N: "
+            "N = 4: 1.2x, N = 10: 1x, N = 20: 1x",
         ),
     )
 
 
 def test_kinematic_mode_gain_is_slight():
-    """Magnitude: less than 1.5x faster at most N; the cause names the mechanism."""
+    """Magnitude: less than 1.5x faster for most N; the cause names the mechanism."""
     flips(
         "kinematic-mode-gain",
         lambda r: ratio_inputs("submicro-kin", "submicro", {4: 1.2, 10: r, 20: 25.0}),
@@ -727,7 +728,7 @@ def test_kinematic_mode_gain_is_slight():
     ],
 )
 def test_faster_at_most_n(name, fast, slow, inside_status):
-    """Direction of uM-A over sub-uM and of uM-R over uM-A: faster at most N."""
+    """Direction of uM-A over sub-uM and of uM-R over uM-A: faster for most N."""
     flips(
         name,
         lambda r: ratio_inputs(fast, slow, {4: 0.5, 10: r, 20: 5.0}),
@@ -735,7 +736,7 @@ def test_faster_at_most_n(name, fast, slow, inside_status):
         1.0,
         (
             NOT_REPRODUCED,
-            f"{label(fast)} is not faster than {label(slow)} at most N: N = 4: 0.5x, "
+            f"{label(fast)} is not faster than {label(slow)} for most N: N = 4: 0.5x, "
             "N = 10: 1x, N = 20: 5x",
         ),
         inside_status,
@@ -749,7 +750,7 @@ def test_faster_at_most_n(name, fast, slow, inside_status):
 )
 def test_mma_one_order_of_magnitude_over_submicro(inside, outside, shown, orders):
     """Magnitude: the uM-A / sub-uM ratio rounds to one order of magnitude (10^0.5 included,
-    10^1.5 not) at most N; the cause compares both models with the paper's Table 3."""
+    10^1.5 not) for most N; the cause compares both models with the paper's Table 3."""
     paper = {("mma", 20): 26.0, ("submicro", 20): 2.0}
     flips(
         "mma-one-order",
@@ -795,7 +796,7 @@ def mmc_inputs(mmc, mmr_at_10=10.0, paper=None):
 
 
 def test_mmc_fastest_at_most_n():
-    """Direction: uM-C (recorded) has Table 3's largest speed-up at most N."""
+    """Direction: uM-C (recorded) has Table 3's largest speed-up for most N."""
     flips(
         "mmc-four-orders",
         lambda v: mmc_inputs({4: 5000.0, 10: v, 20: 100.0}, mmr_at_10=4000.0),
@@ -803,7 +804,7 @@ def test_mmc_fastest_at_most_n():
         4000.0,
         (
             NOT_REPRODUCED,
-            "µM-C (recorded) is not the fastest at most N: N = 10: µM-R (GMM) x 4000 vs x 4000, "
+            "µM-C (recorded) is not the fastest for most N: N = 10: µM-R (GMM) x 4000 vs x 4000, "
             "N = 20: µM-R (GMM) x 200 vs x 100",
         ),
     )
@@ -819,7 +820,7 @@ def test_mmc_fastest_at_most_n():
 )
 def test_mmc_four_orders_of_magnitude(inside, outside, shown, orders, ours):
     """Magnitude: uM-C's speed-up rounds to four orders of magnitude (10^3.5 included, 10^4.5
-    not) at most N; the cause compares it with the paper's Table 3."""
+    not) for most N; the cause compares it with the paper's Table 3."""
     flips(
         "mmc-four-orders",
         lambda v: mmc_inputs({4: 5000.0, 10: v, 20: 300.0}, paper={("mmc-recorded", 10): 8500.0}),

@@ -16,7 +16,7 @@ says by how much); *not reproduced* (the direction fails; the cause says what th
 every verdict but *reproduced* is computed from the inputs; where the mechanism is known it is
 named after the numbers.
 
-A test "at most N" holds at more than half of the flock sizes compared: the paper does not find
+A test "for most N" holds at more than half of the flock sizes compared: the paper does not find
 every effect at every N (Table 3: µM-A is 8-18x faster than sub-µM up to N = 40 but 200x at
 N = 100; the kinematic mode gains nothing at N = 40 and 100), and each criterion is one the
 paper's own evidence passes. Accuracy is judged on the main trajectory at the main k (eq. 5
@@ -238,7 +238,7 @@ def _all_of(findings: Iterable[Finding]) -> Finding:
 
 
 def _most(flags: Iterable[bool]) -> bool:
-    """More than half of ``flags`` hold ("at most N"): the paper does not find every effect at
+    """More than half of ``flags`` hold ("for most N"): the paper does not find every effect at
     every N."""
     flags = [bool(f) for f in flags]
     return 2 * sum(flags) > len(flags)
@@ -475,7 +475,7 @@ def _significant(inp: Inputs, kin: pd.DataFrame) -> Finding:
 
 
 def _smaller_than_gap(kin: pd.DataFrame, gap: Pair) -> Finding:
-    """Magnitude: the kinematics change M_c less than µM-A misses sub-µM, at most N."""
+    """Magnitude: the kinematics change M_c less than µM-A misses sub-µM, for most N."""
     shift = kin["abs_error"]
     miss = (gap.a - gap.b).abs()
     common = shift.index.intersection(miss.index).sort_values()
@@ -731,10 +731,10 @@ def _sensitivity(inp: Inputs) -> tuple[Finding, Finding]:
 
 
 def _faster(speeds: pd.DataFrame, fast: str, slow: str) -> Finding:
-    """Direction of a speed claim: ``fast`` has the larger speed-up at most N."""
+    """Direction of a speed claim: ``fast`` has the larger speed-up for most N."""
     ratio = speeds[fast] / speeds[slow]
     evidence = f"{_label(fast)} / {_label(slow)} speed-up: {_per_n(ratio, _times)}"
-    cause = f"{_label(fast)} is not faster than {_label(slow)} at most N: {_per_n(ratio, _times)}"
+    cause = f"{_label(fast)} is not faster than {_label(slow)} for most N: {_per_n(ratio, _times)}"
     return Finding(_most(ratio > 1), evidence, cause)
 
 
@@ -760,8 +760,8 @@ def _slight_gain(inp: Inputs) -> tuple[Finding, Finding]:
 def _rounds_to(
     values: pd.Series, orders: int, fmt: Callable[[float], str], says: str, paper: Callable
 ) -> Finding:
-    """Magnitude of an 'N orders of magnitude' sentence: ``values`` round to 10^``orders`` at
-    most N. The cause puts the others in ``says`` ('µM-A is {} faster than sub-µM'), with their
+    """Magnitude of an 'N orders of magnitude' sentence: ``values`` round to 10^``orders``
+    for most N. The cause puts the others in ``says`` ('µM-A is {} faster than sub-µM'), with their
     orders of magnitude and ``paper(N)``, their comparisons with the paper's Table 3."""
     band = orders_of_magnitude(orders)
     near = _in_band(values, band)
@@ -816,7 +816,7 @@ def _mmc_fastest(inp: Inputs) -> tuple[Finding, Finding]:
     direction = Finding(
         _most(fastest),
         f"µM-C (recorded) fastest at {int(fastest.sum())} of {len(s)} N",
-        "µM-C (recorded) is not the fastest at most N: "
+        "µM-C (recorded) is not the fastest for most N: "
         + ", ".join(
             f"N = {n}: {_label(rival_name[n])} {_x(fastest_rival[n])} vs "
             f"{_x(s.loc[n, 'mmc-recorded'])}"
@@ -857,7 +857,7 @@ def _submicro_at_larger_n(inp: Inputs) -> tuple[Finding, Finding]:
 
 # --- the claims ------------------------------------------------------------------------------
 
-MOST_N = "at most N"
+MOST_N = "for most N"
 
 
 def claims() -> list[Claim]:
@@ -1098,7 +1098,7 @@ HOW_JUDGED = (
     "sentence is about, by a direction test and a magnitude test fixed from the paper's text "
     "(docs/conclusions.md): *reproduced* when both hold, *reproduced in direction, magnitude "
     "differs* when only the direction does, *not reproduced* when the direction fails, *not "
-    "available* when a model it needs has not run. 'At most N' is at more than half of the N "
+    "available* when a model it needs has not run. 'For most N' is at more than half of the N "
     "compared: the paper does not find every effect at every N. The cause of every verdict but "
     "*reproduced* is computed from the numbers below."
 )

@@ -316,13 +316,14 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "summary-speedups-order",
         "src/flockpipe/summary.py",
-        "lambda a, b, c, d: (a < b) & (b < c) & (c < d),",
-        "lambda a, b, c, d: (a < b) & (b > c) & (c < d),",
+        "bool(ratio[n1] > ratio[n0]),",
+        "bool(ratio[n1] < ratio[n0]),",
         (
-            "tests/test_summary.py::test_speedups_order_is_strict",
-            "tests/test_summary.py::test_speedups_order_reversed_is_not_reproduced",
+            "tests/test_summary.py::test_mmr_gain_grows_from_the_smallest_to_the_largest_n",
+            "tests/test_summary.py::test_the_papers_table3_reproduces_every_speedup_claim",
         ),
-        'summary claim "speed-ups order": uM-A < uM-R checked as uM-A > uM-R',
+        'summary claim "uM-R increases the speed-up further for larger N": the gain over uM-A '
+        "checked as shrinking from the smallest to the largest N",
     ),
     # --- artifacts, provenance, config checks and the workflow -------------------------------
     Mutant(
