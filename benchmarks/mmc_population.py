@@ -29,8 +29,8 @@ import numpy as np
 import pandas as pd
 from scipy.stats import multinomial
 
-from flockpipe.calibration.transitions import TRANSITIONS, ZONES, stationary_counts
-from flockpipe.models.canonical import md_from_counts
+from flockpipe.calibration.transitions import ZONES, recorded_probabilities, stationary_counts
+from flockpipe.models.canonical import UNVISITED_P, md_from_counts
 from flockpipe.summary import markdown_table
 
 
@@ -57,8 +57,10 @@ def population_row(table: pd.DataFrame, results: Path, traj: str, n: int, k: int
     sub = table[(table["traj"] == traj) & (table["n"] == n)]
     lookup = {(r.source, r.target): r for r in sub.itertuples()}
     n_ngb = int(sub["n_ngb"].iloc[0])
-    p = [lookup[tuple(t.split("-"))].p for t in TRANSITIONS]
     population = np.array([lookup[(z, z)].occupancy for z in ZONES])
+    # the chains' probabilities, as uM-C (recorded) takes them: a zone never visited gets
+    # outflow UNVISITED_P
+    p = np.nan_to_num(recorded_probabilities(table, n, traj), nan=UNVISITED_P)
     chains = stationary_counts(p, n_ngb)
     md_a = md_mean(results / "sim" / "mma" / traj / f"N{n}.metrics.parquet", k, k_start)
     md_c = md_mean(results / "sim" / "mmc-recorded" / traj / f"N{n}.metrics.parquet", k, k_start)
@@ -67,7 +69,8 @@ def population_row(table: pd.DataFrame, results: Path, traj: str, n: int, k: int
     row = {"N": n, "N_ngb": n_ngb}
     for z, a, c in zip(ZONES, population, chains, strict=True):
         row[f"N_{z} uM-A"], row[f"N_{z} chains"] = a, c
-    row["max rel. diff"] = float(np.max(np.abs(chains - population) / population))
+    gap = np.abs(chains - population)
+    row["max rel. diff"] = float(np.max(np.where(gap > 0, gap / np.maximum(population, 1e-300), 0)))
     row |= {"M_d uM-A": md_a, "M_d uM-C": md_c, "error": md_c - md_a}
     row |= {
         "transient": md_c - e_chain,
