@@ -3,8 +3,8 @@
 # Only the keys below differ from the paper's experiment.
 experiment:
   n_robots: [4, 10]
-  n_steps: 400
-  k_start: 100
+  n_steps: 200
+  k_start: 50
   repetitions:
     submicro: 2
     mma: 3
@@ -39,3 +39,9 @@ mmr:
   lattice:
     d0: 0.5
     noise: 0.2
+
+# Table 3 and the GIFs at test size: timed runs repeated for 0.05 s instead of 2 s (nine
+# measure_speedups jobs, each alone on the machine), ten GIF frames instead of sixty.
+analysis:
+  speedup_min_time: 0.05
+  gif_frames: 10
