@@ -1,5 +1,6 @@
-"""Shared fixtures: the paper's config, a scenario built from it, the repository root, and one
-complete run of the workflow at the test settings (config/test.yaml), read by several files."""
+"""Shared fixtures: the paper's config, a scenario built from it, the repository root, one
+complete run of the workflow at the test settings (config/test.yaml) and one run of the uM-A
+stage at the small config of the workflow tests (smk_helpers), each read by several files."""
 
 import subprocess
 import sys
@@ -8,6 +9,7 @@ from pathlib import Path
 import pytest
 import yaml
 from hypothesis import settings
+from smk_helpers import STAGE_TARGETS, make_workdir, run_snakemake
 
 from flockpipe.scenario import Scenario
 
@@ -59,10 +61,28 @@ def small_run(tmp_path_factory) -> Path:
     return work
 
 
+@pytest.fixture(scope="session")
+def stage_reference(tmp_path_factory) -> Path:
+    """A workdir where one uninterrupted ``snakemake -j2`` of STAGE_TARGETS ran at the small
+    config (smk_helpers.small_config): the run that the fault-tolerance runs (killed, reordered,
+    -j1) and the SLURM run must reproduce bit for bit, and that the warm-up test edits. Tests
+    that change files copy it first."""
+    work = make_workdir(tmp_path_factory.mktemp("reference"))
+    # Built first on its worker, beside small_run: on a cold numba cache it compiles the uM-A
+    # kernels while small_run compiles every model's, which takes more than the 300 s default
+    # on a busy machine.
+    run_snakemake(work, "-j2", *STAGE_TARGETS, timeout=900)
+    return work
+
+
+# Session fixtures that run the workflow: every test reading one runs on the worker that built it.
+SHARED_RUNS = ("small_run", "stage_reference")
+
+
 def pytest_collection_modifyitems(config, items):
-    """Under pytest-xdist (``-n``, ``--dist loadgroup``): the tests of one file run on one
-    worker, so module fixtures are built once; every test reading :func:`small_run` runs on
-    the same worker, so that session fixture (a whole workflow run) is built once too."""
+    """Under pytest-xdist (``-n``, ``--dist loadgroup``): every test reading a session fixture of
+    SHARED_RUNS runs on the worker that built it, so each workflow run is built once; the tests
+    of any other file run on one worker, so module fixtures are built once too."""
     for item in items:
-        group = "small_run" if "small_run" in item.fixturenames else item.nodeid.split("::")[0]
-        item.add_marker(pytest.mark.xdist_group(group))
+        group = next((f for f in SHARED_RUNS if f in item.fixturenames), None)
+        item.add_marker(pytest.mark.xdist_group(group or item.nodeid.split("::")[0]))

@@ -22,9 +22,9 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 WORKFLOW_PARTS = ("Snakefile", "workflow", "config", "profiles", "src")
 
-# The stage of the DAG the fault-tolerance and SLURM tests run: every uM-A simulation of the test
-# config and the per-run summaries.
-STAGE_TARGETS = ("results/summary/mma.runs.parquet", "results/summary/mma-nokin.runs.parquet")
+# The stage of the DAG the fault-tolerance, SLURM and warm-up tests run (conftest's
+# stage_reference): the uM-A (kin) simulations of the small config and their per-run summary.
+STAGE_TARGETS = ("results/summary/mma.runs.parquet",)
 
 # Keys of the small config of these tests on top of config/test.yaml: few steps, few runs.
 SMALL = {

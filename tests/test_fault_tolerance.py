@@ -1,7 +1,8 @@
 """Fault tolerance: killed jobs, broken inputs, parallelism and job order.
 
-All workflow runs use the uM-A (kin) part of the small test config's uM-A stage, each
-in its own scratch copy of the workflow, and are compared with one uninterrupted ``-j2`` run.
+All workflow runs use the uM-A (kin) stage of the small test config (STAGE_TARGETS), each in
+its own scratch copy of the workflow, and are compared with one uninterrupted ``-j2`` run
+(conftest's stage_reference, which the SLURM test compares with too).
 """
 
 from __future__ import annotations
@@ -31,19 +32,18 @@ from flockpipe.scenario import Scenario
 
 pytestmark = [pytest.mark.workflow]
 
-# uM-A with kinematics only (half the stage): its four simulations and its per-run summary.
-TARGETS = STAGE_TARGETS[:1]
+# uM-A with kinematics: its four simulations and its per-run summary.
+TARGETS = STAGE_TARGETS
 SIM_FILES = [
     f"results/sim/mma/{t}/N{n}.metrics.parquet" for t in ("static", "eight") for n in (4, 10)
 ]
 
 
-@pytest.fixture(scope="module")
-def reference(tmp_path_factory) -> Path:
-    """One uninterrupted run with -j2: what every other run must reproduce bit for bit."""
-    work = make_workdir(tmp_path_factory.mktemp("reference"))
-    run_snakemake(work, "-j2", *TARGETS)
-    return work
+@pytest.fixture
+def reference(stage_reference) -> Path:
+    """One uninterrupted run of TARGETS with -j2: what every other run must reproduce bit for
+    bit (a session fixture, shared with the SLURM test; never written to)."""
+    return stage_reference
 
 
 def test_j1_in_reverse_order_equals_j2(reference, tmp_path):

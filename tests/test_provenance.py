@@ -371,15 +371,21 @@ def test_editing_k_u_reruns_the_simulations_and_everything_downstream(small_run,
     assert downstream(status) == set(status["rule"]) - untouched
 
 
-def test_the_warm_up_is_off_the_dag_and_a_config_edit_is_done_in_one_call(tmp_path):
+def test_the_warm_up_is_off_the_dag_and_a_config_edit_is_done_in_one_call(
+    stage_reference, tmp_path
+):
     """The kernel warm-up is no rule and no job's script imports it, so a change to it can mask
     no rerun: change the number of runs, call snakemake once, and every edited artifact is up
-    to date, with the warm-up done by the ``onstart`` handler."""
+    to date, with the warm-up done by the ``onstart`` handler of that call.
+
+    The completed run is a copy of stage_reference (STAGE_TARGETS at small_config(), with its
+    .snakemake records and mtimes), without the warm-up log of the run that made it."""
     warm = (PACKAGE_DIR / "warm.py").resolve()
     for rule, script in rule_scripts().items():
         assert warm not in finder_closure(SCRIPTS / script, MODELS), rule
-    work = make_workdir(tmp_path)
-    run_snakemake(work, "-j2", STAGE_TARGETS[0])
+    work = tmp_path / "work"
+    shutil.copytree(stage_reference, work, symlinks=True)
+    (work / "logs" / "warm_kernels" / "warm.log").unlink()
     config = small_config()
     config["experiment"]["repetitions"]["mma"] += 1
     write_config(work, config)

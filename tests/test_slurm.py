@@ -1,5 +1,9 @@
 """The workflow on a real SLURM cluster gives the same artifacts as a local run.
 
+The SLURM run is the uM-A stage of the small config (STAGE_TARGETS: simulations and their
+summary), compared with the local ``-j2`` run of the same targets that the fault-tolerance tests
+compare with too (conftest's stage_reference), so the local run is made once for both.
+
 Needs a running SLURM (``.ci/setup_slurm.sh`` brings up a single-node cluster on localhost; this
 test runs it itself when SLURM is installed but not up and we are root). Skipped, with the reason,
 where SLURM cannot be started or snakemake-executor-plugin-slurm is missing; under CI=true that
@@ -25,7 +29,14 @@ import subprocess
 import time
 
 import pytest
-from smk_helpers import ROOT, STAGE_TARGETS, assert_same_artifacts, make_workdir, run_snakemake
+from smk_helpers import (
+    ROOT,
+    STAGE_TARGETS,
+    assert_same_artifacts,
+    make_workdir,
+    run_snakemake,
+    small_config,
+)
 
 pytestmark = [pytest.mark.workflow, pytest.mark.slow]
 
@@ -78,12 +89,9 @@ def _scontrol_job(job_id: str) -> dict[str, str]:
     return dict(re.findall(r"(\w+)=(\S*)", out.stdout))
 
 
-def test_slurm_run_matches_local_run(tmp_path):
+def test_slurm_run_matches_local_run(stage_reference, tmp_path):
     _require_slurm()
-    local = make_workdir(tmp_path / "local")
-    t0 = time.perf_counter()
-    run_snakemake(local, "-j2", *STAGE_TARGETS)
-    t_local = time.perf_counter() - t0
+    local = stage_reference  # made with -j2 on this host, never written to
 
     cluster = make_workdir(tmp_path / "slurm")
     t0 = time.perf_counter()
@@ -100,7 +108,7 @@ def test_slurm_run_matches_local_run(tmp_path):
         timeout=420,
     )
     t_slurm = time.perf_counter() - t0
-    print(f"test config, uM-A stage: local -j2 {t_local:.1f} s, through SLURM {t_slurm:.1f} s")
+    print(f"small config, uM-A stage through SLURM: {t_slurm:.1f} s")
 
     text = proc.stdout + proc.stderr
     run_id = re.search(r"SLURM run ID: (\S+)", text)
@@ -119,4 +127,6 @@ def test_slurm_run_matches_local_run(tmp_path):
         assert info["ExitCode"] == "0:0", info
 
     n_files = assert_same_artifacts(local, cluster)
-    assert n_files >= 2 * len(STAGE_TARGETS)
+    config = small_config()
+    n_sims = len(config["experiment"]["n_robots"]) * len(config["trajectory"]["kinds"])
+    assert n_files >= n_sims + len(STAGE_TARGETS)  # every simulation's file, not the summary alone
