@@ -75,14 +75,27 @@ def stage_reference(tmp_path_factory) -> Path:
     return work
 
 
-# Session fixtures that run the workflow: every test reading one runs on the worker that built it.
+# Session fixtures that run the workflow, longest first: every test reading one runs in its
+# group, on one worker, and these groups are handed out before any other.
 SHARED_RUNS = ("small_run", "stage_reference")
 
 
 def pytest_collection_modifyitems(config, items):
     """Under pytest-xdist (``-n``, ``--dist loadgroup``): every test reading a session fixture of
     SHARED_RUNS runs on the worker that built it, so each workflow run is built once; the tests
-    of any other file run on one worker, so module fixtures are built once too."""
+    of any other file run on one worker, so module fixtures are built once too.
+
+    The groups reach the workers in the order of the items (``--no-loadscope-reorder`` in
+    pyproject): the SHARED_RUNS groups first, the longest of all, so that neither starts when
+    the other worker is nearly done; then the files, most tests first, as pytest-xdist would.
+    """
+    groups = {}
     for item in items:
         group = next((f for f in SHARED_RUNS if f in item.fixturenames), None)
-        item.add_marker(pytest.mark.xdist_group(group or item.nodeid.split("::")[0]))
+        group = group or item.nodeid.split("::")[0]
+        groups.setdefault(group, []).append(item)
+        item.add_marker(pytest.mark.xdist_group(group))
+    shared = [g for g in SHARED_RUNS if g in groups]
+    # sorted() is stable and dicts keep their order: every worker collects the same order
+    files = sorted((g for g in groups if g not in shared), key=lambda g: -len(groups[g]))
+    items[:] = [item for group in shared + files for item in groups[group]]
