@@ -75,9 +75,19 @@ def stage_reference(tmp_path_factory) -> Path:
     return work
 
 
-# Session fixtures that run the workflow, longest first: every test reading one runs in its
-# group, on one worker, and these groups are handed out before any other.
+# Session fixtures that run the workflow: every test reading one runs on the worker that built it.
 SHARED_RUNS = ("small_run", "stage_reference")
+# The groups handed out first, in this order. small_run, the longest, never starts late; the
+# worker beside it runs two files that start no numba kernel (schema and cross-key checks,
+# snakemake dry runs and refused configs) while small_run's warm-up compiles the uM-A kernels on
+# a cold cache, and only then stage_reference, whose uM-A jobs load those kernels instead of
+# compiling them a second time at the same moment (about 80 CPU seconds).
+FIRST_GROUPS = (
+    "small_run",
+    "tests/test_config_errors.py",
+    "tests/test_configcheck_cross.py",
+    "stage_reference",
+)
 
 
 def pytest_collection_modifyitems(config, items):
@@ -86,8 +96,9 @@ def pytest_collection_modifyitems(config, items):
     of any other file run on one worker, so module fixtures are built once too.
 
     The groups reach the workers in the order of the items (``--no-loadscope-reorder`` in
-    pyproject): the SHARED_RUNS groups first, the longest of all, so that neither starts when
-    the other worker is nearly done; then the files, most tests first, as pytest-xdist would.
+    pyproject): FIRST_GROUPS, then the other files, most tests first, as pytest-xdist orders
+    them itself. Its own order sent small_run and stage_reference out second to last and last
+    (8 tests and 7), so the suite ended on two long workflow runs.
     """
     groups = {}
     for item in items:
@@ -95,7 +106,7 @@ def pytest_collection_modifyitems(config, items):
         group = group or item.nodeid.split("::")[0]
         groups.setdefault(group, []).append(item)
         item.add_marker(pytest.mark.xdist_group(group))
-    shared = [g for g in SHARED_RUNS if g in groups]
+    first = [g for g in FIRST_GROUPS if g in groups]
     # sorted() is stable and dicts keep their order: every worker collects the same order
-    files = sorted((g for g in groups if g not in shared), key=lambda g: -len(groups[g]))
-    items[:] = [item for group in shared + files for item in groups[group]]
+    rest = sorted((g for g in groups if g not in first), key=lambda g: -len(groups[g]))
+    items[:] = [item for group in first + rest for item in groups[group]]
