@@ -2,6 +2,8 @@
 complete run of the workflow at the test settings (config/test.yaml) and one run of the uM-A
 stage at the small config of the workflow tests (smk_helpers), each read by several files."""
 
+import fcntl
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -11,6 +13,7 @@ import yaml
 from hypothesis import settings
 from smk_helpers import STAGE_TARGETS, make_workdir, run_snakemake
 
+from flockpipe.registry import MODELS
 from flockpipe.scenario import Scenario
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -53,9 +56,40 @@ def snakemake_on_small_run(
     return proc
 
 
+# The uM-A kernels (mma-nokin runs the same ones), which both SHARED_RUNS fixtures run.
+UMA_MODELS = ("mma", "mma-nokin")
+
+
+def compile_kernels(tmp_path_factory, models, lock: bool) -> None:
+    """``python -m flockpipe.warm MODELS`` on this checkout's library, as the workflow's
+    ``onstart`` does, so that the workflow runs of the fixtures below find the kernels cached.
+
+    On a cold numba cache both fixtures start at once, on two workers, and each workflow's
+    warm-up compiled the uM-A kernels, the larger part of the work (about 80 of 130 CPU seconds),
+    at the same moment. With ``lock`` the call holds a file lock shared by the workers of this
+    session: one of them compiles the uM-A kernels, the other waits for it and then loads them,
+    and small_run compiles every other model's kernels before it waits. On a warm cache it takes
+    seconds.
+    """
+    base = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        base = base.parent  # the session's folder, above each worker's popen-gwN
+    # this checkout's library: the files the workflow's jobs import (and numba caches by path)
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    cmd = [sys.executable, "-m", "flockpipe.warm", *models]
+    with open(base / "numba-uma.lock", "w") as fh:
+        if lock:
+            fcntl.flock(fh, fcntl.LOCK_EX)  # released when the file closes
+        proc = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}")
+
+
 @pytest.fixture(scope="session")
 def small_run(tmp_path_factory) -> Path:
     """A workdir where ``snakemake -j2 all`` ran to completion with config/test.yaml."""
+    compile_kernels(tmp_path_factory, [m for m in MODELS if m not in UMA_MODELS], lock=False)
+    compile_kernels(tmp_path_factory, UMA_MODELS, lock=True)
     work = tmp_path_factory.mktemp("wf")
     snakemake_on_small_run(work, "-j2", "all")
     return work
@@ -67,11 +101,9 @@ def stage_reference(tmp_path_factory) -> Path:
     config (smk_helpers.small_config): the run that the fault-tolerance runs (killed, reordered,
     -j1) and the SLURM run must reproduce bit for bit, and that the warm-up test edits. Tests
     that change files copy it first."""
+    compile_kernels(tmp_path_factory, UMA_MODELS, lock=True)
     work = make_workdir(tmp_path_factory.mktemp("reference"))
-    # Built first on its worker, beside small_run: on a cold numba cache it compiles the uM-A
-    # kernels while small_run compiles every model's, which takes more than the 300 s default
-    # on a busy machine.
-    run_snakemake(work, "-j2", *STAGE_TARGETS, timeout=900)
+    run_snakemake(work, "-j2", *STAGE_TARGETS)
     return work
 
 
