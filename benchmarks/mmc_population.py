@@ -29,7 +29,12 @@ import numpy as np
 import pandas as pd
 from scipy.stats import multinomial
 
-from flockpipe.calibration.transitions import ZONES, recorded_probabilities, stationary_counts
+from flockpipe.calibration.transitions import (
+    ZONES,
+    population_occupancy,
+    recorded_probabilities,
+    stationary_counts,
+)
 from flockpipe.models.canonical import UNVISITED_P, md_from_counts
 from flockpipe.summary import markdown_table
 
@@ -55,9 +60,8 @@ def md_mean(path: Path, k: int, k_start: int) -> float:
 def population_row(table: pd.DataFrame, results: Path, traj: str, n: int, k: int, k_start: int):
     """One row of the printed table for flock size ``n``."""
     sub = table[(table["traj"] == traj) & (table["n"] == n)]
-    lookup = {(r.source, r.target): r for r in sub.itertuples()}
     n_ngb = int(sub["n_ngb"].iloc[0])
-    population = np.array([lookup[(z, z)].occupancy for z in ZONES])
+    population = population_occupancy(table, n, traj)
     # the chains' probabilities, as uM-C (recorded) takes them: a zone never visited gets
     # outflow UNVISITED_P
     p = np.nan_to_num(recorded_probabilities(table, n, traj), nan=UNVISITED_P)

@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from flockpipe.calibration.transitions import (
     fit_transitions,
     mean_speed,
+    population_occupancy,
     probabilities,
     recorded_probabilities,
     table1,
@@ -408,6 +409,19 @@ def test_fit_transitions_columns_and_default_trajectory():
     assert df["total"].tolist() == [2, 2, 2, 6, 6, 6, 8, 8, 8]
     assert df["n_ngb"].tolist() == [1] * 9
     assert df["occupancy"].tolist() == [2 / 16] * 3 + [6 / 16] * 3 + [8 / 16] * 3
+
+
+@pytest.mark.parametrize("static_first", [True, False])
+def test_population_occupancy_is_per_zone_of_the_trajectory_asked_for(static_first):
+    """(N_R, N_F, N_A) in zone order, from the rows of the trajectory asked for only."""
+    table = both_trajectories(static_first)
+    np.testing.assert_array_equal(
+        population_occupancy(table, 2, "static"), [2 / 16, 6 / 16, 8 / 16]
+    )
+    eight = table[table["traj"] == "eight"].drop_duplicates("source").set_index("source")
+    np.testing.assert_array_equal(
+        population_occupancy(table, 2), eight.loc[["R", "F", "A"], "occupancy"].to_numpy()
+    )
 
 
 def test_recorded_probabilities_message_lists_the_table():

@@ -22,7 +22,6 @@ from flockpipe.io import register_schema
 
 ZONES = ("R", "F", "A")
 TRANSITIONS = ("R-F", "F-R", "F-A", "A-F")
-_INDEX = {z: i for i, z in enumerate(ZONES)}
 
 register_schema(
     "transitions",
@@ -239,6 +238,14 @@ def recorded_probabilities(table: pd.DataFrame, n_robots: int, traj: str = "eigh
     return np.array([lookup[tuple(t.split("-"))] for t in TRANSITIONS], dtype=np.float64)
 
 
+def population_occupancy(table: pd.DataFrame, n_robots: int, traj: str = "eight") -> np.ndarray:
+    """(N_R, N_F, N_A): the uM-A population's mean zone counts at N = n_robots on ``traj``,
+    from a Table 1 (column ``occupancy``, the same in every row of a source zone)."""
+    sub = table[(table["n"] == n_robots) & (table["traj"] == traj)]
+    per_zone = sub.groupby("source")["occupancy"].first()
+    return per_zone.reindex(list(ZONES)).to_numpy(dtype=np.float64)
+
+
 def table1(table: pd.DataFrame, traj: str = "eight") -> pd.DataFrame:
     """Table 1 layout, columns N: rows p_R-F, p_F-R, p_F-A, p_A-F, their counts, V, N_ngb, and per
     zone the population's mean count in uM-A beside the chains' stationary mean count."""
@@ -256,8 +263,9 @@ def table1(table: pd.DataFrame, traj: str = "eight") -> pd.DataFrame:
         n_ngb = int(sub["n_ngb"].iloc[0])
         col["N_ngb"] = n_ngb
         stationary = stationary_counts([col[f"p_{t}"] for t in TRANSITIONS], n_ngb)
-        for z, chains in zip(ZONES, stationary, strict=True):
-            col[f"N_{z} uM-A"] = lookup[(z, z)].occupancy
+        population = population_occupancy(table, n, traj)
+        for z, ours, chains in zip(ZONES, population, stationary, strict=True):
+            col[f"N_{z} uM-A"] = ours
             col[f"N_{z} chains"] = chains
         out[f"N={n}"] = col
     return pd.DataFrame(out)
