@@ -47,4 +47,4 @@ onstart:
 rule all:
     default_target: True
     input:
-        ALL_TARGETS,
+        final_outputs(),

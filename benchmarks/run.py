@@ -49,7 +49,8 @@ import limit  # noqa: E402
 import profile_mma  # noqa: E402
 
 from flockpipe.models import absolute  # noqa: E402
-from flockpipe.registry import MODELS, model_function  # noqa: E402
+from flockpipe.models.loader import model_function  # noqa: E402
+from flockpipe.registry import MODELS  # noqa: E402
 from flockpipe.scenario import Scenario, initial_poses  # noqa: E402
 from flockpipe.speedups import paper_speedup, speedup, timed  # noqa: E402
 

@@ -7,9 +7,8 @@ import pandas as pd
 import pytest
 from scipy.sparse.csgraph import connected_components
 
-from flockpipe.io import read_table, write_table
+from flockpipe.io import read_table, traj_array, write_table
 from flockpipe.models import absolute
-from flockpipe.models.base import traj_array
 from flockpipe.rng import kernel_states
 from flockpipe.scenario import initial_poses, reference_state
 

@@ -96,8 +96,7 @@ def test_a_motor_table_of_gain_one_half_halves_the_speed_of_uma(tmp_path):
     from smk_helpers import make_workdir, run_snakemake, small_config
 
     from flockpipe.calibration.motor import PARAMETERS
-    from flockpipe.io import read_table, write_table
-    from flockpipe.models.base import traj_array
+    from flockpipe.io import read_table, traj_array, write_table
     from flockpipe.scenario import Scenario, scenario_config
 
     config = small_config({"mma": {"calibrate": True}})

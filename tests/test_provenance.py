@@ -276,8 +276,8 @@ SCRIPT_CASES = [(s.name, ()) for s in sorted(SCRIPTS.glob("*.py"))] + [
 @pytest.mark.parametrize("script, models", SCRIPT_CASES)
 def test_a_script_fingerprints_exactly_the_modules_it_imports(script, models):
     ours = {p.resolve() for p in module_closure(SCRIPTS / script, map(model_module, models))}
-    if "registry.py" not in {p.name for p in ours}:
-        models = ()  # models load by name only through the registry
+    if "loader.py" not in {p.name for p in ours}:
+        models = ()  # models load by name only through the model loader
     assert ours == finder_closure(SCRIPTS / script, models)
 
 

@@ -141,8 +141,8 @@ def test_every_run_starts_from_its_own_placement():
 def test_every_spatial_model_starts_run_r_from_the_same_placement():
     """Common start poses (SCENARIO.md, Runs): step 0 of run r is the same in sub-uM (both
     modes), uM-A with and without kinematics, while their noise streams differ by model."""
+    from flockpipe.io import traj_array
     from flockpipe.models import absolute, submicro
-    from flockpipe.models.base import traj_array
     from flockpipe.scenario import Scenario
 
     scen = Scenario().with_(n_steps=3)
@@ -165,8 +165,8 @@ def test_simulated_runs_start_apart():
     Catches the planted bug "scenario.initial_poses keys every run as run 0" where it reaches the
     artifacts: step 0 of every run of the trajectory table would be the same.
     """
+    from flockpipe.io import traj_array
     from flockpipe.models import absolute
-    from flockpipe.models.base import traj_array
 
     poses = traj_array(absolute.simulate(Scenario().with_(n_steps=2), 6, 3, seed=4).traj)
     starts = poses[:, 0]

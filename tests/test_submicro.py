@@ -7,8 +7,8 @@ import pandas as pd
 import pytest
 from scipy.sparse.csgraph import connected_components
 
+from flockpipe.io import traj_array
 from flockpipe.models import submicro
-from flockpipe.models.base import traj_array
 from flockpipe.rng import kernel_states
 from flockpipe.scenario import initial_poses
 from flockpipe.sensing import board_readings, board_state, reading_errors

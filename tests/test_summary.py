@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 from synthetic_runs import per_run_table
 
-from flockpipe import stats, summary
+from flockpipe import registry, stats, summary
 from flockpipe.speedups import PAPER_SPEEDUPS, SPEEDUP_COLUMNS
 from flockpipe.summary import DIFFERS, NOT_AVAILABLE, NOT_REPRODUCED, REPRODUCED
 
@@ -516,7 +516,7 @@ def match_inputs(claim, changed, model_at_10=None, ref_at_10=0.0):
 
 
 def label(model):
-    return summary.MODEL_LABELS[model]
+    return registry.MODELS[model].label
 
 
 @pytest.mark.parametrize("claim, model, ref, metric", MATCH_CASES)

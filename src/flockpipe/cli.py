@@ -21,7 +21,8 @@ from flockpipe.configcheck import (
     check_value,
     validate_config,
 )
-from flockpipe.registry import MODELS, model_function
+from flockpipe.models.loader import model_function
+from flockpipe.registry import MODELS
 from flockpipe.scenario import TRAJECTORIES, Controller, Robot, Scenario
 
 REAL_TIME_S = 120.0

@@ -68,10 +68,10 @@ def simulated_poses(model: str, scen, n: int, runs: int, seed: int):
     """Poses (R, S+1, N, 3) and eq. 5 means of M_c, M_d (k = 3, or N - 1 below N = 4) per run
     of ``model`` at these settings: what its ``simulate`` gives, uM-A through ``run_arrays``
     directly (same placement, same streams) to skip the trajectory table."""
+    from flockpipe.io import traj_array
     from flockpipe.metrics import check_ks
     from flockpipe.models import absolute
-    from flockpipe.models.base import traj_array
-    from flockpipe.registry import model_function
+    from flockpipe.models.loader import model_function
     from flockpipe.rng import kernel_states
     from flockpipe.scenario import initial_poses
 

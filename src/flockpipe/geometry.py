@@ -7,9 +7,14 @@ uM-C zones are the discs and annuli R (z < D - eps), F (D - eps <= z <= D + eps)
 
 from __future__ import annotations
 
+import functools
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from flockpipe.scenario import Scenario
 
 INIT_MODES = ("paper", "area")
 
@@ -83,3 +88,33 @@ def initial_fractions(R_R: float, R_A: float, R_S: float, mode: str = "paper") -
     else:
         raise ValueError(f"unknown init mode {mode!r}; choose from {INIT_MODES}")
     return raw / raw.sum()
+
+
+# --- the same, from a scenario's numbers (uM-C, its mean field and the system identification)
+
+
+def geometric_probabilities(scenario: Scenario, speed: float, gamma, R_p: float | None = None):
+    """Eq. 9 per neighbour: P_T(X-Y)|X of eq. 8 at speed V times Gamma_X-Y."""
+    r_r, r_a, r_s = scenario_radii(scenario)
+    rp = scenario.robot.diameter if R_p is None else R_p
+    pt = transition_zone_probabilities(speed, scenario.dt, r_r, r_a, r_s, rp)
+    return pt * np.clip(np.asarray(gamma, dtype=np.float64), 0.0, 1.0)
+
+
+def scenario_radii(scenario: Scenario) -> tuple[float, float, float]:
+    """(R_R, R_A, R_S) of the scenario: D -+ eps and the sensing range R_w."""
+    return zone_radii(scenario.controller.D, scenario.eps, scenario.sensing.range)
+
+
+def chain_start(scenario: Scenario, n_robots: int, init: str) -> tuple[int, np.ndarray]:
+    """(N_ngb of eq. 18, initial zone fractions of eqs. 10-12) of a robot in a flock of N."""
+    c = scenario.controller
+    n_ngb, fractions = _chain_start(n_robots, c.D, scenario.eps, scenario.sensing.range, init)
+    return n_ngb, fractions.copy()
+
+
+@functools.lru_cache(maxsize=64)
+def _chain_start(n_robots: int, D: float, eps: float, R_w: float, init: str):
+    """:func:`chain_start` of the scalars it depends on, once per process and value."""
+    n_ngb = n_neighbours(n_robots, D, R_w)
+    return n_ngb, initial_fractions(*zone_radii(D, eps, R_w), mode=init)

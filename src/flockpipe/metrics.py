@@ -12,6 +12,8 @@ import numba as nb
 import numpy as np
 import pandas as pd
 
+from flockpipe.io import traj_array
+
 
 @nb.njit(inline="always")
 def knn_insert(out, filled, kmax, d):
@@ -195,8 +197,6 @@ def flock_split(traj: pd.DataFrame, sensing_range: float, k_start: int = 0) -> p
     stay defined for a split flock (they use the k nearest robots, wherever they are), so this
     flag is what tells a broken flock apart.
     """
-    from flockpipe.models.base import traj_array
-
     poses = traj_array(traj)
     steps = np.sort(traj["step"].unique())
     keep = steps >= k_start

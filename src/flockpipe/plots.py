@@ -17,21 +17,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from flockpipe import registry  # noqa: E402
+
 METRIC_LABELS = {
     "mc": r"$\overline{\mathcal{M}}_c$ [m]",
     "md": r"$\overline{\mathcal{M}}_d$ [-]",
-}
-MODEL_LABELS = {
-    "submicro": "sub-µM",
-    "submicro-kin": "sub-µM (kin)",
-    "mma": "µM-A",
-    "mma-nokin": "µM-A (no kin)",
-    "mma-uncal": "µM-A (uncalibrated)",
-    "mmr-gmm": "µM-R (GMM)",
-    "mmr-lattice": "µM-R (lattice)",
-    "mmc-recorded": "µM-C (recorded)",
-    "mmc-geometric": "µM-C (geometric)",
-    "meanfield": "mean field",
 }
 plt.rcParams.update({"font.size": 10, "axes.grid": True, "grid.alpha": 0.3, "figure.dpi": 150})
 
@@ -76,7 +66,7 @@ def metric_vs_n(
             yerr=agg["std"].fillna(0.0),
             fmt="o",
             capsize=3,
-            label=MODEL_LABELS.get(model, model),
+            label=registry.label(model),
         )
     if log_x:
         ax.set_xscale("log")
@@ -139,7 +129,7 @@ def models_figure(
     fig, ax = plt.subplots(figsize=(6.5, 3.6))
     xs = np.sort(per_run[x].unique()).astype(float)
     palette = plt.get_cmap("tab10").colors
-    colours = {m: palette[i % len(palette)] for i, m in enumerate(MODEL_LABELS)}
+    colours = {m.name: palette[m.colour] for m in registry.MODELS.values()}
     ax.set_prop_cycle(color=[colours.get(m, "k") for m in present])  # one colour per model
     offset = 0.03
     if x != "n" and xs.size > 1:
@@ -330,7 +320,7 @@ def figure_cohesion(cohesion: pd.DataFrame) -> plt.Figure:
     for ax, traj in zip(axes[0], trajs, strict=True):
         for model, rows in cohesion[cohesion["traj"] == traj].groupby("model"):
             rows = rows.sort_values("n")
-            label = MODEL_LABELS.get(model, model)
+            label = registry.label(model)
             line = ax.plot(rows["n"], rows["one_group"] / rows["runs"], "o-", label=label)[0]
             ax.plot(rows["n"], rows["one_group_start"] / rows["runs"], ":", color=line.get_color())
         ax.set_xscale("log")
@@ -444,7 +434,7 @@ def meanfield_figure(
     metric_vs_n(ax_a, per_run, "md", ["mma", "mmc-recorded", "meanfield"])
     ax_a.set_title("(A) eq. 5 means over N")
     for model, sub in curves.groupby("model"):
-        ax_b.plot(sub["step"], sub["md"], lw=1.0, label=MODEL_LABELS.get(model, model))
+        ax_b.plot(sub["step"], sub["md"], lw=1.0, label=registry.label(model))
     ax_b.axvline(k_start, color="0.5", ls=":", lw=1.0)
     ax_b.set_xlabel("time step k")
     ax_b.set_ylabel(r"$\mathcal{M}_d[k]$ [-]")

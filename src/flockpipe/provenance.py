@@ -6,7 +6,7 @@ Three questions, each answered here once:
   ``flockpipe`` imports (top-level and inside functions) transitively, and
   :func:`code_fingerprint` hashes their sources. The workflow passes that hash as a rule
   ``params`` value, so editing a module reruns exactly the jobs whose scripts import it.
-  Modules that the model registry imports by name (``"flockpipe.models.absolute:simulate"``)
+  Modules that the model loader imports by name (``"flockpipe.models.absolute:simulate"``)
   are named by the caller through ``lazy``.
 - Which code wrote a file? :func:`code_version`: package version, git commit (and whether the
   work tree had uncommitted changes), the fingerprint of the whole package.
@@ -116,11 +116,11 @@ def module_closure(
 
     Importing ``flockpipe.a.b`` runs ``flockpipe/__init__.py`` and ``flockpipe/a/__init__.py``
     too, so those count. ``lazy`` names modules (``"flockpipe.models.absolute"``) that the
-    model registry imports by name at run time: they count when the script reaches the
-    registry. Returns the files sorted.
+    model loader (:mod:`flockpipe.models.loader`) imports by name at run time: they count
+    when the script reaches the loader. Returns the files sorted.
     """
     seen = _closure([(None, Path(script))], package_dir)
-    if package_dir / "registry.py" in seen:
+    if package_dir / "models" / "loader.py" in seen:
         starts = [(n, f) for n in sorted(set(lazy)) if (f := _module_file(n, package_dir))]
         seen |= _closure(starts, package_dir)
     return sorted(seen)

@@ -1,51 +1,163 @@
-"""Every model the CLI and the workflow can run, by name.
+"""The one list of models: every model the CLI and the workflow can run, with what is known of it.
 
-Each entry maps a model name to ``"module:function"``; the function has the common entry shape
-``simulate(scenario, n_robots, n_runs, seed, **options) -> Result``. Modules import lazily so a
-model's dependencies (MuJoCo, scikit-learn) load only when it runs.
+Each :class:`Model` record names a model as it appears on disk (``results/sim/<name>/``), the
+label of its figures and tables, the function that simulates it and the options that select
+it, the workflow stage that runs it, the model it is compared against, whether it has
+trajectories, and its speed-up in the paper's Table 3. Every other list of models (the
+workflow's per-stage lists and targets, the figure labels, the reference of each comparison,
+Table 3's paper column, each module's name of its variants) derives from :data:`MODELS`.
+
+The simulate functions have the common shape ``simulate(scenario, n_robots, n_runs, seed,
+**options) -> Result``; :func:`flockpipe.models.loader.model_function` imports one by name, so
+a model's dependencies (MuJoCo, scikit-learn) load only when it runs. This module imports
+nothing of the models: any module may read the records.
 """
 
 from __future__ import annotations
 
-import importlib
-from collections.abc import Callable
-from functools import partial
+from collections.abc import Mapping
+from types import MappingProxyType
+from typing import Any, NamedTuple
 
-from flockpipe.models.base import Result
+STAGES = ("submicro", "mma", "mmc", "mmr")
+"""Workflow stages, each a rule file of ``workflow/rules/`` that simulates its models."""
 
-MODELS: dict[str, tuple[str, dict]] = {
-    "mma": ("flockpipe.models.absolute:simulate", {"kinematics": True}),
-    "mma-nokin": ("flockpipe.models.absolute:simulate", {"kinematics": False}),
-    "submicro": ("flockpipe.models.submicro:simulate", {"mode": "full"}),
-    "submicro-kin": ("flockpipe.models.submicro:simulate", {"mode": "kin"}),
-    "mmc-recorded": ("flockpipe.models.canonical:simulate", {"source": "recorded"}),
-    "mmc-geometric": ("flockpipe.models.canonical:simulate", {"source": "geometric"}),
-    "meanfield": ("flockpipe.models.meanfield:simulate", {}),
-    "mmr-gmm": ("flockpipe.models.relative:simulate", {"neighbourhood": "gmm"}),
-    "mmr-lattice": ("flockpipe.models.relative:simulate", {"neighbourhood": "lattice"}),
-}
+UNCALIBRATED = "-uncal"
+"""Suffix of uM-A run without its motor calibration (``results/sim/mma-uncal/``)."""
 
-SPATIAL = {"mma", "mma-nokin", "submicro", "submicro-kin"}
+
+class Model(NamedTuple):
+    """One model of the hierarchy."""
+
+    name: str
+    """Name on disk and on the command line, e.g. ``"mma-nokin"``."""
+    label: str
+    """Label in figures and tables, e.g. ``"µM-A (no kin)"``."""
+    target: str
+    """``"module:function"`` that simulates it."""
+    options: Mapping[str, Any]
+    """Keyword options of ``target`` that select this variant, e.g. ``{"kinematics": False}``."""
+    stage: str
+    """Workflow stage (:data:`STAGES`) whose rules simulate it."""
+    reference: str | None
+    """The model it is calibrated against and compared with (Figs. 4, 5, 7-14); None for the
+    ground truth."""
+    spatial: bool
+    """Whether it simulates robots in a common frame (it has trajectories, and cohesion): the
+    levels sub-uM and uM-A."""
+    level: int
+    """Level of abstraction: 0 sub-uM, 1 uM-A, 2 uM-R, 3 uM-C, 4 mean field."""
+    main: bool
+    """The variant the paper's model-comparison figures (14, 15) show for its level."""
+    colour: int
+    """Its colour in figures, an index into matplotlib's ``tab10`` palette."""
+    paper_speedup: Mapping[int, float] | None
+    """Speed-up per N in the paper's Table 3 (Intel i9-11900, one thread; sub-uM in Webots),
+    None where Table 3 has no row for it."""
+
+    @property
+    def module(self) -> str:
+        """The module that defines the model, e.g. ``"flockpipe.models.absolute"``."""
+        return self.target.split(":")[0]
+
+
+def _model(name, label, target, options, stage, reference, level, main, colour, speedup=None):
+    return Model(
+        name=name,
+        label=label,
+        target=target,
+        options=MappingProxyType(dict(options)),
+        stage=stage,
+        reference=reference,
+        spatial=level <= 1,
+        level=level,
+        main=main,
+        colour=colour,
+        paper_speedup=None if speedup is None else MappingProxyType(dict(speedup)),
+    )
+
+
+_ABS, _SUB = "flockpipe.models.absolute:simulate", "flockpipe.models.submicro:simulate"
+_CAN, _REL = "flockpipe.models.canonical:simulate", "flockpipe.models.relative:simulate"
+
+# fmt: off
+MODELS: Mapping[str, Model] = MappingProxyType({m.name: m for m in (
+    # name, label, simulate, options, stage, reference, level, main, colour, Table 3
+    _model("mma", "µM-A", _ABS, {"kinematics": True}, "mma", "submicro", 1, True, 2,
+           {4: 200, 10: 67, 20: 26, 40: 9, 100: 2}),
+    _model("mma-nokin", "µM-A (no kin)", _ABS, {"kinematics": False}, "mma", "submicro", 1,
+           False, 3),
+    _model("submicro", "sub-µM", _SUB, {"mode": "full"}, "submicro", None, 0, True, 0,
+           {4: 25, 10: 8, 20: 2, 40: 0.5, 100: 0.01}),
+    _model("submicro-kin", "sub-µM (kin)", _SUB, {"mode": "kin"}, "submicro", "submicro", 0,
+           False, 1, {4: 28, 10: 9, 20: 2.3, 40: 0.5, 100: 0.01}),
+    _model("mmc-recorded", "µM-C (recorded)", _CAN, {"source": "recorded"}, "mmc", "mma", 3,
+           True, 7, {4: 15000, 10: 8500, 20: 5000, 40: 3200, 100: 3000}),
+    _model("mmc-geometric", "µM-C (geometric)", _CAN, {"source": "geometric"}, "mmc", "mma", 3,
+           False, 8),
+    _model("meanfield", "mean field", "flockpipe.models.meanfield:simulate", {}, "mmc", "mma",
+           4, True, 9),
+    _model("mmr-gmm", "µM-R (GMM)", _REL, {"neighbourhood": "gmm"}, "mmr", "mma", 2, True, 5,
+           {4: 239, 10: 146, 20: 79, 40: 59, 100: 40}),
+    _model("mmr-lattice", "µM-R (lattice)", _REL, {"neighbourhood": "lattice"}, "mmr", "mma", 2,
+           False, 6),
+)})
+# fmt: on
+
+SPATIAL = frozenset(m.name for m in MODELS.values() if m.spatial)
+"""Models with trajectories."""
+
+
+def model(name: str) -> Model:
+    """The record of model ``name``; KeyError naming the known models if there is none."""
+    if name not in MODELS:
+        raise KeyError(f"unknown model {name!r}; choose from {sorted(MODELS)}")
+    return MODELS[name]
+
+
+def stage_models(stage: str) -> list[str]:
+    """Names of the models that workflow stage ``stage`` simulates, in registry order."""
+    if stage not in STAGES:
+        raise ValueError(f"unknown stage {stage!r}; choose from {STAGES}")
+    return [m.name for m in MODELS.values() if m.stage == stage]
+
+
+def names_by_option(module: str, option: str) -> dict[Any, str]:
+    """{value of ``option``: model name} of the models that ``module`` defines, e.g.
+    ``names_by_option("flockpipe.models.absolute", "kinematics")`` = ``{True: "mma", False:
+    "mma-nokin"}``: how a module names the variant its options select."""
+    return {m.options[option]: m.name for m in MODELS.values() if m.module == module}
+
+
+def main_models() -> list[str]:
+    """One model per level, the variant the paper's comparison figures show, from the richest
+    level to the cheapest: sub-uM, uM-A, uM-R (GMM), uM-C (recorded), mean field."""
+    return [m.name for m in sorted(MODELS.values(), key=lambda m: m.level) if m.main]
+
+
+def label(name: str) -> str:
+    """The figure and table label of model ``name`` (a name not in the registry is its own);
+    uM-A run without its calibration (``mma-uncal``) is labelled "(uncalibrated)"."""
+    if name in MODELS:
+        return MODELS[name].label
+    base = name.removesuffix(UNCALIBRATED)
+    if base != name and base in MODELS:
+        return f"{MODELS[base].label} (uncalibrated)"
+    return name
+
+
+def references() -> dict[str, str]:
+    """{model: the model it is compared with}, for every model that has a reference, in the
+    order of the stages (:data:`STAGES`) that simulate them."""
+    ordered = sorted(MODELS.values(), key=lambda m: STAGES.index(m.stage))
+    return {m.name: m.reference for m in ordered if m.reference is not None}
+
+
+def paper_speedups() -> dict[str, dict[int, float]]:
+    """Table 3 of the paper: {model: {N: speed-up}} for the models it lists."""
+    return {m.name: dict(m.paper_speedup) for m in MODELS.values() if m.paper_speedup is not None}
 
 
 def model_module(name: str) -> str:
     """The module that defines model ``name``, e.g. ``"flockpipe.models.absolute"``."""
-    if name not in MODELS:
-        raise KeyError(f"unknown model {name!r}; choose from {sorted(MODELS)}")
-    return MODELS[name][0].split(":")[0]
-
-
-def model_function(name: str) -> Callable[..., Result]:
-    """The simulate function of model ``name`` with its fixed options bound."""
-    module_name = model_module(name)
-    target, fixed = MODELS[name]
-    func_name = target.split(":")[1]
-    try:
-        module = importlib.import_module(module_name)
-    except ModuleNotFoundError as exc:
-        if exc.name == module_name:
-            raise NotImplementedError(
-                f"model {name!r} is not implemented yet ({module_name})"
-            ) from exc
-        raise
-    return partial(getattr(module, func_name), **fixed)
+    return model(name).module

@@ -16,16 +16,11 @@ import pandas as pd
 import pyarrow as pa
 
 from flockpipe.io import register_schema
+from flockpipe.registry import paper_speedups
 from flockpipe.scenario import Scenario
 
 # Table 3 of the paper: speed-ups per N (Intel i9-11900, one thread; sub-uM in Webots).
-PAPER_SPEEDUPS: dict[str, dict[int, float]] = {
-    "submicro": {4: 25, 10: 8, 20: 2, 40: 0.5, 100: 0.01},
-    "submicro-kin": {4: 28, 10: 9, 20: 2.3, 40: 0.5, 100: 0.01},
-    "mma": {4: 200, 10: 67, 20: 26, 40: 9, 100: 2},
-    "mmr-gmm": {4: 239, 10: 146, 20: 79, 40: 59, 100: 40},
-    "mmc-recorded": {4: 15000, 10: 8500, 20: 5000, 40: 3200, 100: 3000},
-}
+PAPER_SPEEDUPS: dict[str, dict[int, float]] = paper_speedups()
 
 SPEEDUP_COLUMNS: dict[str, pa.DataType] = {
     "model": pa.string(),

@@ -16,20 +16,12 @@ import pyarrow as pa
 from scipy.stats import mannwhitneyu
 
 from flockpipe.io import register_schema
+from flockpipe.registry import references
 
 METRICS = ("mc", "md")
 
 # Each model and the model it is calibrated against / compared with in the paper (Figs. 4, 5, 7-14).
-REFERENCES: dict[str, str] = {
-    "submicro-kin": "submicro",
-    "mma": "submicro",
-    "mma-nokin": "submicro",
-    "mmc-recorded": "mma",
-    "mmc-geometric": "mma",
-    "meanfield": "mma",
-    "mmr-gmm": "mma",
-    "mmr-lattice": "mma",
-}
+REFERENCES: dict[str, str] = references()
 
 COMPARISON_COLUMNS: dict[str, pa.DataType] = {
     "model": pa.string(),

@@ -38,7 +38,7 @@ import numpy as np
 import pandas as pd
 from scipy.stats import f as f_distribution
 
-from flockpipe.plots import MODEL_LABELS
+from flockpipe.registry import MODELS, label
 
 REPRODUCED = "reproduced"
 DIFFERS = "reproduced in direction, magnitude differs"
@@ -147,10 +147,6 @@ def _per_n(values: pd.Series, fmt: Callable[[float], str] = _fmt) -> str:
     return ", ".join(f"N = {n}: {fmt(float(v))}" for n, v in values.items())
 
 
-def _label(model: str) -> str:
-    return MODEL_LABELS.get(model, model)
-
-
 def markdown_table(df: pd.DataFrame) -> str:
     """A GitHub-flavoured Markdown table of ``df`` (numbers to 4 significant digits)."""
     if df.empty:
@@ -206,7 +202,7 @@ def table3_markdown(speedups: pd.DataFrame) -> str:
             if np.isfinite(paper):
                 cell += f" (paper {_x(paper)})"
             cells.append(cell)
-        out[_label(m)] = cells
+        out[label(m)] = cells
     return markdown_table(out)
 
 
@@ -308,7 +304,7 @@ def _of_model(inp: Inputs, model: str, metric: str, stat: str = "mean") -> pd.Se
     as_reference = e[e["reference"] == model]
     if not as_reference.empty:
         return _by_n(as_reference, f"{stat}_ref")
-    raise Missing(f"no {_label(model)} comparison on {METRICS[metric]} ({inp.traj}, k = {inp.k})")
+    raise Missing(f"no {label(model)} comparison on {METRICS[metric]} ({inp.traj}, k = {inp.k})")
 
 
 def _optional(model_stat: Callable[[], pd.Series]) -> pd.Series | None:
@@ -334,7 +330,7 @@ def _pair(inp: Inputs, model: str, reference: str, metric: str) -> Pair:
     a, b = _of_model(inp, model, metric), _of_model(inp, reference, metric)
     common = a.index.intersection(b.index).sort_values()
     if common.empty:
-        raise Missing(f"no N with both {_label(model)} and {_label(reference)}")
+        raise Missing(f"no N with both {label(model)} and {label(reference)}")
     return Pair(model, reference, metric, a[common], b[common])
 
 
@@ -354,7 +350,7 @@ def _every(get: Callable, items: Iterable) -> list:
 def _speeds(inp: Inputs, models: Sequence[str]) -> pd.DataFrame:
     """Speed-ups (one column per model) at the N every one of ``models`` was timed at."""
     s = inp.speedups
-    needs = ", ".join(_label(m) for m in models)
+    needs = ", ".join(label(m) for m in models)
     columns = {}
     for m in models:
         rows = s[s["model"] == m]
@@ -383,7 +379,7 @@ def _against_paper(inp: Inputs, model: str, ns: Iterable[int]) -> str:
     if rows.empty:
         return ""
     ratio = rows["speedup"] / rows["paper_speedup"]
-    return f"our {_label(model)} runs {_span(ratio)} as fast as the paper's (Table 3)"
+    return f"our {label(model)} runs {_span(ratio)} as fast as the paper's (Table 3)"
 
 
 def _with_paper(cause: str, *comparisons: str) -> str:
@@ -405,17 +401,17 @@ def _moves(change: float, up: str = "rises", down: str = "falls") -> str:
 def _follows(inp: Inputs, p: Pair) -> Finding:
     """Direction of a match: from the smallest to the largest N the model's mean moves the way
     its reference's does (a reference that moves by the tolerance or less gives no direction)."""
-    n0, n1 = _two_n(p.a, f"{_label(p.model)} and {_label(p.reference)}")
+    n0, n1 = _two_n(p.a, f"{label(p.model)} and {label(p.reference)}")
     dm, dr = p.a[n1] - p.a[n0], p.b[n1] - p.b[n0]
     holds = abs(dr) <= inp.tolerance[p.metric] or np.sign(dm) == np.sign(dr)
     m = METRICS[p.metric]
     evidence = (
-        f"{m} from N = {n0} to {n1}: {_label(p.model)} {_fmt(p.a[n0])} -> {_fmt(p.a[n1])}, "
-        f"{_label(p.reference)} {_fmt(p.b[n0])} -> {_fmt(p.b[n1])}"
+        f"{m} from N = {n0} to {n1}: {label(p.model)} {_fmt(p.a[n0])} -> {_fmt(p.a[n1])}, "
+        f"{label(p.reference)} {_fmt(p.b[n0])} -> {_fmt(p.b[n1])}"
     )
     cause = (
-        f"{_label(p.model)}'s {m} {_moves(dm)} from N = {n0} to {n1} while "
-        f"{_label(p.reference)}'s {_moves(dr)}"
+        f"{label(p.model)}'s {m} {_moves(dm)} from N = {n0} to {n1} while "
+        f"{label(p.reference)}'s {_moves(dr)}"
     )
     return Finding(bool(holds), evidence, cause)
 
@@ -427,10 +423,10 @@ def _within(inp: Inputs, p: Pair) -> Finding:
     outside = error[error.abs() > tol]
     m = METRICS[p.metric]
     evidence = (
-        f"{_label(p.model)} - {_label(p.reference)} on {m}: {_per_n(error)} (tolerance {_fmt(tol)})"
+        f"{label(p.model)} - {label(p.reference)} on {m}: {_per_n(error)} (tolerance {_fmt(tol)})"
     )
     cause = (
-        f"{_label(p.model)} misses {_label(p.reference)} on {m} beyond the tolerance "
+        f"{label(p.model)} misses {label(p.reference)} on {m} beyond the tolerance "
         f"{_fmt(tol)} at "
         + ", ".join(
             f"N = {n} by {_fmt(e)} ({_fmt(p.a[n])} vs {_fmt(p.b[n])}, {_times(abs(e) / tol)})"
@@ -578,7 +574,7 @@ def _widest(cases: list[tuple[str, Spread, Spread]]) -> Finding:
     flags = [own.std > rival.std for _, own, rival in cases]
     evidence = f"µM-R (GMM) has the largest std over runs in {sum(flags)} of {len(cases)} cases"
     narrower = ", ".join(
-        f"{case}: {_label(rival.model)} {_fmt(rival.std)} vs {_fmt(own.std)}"
+        f"{case}: {label(rival.model)} {_fmt(rival.std)} vs {_fmt(own.std)}"
         f" ({_times(_ratio(rival.std, own.std))})"
         for (case, own, rival), wider in zip(cases, flags, strict=True)
         if not wider
@@ -605,7 +601,7 @@ def _significantly_wider(inp: Inputs, cases: list[tuple[str, Spread, Spread]]) -
         f"p < {_fmt(inp.alpha)} in {sum(significant)} of {len(cases)} cases"
     )
     not_significant = ", ".join(
-        f"{case}: {_fmt(own.std)} vs {_label(rival.model)} {_fmt(rival.std)} "
+        f"{case}: {_fmt(own.std)} vs {label(rival.model)} {_fmt(rival.std)} "
         f"({_times(_ratio(own.std, rival.std))}, {_fmt(own.runs)} vs {_fmt(rival.runs)} runs), "
         f"p = {_fmt(v)}"
         for (case, own, rival), v, s in zip(cases, p, significant, strict=True)
@@ -638,7 +634,7 @@ def _growth_with_k(inp: Inputs) -> pd.DataFrame:
     for (n, metric, model), g in s.groupby(["n", "metric", "model"]):
         g = g.sort_values("k")
         if len(g) < 2:
-            raise Missing(f"needs {_label(model)} at two k at least")
+            raise Missing(f"needs {label(model)} at two k at least")
         first, last = g.iloc[0], g.iloc[-1]
         rows.append(
             {
@@ -657,7 +653,7 @@ def _growth_with_k(inp: Inputs) -> pd.DataFrame:
 
 def _grows(r) -> str:
     return (
-        f"{_label(r.model)} {_fmt(r.e0)} -> {_fmt(r.e1)} from k = {r.k0} to {r.k1} "
+        f"{label(r.model)} {_fmt(r.e0)} -> {_fmt(r.e1)} from k = {r.k0} to {r.k1} "
         f"({_signed(r.growth)})"
     )
 
@@ -682,7 +678,7 @@ def _exception_degrades_most(cases: list[tuple[str, pd.DataFrame]]) -> Finding:
         f"{case}: µM-R (GMM)'s |error| {_moves(_mmr(g).growth, 'grows', 'shrinks')}, "
         "not more than "
         + ", ".join(
-            f"{_label(r.model)}'s {_fmt(r.growth)}"
+            f"{label(r.model)}'s {_fmt(r.growth)}"
             for r in g.itertuples()
             if r.model != "mmr-gmm" and r.growth >= _mmr(g).growth
         )
@@ -705,7 +701,7 @@ def _only_the_exception_beyond_tolerance(
     flags = [not any(off(r) for r in g.itertuples()) for _, g in cases]
     evidence = f"within the tolerance but for µM-R (GMM) in {sum(flags)} of {len(cases)} cases"
     cause = "; ".join(
-        f"{case}: {_label(r.model)}'s |error| {_moves(r.growth, 'grows', 'shrinks')} from "
+        f"{case}: {label(r.model)}'s |error| {_moves(r.growth, 'grows', 'shrinks')} from "
         f"k = {r.k0} to {r.k1}, {'within' if r.model == 'mmr-gmm' else 'beyond'} the tolerance "
         f"{_fmt(inp.tolerance[r.metric])}"
         for case, g in cases
@@ -733,8 +729,8 @@ def _sensitivity(inp: Inputs) -> tuple[Finding, Finding]:
 def _faster(speeds: pd.DataFrame, fast: str, slow: str) -> Finding:
     """Direction of a speed claim: ``fast`` has the larger speed-up for most N."""
     ratio = speeds[fast] / speeds[slow]
-    evidence = f"{_label(fast)} / {_label(slow)} speed-up: {_per_n(ratio, _times)}"
-    cause = f"{_label(fast)} is not faster than {_label(slow)} for most N: {_per_n(ratio, _times)}"
+    evidence = f"{label(fast)} / {label(slow)} speed-up: {_per_n(ratio, _times)}"
+    cause = f"{label(fast)} is not faster than {label(slow)} for most N: {_per_n(ratio, _times)}"
     return Finding(_most(ratio > 1), evidence, cause)
 
 
@@ -818,7 +814,7 @@ def _mmc_fastest(inp: Inputs) -> tuple[Finding, Finding]:
         f"µM-C (recorded) fastest at {int(fastest.sum())} of {len(s)} N",
         "µM-C (recorded) is not the fastest for most N: "
         + ", ".join(
-            f"N = {n}: {_label(rival_name[n])} {_x(fastest_rival[n])} vs "
+            f"N = {n}: {label(rival_name[n])} {_x(fastest_rival[n])} vs "
             f"{_x(s.loc[n, 'mmc-recorded'])}"
             for n in s.index[~fastest.to_numpy()]
         ),
@@ -1055,7 +1051,7 @@ def judged(inp: Inputs, claim_list: Sequence[Claim]) -> pd.DataFrame:
     for c in claim_list:
         v = c.judge(inp)
         quote = " … ".join(f"“{q}”" for q in c.quote)
-        models = ", ".join(_label(m) for m in c.models)
+        models = ", ".join(label(m) for m in c.models)
         criteria = (c.direction, c.magnitude)
         rows.append((c.section, quote, models, *criteria, v.status, v.cause, v.evidence))
     return pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
@@ -1106,8 +1102,6 @@ HOW_JUDGED = (
 
 def build_summary(inp: Inputs) -> str:
     """The Markdown text of results/summary.md."""
-    from flockpipe.registry import MODELS
-
     out = ["# flockpipe: the paper, reproduced (summary)\n"]
     out.append(
         "Baumann & Martinoli (2023). Numbers are eq. 5 means over runs; errors are model minus "
@@ -1121,7 +1115,7 @@ def build_summary(inp: Inputs) -> str:
             pd.DataFrame(
                 {
                     "model": list(MODELS),
-                    "label": [_label(m) for m in MODELS],
+                    "label": [label(m) for m in MODELS],
                     "status": ["available" if m in inp.models else NOT_AVAILABLE for m in MODELS],
                 }
             )

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import sys
 
-from flockpipe.registry import MODELS, model_function
+from flockpipe.models.loader import model_function
+from flockpipe.registry import MODELS
 from flockpipe.scenario import Scenario
 
 # Options that let each model run without calibration artifacts (only to compile its kernels).

@@ -1,7 +1,5 @@
 # uM-A (Section 3): every N and trajectory, with and without kinematics, and the per-run summary.
 
-MMA_MODELS = ["mma", "mma-nokin"]
-
 
 rule simulate_mma:
     input:
@@ -106,10 +104,3 @@ rule summarise_runs:
         sensing_range=config["sensing"]["range"],
     script:
         "../scripts/summarise_runs.py"
-
-
-ALL_TARGETS.extend(
-    sim_metrics(m, t, n) for m in MMA_MODELS for t in TRAJS for n in N_ROBOTS
-)
-ALL_TARGETS.extend(f"results/summary/{m}.runs.parquet" for m in MMA_MODELS)
-ALL_TARGETS.append("results/tables/calibration_effect.csv")

@@ -65,7 +65,7 @@ rule measure_speedups:
     benchmark:
         "benchmarks/measure_speedups/{model}.tsv"
     wildcard_constraints:
-        model="|".join(AVAILABLE_MODELS) or "none",
+        model="|".join(MODELS),
     conda:
         CONDA_ENV
     threads: lambda wildcards: workflow.cores
@@ -86,7 +86,7 @@ rule measure_speedups:
 rule table3:
     """Table 3 from every model's speed-ups, with the paper's values beside ours."""
     input:
-        [f"results/speedups/{m}.parquet" for m in AVAILABLE_MODELS],
+        [f"results/speedups/{m}.parquet" for m in MODELS],
     output:
         speedups="results/speedups.parquet",
         csv=report(
@@ -108,7 +108,7 @@ rule cohesion:
     step, per spatial model, trajectory and N (from the per-run summaries), and its figure.
     """
     input:
-        runs=run_summaries([m for m in SPATIAL_MODELS if m in AVAILABLE_MODELS]),
+        runs=run_summaries(SPATIAL_MODELS),
     output:
         table="results/stats/cohesion.parquet",
         png=report(
@@ -126,14 +126,3 @@ rule cohesion:
         link=config["sensing"]["range"],
     script:
         "../scripts/cohesion.py"
-
-
-ALL_TARGETS.extend(
-    [
-        "results/stats/model_errors.parquet",
-        "results/stats/cohesion.parquet",
-        "results/tables/mann_whitney_kinematics.csv",
-        "results/tables/sensitivity.csv",
-        "results/tables/table3_speedups.md",
-    ]
-)

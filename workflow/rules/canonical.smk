@@ -2,11 +2,8 @@
 # system identification of Gamma (Table 2), the stochastic uM-C and its mean-field counterpart,
 # Figures 7 and 8 and the mean-field comparison.
 
-MMC_N = lookup(dpath="mmc/n_robots", within=config)
 SYSID = lookup(dpath="mmc/sysid", within=config)
-MMC_MODELS = ["mmc-recorded", "mmc-geometric", "meanfield"]
 MMC_TRAJ = "eight"  # the trajectory of Table 1, Table 2 and Figures 7, 8
-MMC_SIM_N = sorted(set(MMC_N) | set(N_ROBOTS))
 MMC_CALIBRATION = {
     "mmc-recorded": {"transitions": "results/calibration/transitions.parquet"},
     "mmc-geometric": {"gamma": "results/calibration/gamma.parquet"},
@@ -182,14 +179,3 @@ rule figure_mmc:
         curve_n=min(MMC_N, key=lambda n: abs(n - 20)),
     script:
         "../scripts/figure_mmc.py"
-
-
-ALL_TARGETS.extend(
-    [
-        "results/tables/table1_transitions.csv",
-        "results/tables/table2_gamma.csv",
-        "results/tables/sysid_eval.csv",
-        "results/tables/mmc_accuracy.csv",
-        *[sim_metrics(m, t, n) for m in MMC_MODELS for t in TRAJS for n in MMC_SIM_N],
-    ]
-)

@@ -1,11 +1,19 @@
-# Shared helpers: config checks, wildcard constraints, paths, target lists.
+# Shared helpers, first included: config checks, wildcard constraints, the model lists (from
+# the one registry, src/flockpipe/registry.py), paths, and final_outputs(), every target of `all`.
 import os
 import subprocess
 import sys
 
 from flockpipe.configcheck import check_config
 from flockpipe.provenance import code_fingerprint
-from flockpipe.registry import MODELS, model_module
+from flockpipe.registry import (
+    MODELS,
+    SPATIAL,
+    main_models,
+    model_module,
+    names_by_option,
+    stage_models,
+)
 from flockpipe.scenario import scenario_config
 
 check_config(config)
@@ -84,16 +92,46 @@ wildcard_constraints:
     traj="|".join(config["trajectory"]["kinds"]),
 
 
-ALL_TARGETS = []
-
 # The software environment of every rule (used with --use-conda; see workflow/envs/).
 CONDA_ENV = "../envs/flockpipe.yaml"
 
 N_ROBOTS = lookup(dpath="experiment/n_robots", within=config)
 TRAJS = lookup(dpath="trajectory/kinds", within=config)
 REPS = lookup(dpath="experiment/repetitions", within=config)
+MMC_N = lookup(dpath="mmc/n_robots", within=config)
+MMC_SIM_N = sorted(set(MMC_N) | set(N_ROBOTS))
+
+# Model lists, each derived from the registry.
 # Models with trajectories (their summaries flag flocks that broke apart).
-SPATIAL_MODELS = ["mma", "mma-nokin", "submicro", "submicro-kin"]
+SPATIAL_MODELS = [m for m in MODELS if m in SPATIAL]
+SUBMICRO_MODELS = names_by_option("flockpipe.models.submicro", "mode")
+SUBMICRO = [SUBMICRO_MODELS[m] for m in config["submicro"]["modes"]]
+MMA_MODELS = stage_models("mma")
+MMC_MODELS = stage_models("mmc")
+MMR_MODELS = stage_models("mmr")
+# One model per level, richest first (Figures 14 and 15).
+PAPER_MODELS = main_models()
+
+# Figures named figNN[a|b]_what so that they sort in the paper's order.
+FIGDIR = "results/figures"
+# fig -> metric, models, x axis (n or k)
+MODEL_FIGURES = {
+    "04a_submicro_mc": ("mc", ["submicro", "submicro-kin", "mma"], "n"),
+    "04b_submicro_md": ("md", ["submicro", "submicro-kin", "mma"], "n"),
+    "14a_models_mc": ("mc", PAPER_MODELS, "n"),
+    "14b_models_md": ("md", PAPER_MODELS, "n"),
+    "15a_sensitivity_mc": ("mc", PAPER_MODELS, "k"),
+    "15b_sensitivity_md": ("md", PAPER_MODELS, "k"),
+}
+SNAPSHOT_FIGURES = {"02": "submicro", "03": "mma"}
+# fig -> metric, models (Figures 11A/B: GMM neighbourhood; 13: lattice neighbourhood)
+MMR_FIGURES = {
+    "11a_mmr_gmm_mc": ("mc", ["mma", "mmr-gmm"]),
+    "11b_mmr_gmm_md": ("md", ["mma", "mmr-gmm"]),
+    "13_mmr_lattice_mc": ("mc", ["mma", "mmr-lattice"]),
+}
+MMR_GMM = "results/calibration/gmm.parquet"
+MMR_LATTICE = "results/calibration/lattice.parquet"
 
 
 def metric_ks(n):
@@ -117,3 +155,63 @@ def motor_calibration(wildcards):
     if config["mma"]["calibrate"]:
         return "results/calibration/motor.parquet"
     return []
+
+
+def figure_paths(stem):
+    return [f"{FIGDIR}/{stem}.png", f"{FIGDIR}/{stem}.svg"]
+
+
+def run_summaries(models=None):
+    """Per-run eq. 5 means (rule summarise_runs) of the given, or every, model."""
+    return [f"results/summary/{m}.runs.parquet" for m in (models or MODELS)]
+
+
+def final_outputs():
+    """Every target of `all`, stage by stage: the simulations and per-run summaries, the
+    calibrations and tables, the statistics, every figure and results/summary.md."""
+
+    def sims(models, ns=N_ROBOTS):
+        return [sim_metrics(m, t, n) for m in models for t in TRAJS for n in ns]
+
+    mmr_figures = ["fig09a_pdf_static", "fig09b_pdf_eight", "fig10_gmm_eight"]
+    mmr_figures += [f"fig{f}" for f in MMR_FIGURES]
+    snapshots = [f"fig{num}_{m}" for num, m in SNAPSHOT_FIGURES.items()]
+    return [
+        # sub-uM and its motor calibration (Sections 2, 3.2)
+        *sims(SUBMICRO),
+        "results/calibration/motor.parquet",
+        # uM-A (Section 3)
+        *sims(MMA_MODELS),
+        *run_summaries(MMA_MODELS),
+        "results/tables/calibration_effect.csv",
+        # uM-C and the mean field (Section 4)
+        "results/tables/table1_transitions.csv",
+        "results/tables/table2_gamma.csv",
+        "results/tables/sysid_eval.csv",
+        "results/tables/mmc_accuracy.csv",
+        *sims(MMC_MODELS, MMC_SIM_N),
+        # uM-R (Section 5)
+        *sims(MMR_MODELS),
+        *run_summaries(MMR_MODELS),
+        MMR_GMM,
+        MMR_LATTICE,
+        "results/calibration/pdf.parquet",
+        *(p for stem in mmr_figures for p in figure_paths(stem)),
+        # statistics, cohesion, sensitivity, Table 3 (Sections 3.2, 6)
+        "results/stats/model_errors.parquet",
+        "results/stats/cohesion.parquet",
+        "results/tables/mann_whitney_kinematics.csv",
+        "results/tables/sensitivity.csv",
+        "results/tables/table3_speedups.md",
+        # figures 1-6, 14, 15
+        *figure_paths("fig01_potential"),
+        *(
+            p
+            for s in snapshots
+            for p in [*figure_paths(f"{s}_snapshot"), f"{FIGDIR}/{s}_animation.gif"]
+        ),
+        *(p for fig in MODEL_FIGURES for p in figure_paths(f"fig{fig}")),
+        *figure_paths("fig05_kinematics_mc"),
+        *figure_paths("fig06_mmc_zones"),
+        "results/summary.md",
+    ]

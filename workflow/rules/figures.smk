@@ -1,31 +1,7 @@
-# Figures 1-6, 14 and 15 of the paper (PNG + SVG; GIFs of one run), named figNN[a|b]_what so that
-# they sort in the paper's order. A figure whose models have not landed yet is left out of `all`;
-# its rule still names the artifacts it needs, so it resolves as soon as their rules exist.
+# Figures 1-6, 14 and 15 of the paper (PNG + SVG; GIFs of one run); MODEL_FIGURES and
+# SNAPSHOT_FIGURES are in common.smk.
 
-FIGDIR = "results/figures"
 SNAP_N = min(N_ROBOTS, key=lambda n: abs(n - ANALYSIS["snapshot_n_robots"]))
-PAPER_MODELS = ["submicro", "mma", "mmr-gmm", "mmc-recorded", "meanfield"]
-
-# fig -> metric, models, x axis (n or k), models it cannot do without
-MODEL_FIGURES = {
-    "04a_submicro_mc": (
-        "mc",
-        ["submicro", "submicro-kin", "mma"],
-        "n",
-        ["submicro", "mma"],
-    ),
-    "04b_submicro_md": (
-        "md",
-        ["submicro", "submicro-kin", "mma"],
-        "n",
-        ["submicro", "mma"],
-    ),
-    "14a_models_mc": ("mc", PAPER_MODELS, "n", ["mma"]),
-    "14b_models_md": ("md", PAPER_MODELS, "n", ["mma"]),
-    "15a_sensitivity_mc": ("mc", PAPER_MODELS, "k", ["mma"]),
-    "15b_sensitivity_md": ("md", PAPER_MODELS, "k", ["mma"]),
-}
-SNAPSHOT_FIGURES = {"02": "submicro", "03": "mma"}
 
 
 rule figure_potential:
@@ -90,7 +66,7 @@ rule figure_snapshot:
 rule figure_models:
     """Figures 4, 14 and 15: models side by side, mean and std over runs versus N or k."""
     input:
-        lambda wc: run_summaries(figure_models(wc.fig)),
+        lambda wc: run_summaries(MODEL_FIGURES[wc.fig][1]),
     output:
         png=report(
             f"{FIGDIR}/fig{{fig}}.png",
@@ -108,7 +84,7 @@ rule figure_models:
     params:
         number=lambda wc: paper_number(wc.fig),
         metric=lambda wc: MODEL_FIGURES[wc.fig][0],
-        models=lambda wc: figure_models(wc.fig),
+        models=lambda wc: MODEL_FIGURES[wc.fig][1],
         x=lambda wc: MODEL_FIGURES[wc.fig][2],
         traj=MAIN_TRAJ,
         k=MAIN_K,
@@ -166,23 +142,3 @@ rule figure_zones:
         k_start=config["experiment"]["k_start"],
     script:
         "../scripts/figure_zones.py"
-
-
-ALL_TARGETS.extend(figure_paths("fig01_potential"))
-ALL_TARGETS.extend(
-    p
-    for num, model in SNAPSHOT_FIGURES.items()
-    if figure_ready([model])
-    for p in figure_paths(f"fig{num}_{model}_snapshot")
-    + [f"{FIGDIR}/fig{num}_{model}_animation.gif"]
-)
-ALL_TARGETS.extend(
-    p
-    for fig in MODEL_FIGURES
-    if figure_ready(MODEL_FIGURES[fig][3])
-    for p in figure_paths(f"fig{fig}")
-)
-if figure_ready(["mma", "mma-nokin"]):
-    ALL_TARGETS.extend(figure_paths("fig05_kinematics_mc"))
-if figure_ready(["mma"]):
-    ALL_TARGETS.extend(figure_paths("fig06_mmc_zones"))

@@ -1,12 +1,9 @@
 # uM-R (Section 5): neighbour PDFs and GMMs from uM-A trajectories (5.2.1), the lattice spacing
 # d(N) (5.2.2), the relative model with either neighbourhood, and Figures 9A/B, 10, 11A/B, 13.
 
-MMR_MODELS = ["mmr-gmm", "mmr-lattice"]
 MMR = config["mmr"]
 # Figures 9 and 10 show the smallest flock (N = 4 in the paper).
 MMR_FIG_N = min(N_ROBOTS)
-MMR_GMM = "results/calibration/gmm.parquet"
-MMR_LATTICE = "results/calibration/lattice.parquet"
 MMR_GMM_PART = "results/calibration/gmm/{traj}/N{n}.parquet"
 # The table each uM-R variant places its neighbours from (input and simulate() keyword).
 MMR_TABLES = {"mmr-gmm": {"gmm": MMR_GMM}, "mmr-lattice": {"lattice": MMR_LATTICE}}
@@ -175,14 +172,6 @@ rule figure_gmm:
         "../scripts/figure_gmm.py"
 
 
-# fig -> metric, models (Figures 11A/B: GMM neighbourhood; 13: lattice neighbourhood)
-MMR_FIGURES = {
-    "11a_mmr_gmm_mc": ("mc", ["mma", "mmr-gmm"]),
-    "11b_mmr_gmm_md": ("md", ["mma", "mmr-gmm"]),
-    "13_mmr_lattice_mc": ("mc", ["mma", "mmr-lattice"]),
-}
-
-
 rule figure_mmr:
     """Figures 11A/B and 13: uM-R against uM-A versus N (k = 3, figure eight)."""
     input:
@@ -209,20 +198,3 @@ rule figure_mmr:
         title=lambda wc: f"Figure {wc.fig.split('_')[0].upper()}",
     script:
         "../scripts/figure_mmr.py"
-
-
-ALL_TARGETS.extend(
-    sim_metrics(m, t, n) for m in MMR_MODELS for t in TRAJS for n in N_ROBOTS
-)
-ALL_TARGETS.extend(f"results/summary/{m}.runs.parquet" for m in MMR_MODELS)
-ALL_TARGETS.extend([MMR_GMM, MMR_LATTICE, "results/calibration/pdf.parquet"])
-ALL_TARGETS.extend(
-    f"results/figures/{stem}.{ext}"
-    for stem in [
-        "fig09a_pdf_static",
-        "fig09b_pdf_eight",
-        "fig10_gmm_eight",
-        *(f"fig{f}" for f in MMR_FIGURES),
-    ]
-    for ext in ("png", "svg")
-)

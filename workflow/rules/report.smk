@@ -5,32 +5,17 @@
 report: "../report/workflow.rst"
 
 
-# Tables of the uM-C and uM-R issues; each is taken from the first candidate that a rule makes.
-TABLE_CANDIDATES = {
-    "Cohesion: runs that are one group (first and last step), per model and N": [
+# Tables that results/summary.md prints beside the statistics: title -> artifact.
+SUMMARY_TABLES = {
+    "Cohesion: runs that are one group (first and last step), per model and N": (
         "results/stats/cohesion.parquet"
-    ],
-    "Table 1: recorded uM-C transition probabilities": [
-        "results/tables/table1.csv",
-        "results/tables/table1_transitions.csv",
-        "results/calibration/transitions.parquet",
-    ],
-    "Table 2: uM-C Gamma from system identification": [
-        "results/tables/table2.csv",
-        "results/tables/table2_gamma.csv",
-        "results/calibration/gamma.parquet",
-    ],
-    "uM-C system identification, evaluated (Section 4.2.2)": [
-        "results/tables/sysid_eval.csv"
-    ],
-    "uM-R lattice spacing d(N) (Section 5.2.2, eqs. 18, 21)": [
+    ),
+    "Table 1: recorded uM-C transition probabilities": "results/tables/table1_transitions.csv",
+    "Table 2: uM-C Gamma from system identification": "results/tables/table2_gamma.csv",
+    "uM-C system identification, evaluated (Section 4.2.2)": "results/tables/sysid_eval.csv",
+    "uM-R lattice spacing d(N) (Section 5.2.2, eqs. 18, 21)": (
         "results/calibration/lattice.parquet"
-    ],
-}
-EXTRA_TABLES = {
-    name: next(p for p in paths if producer(p))
-    for name, paths in TABLE_CANDIDATES.items()
-    if any(producer(p) for p in paths)
+    ),
 }
 
 
@@ -42,7 +27,7 @@ rule summary:
         kinematics="results/stats/kinematics_test.parquet",
         sensitivity="results/stats/sensitivity.parquet",
         speedups="results/speedups.parquet",
-        tables=list(EXTRA_TABLES.values()),
+        tables=list(SUMMARY_TABLES.values()),
     output:
         report(
             "results/summary.md",
@@ -54,14 +39,11 @@ rule summary:
     conda:
         CONDA_ENV
     params:
-        models=AVAILABLE_MODELS,
-        table_names=list(EXTRA_TABLES),
+        models=list(MODELS),
+        table_names=list(SUMMARY_TABLES),
         alpha=ANALYSIS["alpha"],
         tol=ANALYSIS["tolerance"],
         traj=MAIN_TRAJ,
         k=MAIN_K,
     script:
         "../scripts/summary.py"
-
-
-ALL_TARGETS.append("results/summary.md")

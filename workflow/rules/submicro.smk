@@ -1,8 +1,6 @@
 # sub-uM (Section 2): the MuJoCo ground truth in both modes, and the uM-A motor calibration
 # fitted from its logs (Section 3.2). Recalibrate with `snakemake -j2 calibrate_motor`.
 
-SUBMICRO_MODELS = {"full": "submicro", "kin": "submicro-kin"}
-SUBMICRO = [SUBMICRO_MODELS[m] for m in config["submicro"]["modes"]]
 SUBMICRO_PHYSICS = [
     "physics_timestep",
     "floor_friction",
@@ -64,9 +62,3 @@ rule calibrate_motor:
         physics={k: config["submicro"][k] for k in SUBMICRO_PHYSICS},
     script:
         "../scripts/calibrate_motor.py"
-
-
-ALL_TARGETS.extend(
-    sim_metrics(m, t, n) for m in SUBMICRO for t in TRAJS for n in N_ROBOTS
-)
-ALL_TARGETS.append("results/calibration/motor.parquet")

@@ -3,9 +3,8 @@
 import pandas as pd
 
 from flockpipe.calibration.transitions import fit_transitions, table1
-from flockpipe.io import read_checked, write_table
+from flockpipe.io import read_checked, traj_array, write_table
 from flockpipe.jobs import job
-from flockpipe.models.base import traj_array
 from flockpipe.provenance import shared_params
 
 sm = snakemake  # noqa: F821

@@ -3,10 +3,9 @@
 import numpy as np
 
 from flockpipe import plots
-from flockpipe.io import read_table
+from flockpipe.io import read_table, traj_array
 from flockpipe.jobs import job
-from flockpipe.models.base import traj_array
-from flockpipe.plots import MODEL_LABELS
+from flockpipe.registry import label
 from flockpipe.scenario import Scenario
 
 sm = snakemake  # noqa: F821
@@ -16,8 +15,7 @@ with job(sm.log[0]) as log:
     run0 = traj_array(traj[traj["run"] == traj["run"].min()])[0]
     reference = scen.trajectory.position(np.linspace(0.0, scen.trajectory.period, 400))
     step = run0.shape[0] - 1
-    label = MODEL_LABELS.get(sm.params.model, sm.params.model)
-    title = f"{label}: N = {sm.params.n}, run 0, t = {step * scen.dt:.0f} s"
+    title = f"{label(sm.params.model)}: N = {sm.params.n}, run 0, t = {step * scen.dt:.0f} s"
     fig = plots.snapshot_figure(run0, reference, scen.robot.body_radius, step, title=title)
     plots.save(fig, sm.output.png[: -len(".png")])
     plots.save_animation(

@@ -2,9 +2,8 @@
 
 from flockpipe import plots
 from flockpipe.calibration.transitions import mean_speed
-from flockpipe.io import read_table
+from flockpipe.io import read_table, traj_array
 from flockpipe.jobs import job
-from flockpipe.models.base import traj_array
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0]) as log:

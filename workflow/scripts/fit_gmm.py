@@ -6,9 +6,8 @@ from threadpoolctl import threadpool_limits
 
 from flockpipe.calibration.neighbourhood import fit_gmm, neighbour_offsets
 from flockpipe.geometry import n_neighbours
-from flockpipe.io import read_checked, write_table
+from flockpipe.io import read_checked, traj_array, write_table
 from flockpipe.jobs import job
-from flockpipe.models.base import traj_array
 from flockpipe.rng import generator
 
 sm = snakemake  # noqa: F821

@@ -4,7 +4,7 @@ import pandas as pd
 
 from flockpipe.io import write_table
 from flockpipe.jobs import job
-from flockpipe.registry import model_function
+from flockpipe.models.loader import model_function
 from flockpipe.scenario import Scenario
 from flockpipe.speedups import SPEEDUP_COLUMNS, paper_speedup, speedup, time_one_run
 

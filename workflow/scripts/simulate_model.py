@@ -2,8 +2,9 @@
 
 from flockpipe.io import read_checked, read_metadata, write_table
 from flockpipe.jobs import job
+from flockpipe.models.loader import model_function
 from flockpipe.provenance import check_params
-from flockpipe.registry import SPATIAL, model_function
+from flockpipe.registry import SPATIAL
 from flockpipe.scenario import Scenario
 
 sm = snakemake  # noqa: F821

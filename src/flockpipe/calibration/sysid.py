@@ -17,8 +17,8 @@ import pandas as pd
 import pyarrow as pa
 from scipy.optimize import minimize
 
+from flockpipe.geometry import chain_start, geometric_probabilities
 from flockpipe.io import register_schema
-from flockpipe.models.canonical import chain_start, geometric_probabilities
 from flockpipe.models.meanfield import expected_curves
 from flockpipe.scenario import Scenario
 

@@ -47,12 +47,13 @@ from flockpipe.neighbours import (
     verlet_lists,
     verlet_scan,
 )
+from flockpipe.registry import names_by_option
 from flockpipe.rng import fill_normal_pairs, kernel_states
 from flockpipe.scenario import Scenario, initial_poses, reference_state
 from flockpipe.sensing import noisy_rotation
 from flockpipe.trig import SMALL_ANGLE, cos_sin, taylor_cos_sin
 
-MODEL_NAMES = {True: "mma", False: "mma-nokin"}
+MODEL_NAMES = names_by_option(__name__, "kinematics")  # {True: "mma", False: "mma-nokin"}
 
 
 # Flocks of at least this many robots use the cell list (neighbours.py) by default; smaller ones

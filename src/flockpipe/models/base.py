@@ -54,7 +54,8 @@ def metrics_frame(mc: np.ndarray, md: np.ndarray, ks, dt: float) -> pd.DataFrame
 
 
 def traj_frame(poses: np.ndarray) -> pd.DataFrame:
-    """Long trajectory table from an array of shape (runs, steps + 1, N, 3) of (x, y, theta)."""
+    """Long trajectory table from an array of shape (runs, steps + 1, N, 3) of (x, y, theta);
+    :func:`flockpipe.io.traj_array` is its inverse."""
     n_runs, n_t, n_rob, _ = poses.shape
     run, step, rob = np.meshgrid(np.arange(n_runs), np.arange(n_t), np.arange(n_rob), indexing="ij")
     flat = poses.reshape(-1, 3)
@@ -68,15 +69,6 @@ def traj_frame(poses: np.ndarray) -> pd.DataFrame:
             "theta": flat[:, 2].astype(np.float32),
         }
     )
-
-
-def traj_array(traj: pd.DataFrame) -> np.ndarray:
-    """Inverse of :func:`traj_frame`: array (runs, steps + 1, N, 3), sorted by run, step, robot."""
-    t = traj.sort_values(["run", "step", "robot"])
-    n_runs = t["run"].nunique()
-    n_t = t["step"].nunique()
-    n_rob = t["robot"].nunique()
-    return t[["x", "y", "theta"]].to_numpy(dtype=np.float64).reshape(n_runs, n_t, n_rob, 3)
 
 
 @functools.lru_cache(maxsize=32)

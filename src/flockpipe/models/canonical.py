@@ -29,22 +29,18 @@ from typing import Any, NamedTuple
 import numba as nb
 import numpy as np
 
-from flockpipe.geometry import (
-    initial_fractions,
-    n_neighbours,
-    transition_zone_probabilities,
-    zone_radii,
-)
+from flockpipe.geometry import chain_start, geometric_probabilities
 from flockpipe.indexing import ix
 from flockpipe.memo import SetupMemo
 from flockpipe.metrics import check_ks
 from flockpipe.models.base import Result, metrics_frame, provenance
+from flockpipe.registry import names_by_option
 from flockpipe.rng import _step as xoshiro_step
 from flockpipe.rng import kernel_states, uniform
 from flockpipe.scenario import Scenario
 
 SOURCES = ("recorded", "geometric")
-MODEL_NAMES = {"recorded": "mmc-recorded", "geometric": "mmc-geometric"}
+MODEL_NAMES = names_by_option(__name__, "source")  # {"recorded": "mmc-recorded", ...}
 UNVISITED_P = (
     0.5  # outflow of a zone uM-A never visited after k_start: Section 4.2.2's random guess
 )
@@ -473,33 +469,6 @@ def _recorded_chain_p(table, n_robots: int, traj: str) -> np.ndarray:
 
     rec = recorded_probabilities(table, n_robots, traj)
     return check_probabilities(np.where(np.isnan(rec), UNVISITED_P, rec))
-
-
-def geometric_probabilities(scenario: Scenario, speed: float, gamma, R_p: float | None = None):
-    """Eq. 9 per neighbour: P_T(X-Y)|X of eq. 8 at speed V times Gamma_X-Y."""
-    r_r, r_a, r_s = scenario_radii(scenario)
-    rp = scenario.robot.diameter if R_p is None else R_p
-    pt = transition_zone_probabilities(speed, scenario.dt, r_r, r_a, r_s, rp)
-    return pt * np.clip(np.asarray(gamma, dtype=np.float64), 0.0, 1.0)
-
-
-def scenario_radii(scenario: Scenario) -> tuple[float, float, float]:
-    """(R_R, R_A, R_S) of the scenario: D -+ eps and the sensing range R_w."""
-    return zone_radii(scenario.controller.D, scenario.eps, scenario.sensing.range)
-
-
-def chain_start(scenario: Scenario, n_robots: int, init: str) -> tuple[int, np.ndarray]:
-    """(N_ngb of eq. 18, initial zone fractions of eqs. 10-12) of a robot in a flock of N."""
-    c = scenario.controller
-    n_ngb, fractions = _chain_start(n_robots, c.D, scenario.eps, scenario.sensing.range, init)
-    return n_ngb, fractions.copy()
-
-
-@functools.lru_cache(maxsize=64)
-def _chain_start(n_robots: int, D: float, eps: float, R_w: float, init: str):
-    """:func:`chain_start` of the scalars it depends on, once per process and value."""
-    n_ngb = n_neighbours(n_robots, D, R_w)
-    return n_ngb, initial_fractions(*zone_radii(D, eps, R_w), mode=init)
 
 
 def run_metadata(

@@ -23,13 +23,13 @@ from typing import Any, NamedTuple
 import numba as nb
 import numpy as np
 
+from flockpipe.geometry import chain_start
 from flockpipe.indexing import ix
 from flockpipe.memo import SetupMemo
 from flockpipe.metrics import check_ks
 from flockpipe.models.base import Result, metrics_frame
 from flockpipe.models.canonical import (
     chain_probabilities,
-    chain_start,
     check_probabilities,
     md_from_counts,
     run_metadata,

@@ -25,11 +25,12 @@ from flockpipe.io import read_table
 from flockpipe.kinematics import diff_drive_step
 from flockpipe.metrics import accumulate_knn, check_ks, nearest_distances
 from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
+from flockpipe.registry import names_by_option
 from flockpipe.rng import generator, kernel_states
 from flockpipe.scenario import Scenario
 from flockpipe.sensing import aggregated_reading
 
-MODEL_NAMES = {"gmm": "mmr-gmm", "lattice": "mmr-lattice"}
+MODEL_NAMES = names_by_option(__name__, "neighbourhood")  # {"gmm": "mmr-gmm", ...}
 TableSource = pd.DataFrame | str | os.PathLike
 MAX_PLACEMENT_TRIES = 10_000
 

@@ -38,11 +38,12 @@ from flockpipe.io import register_schema
 from flockpipe.kinematics import diff_drive_step, wrap_angle
 from flockpipe.metrics import check_ks, flock_metrics, pairwise_d2
 from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
+from flockpipe.registry import names_by_option
 from flockpipe.rng import kernel_states
 from flockpipe.scenario import Robot, Scenario, initial_poses, reference_state
 from flockpipe.sensing import board_readings, board_state, reading_errors
 
-MODES = {"full": "submicro", "kin": "submicro-kin"}
+MODES = names_by_option(__name__, "mode")  # {"full": "submicro", "kin": "submicro-kin"}
 
 # Per-period log of a run (one row per control period k = 0 .. k_max - 1), summed over robots:
 # motor columns compare the wheel displacement c commanded at k (v_l,r T) with the one realised d

@@ -1,0 +1,95 @@
+"""The one model registry: its records are consistent, and the lists that derive from it agree."""
+
+import inspect
+
+import pytest
+
+from flockpipe import plots, registry, speedups, stats
+from flockpipe.models import absolute, canonical, relative, submicro
+from flockpipe.models.loader import model_function
+from flockpipe.registry import MODELS, STAGES
+
+
+def test_names_on_disk_are_the_keys_and_unique_labels():
+    assert all(name == m.name for name, m in MODELS.items())
+    assert list(MODELS) == [
+        "mma", "mma-nokin", "submicro", "submicro-kin", "mmc-recorded", "mmc-geometric",
+        "meanfield", "mmr-gmm", "mmr-lattice",
+    ]  # fmt: skip
+    labels = [m.label for m in MODELS.values()]
+    assert len(set(labels)) == len(labels)
+
+
+def test_every_reference_is_a_model_of_a_level_at_least_as_rich():
+    for m in MODELS.values():
+        if m.reference is None:
+            assert m.name == "submicro"  # the ground truth
+            continue
+        ref = MODELS[m.reference]
+        assert ref.level <= m.level and ref.name != m.name
+
+
+def test_spatial_models_are_the_two_richest_levels():
+    assert registry.SPATIAL == {"submicro", "submicro-kin", "mma", "mma-nokin"}
+    assert all(m.spatial == (m.level <= 1) for m in MODELS.values())
+
+
+def test_stages_and_main_models():
+    assert registry.stage_models("mma") == ["mma", "mma-nokin"]
+    assert registry.stage_models("submicro") == ["submicro", "submicro-kin"]
+    assert registry.stage_models("mmc") == ["mmc-recorded", "mmc-geometric", "meanfield"]
+    assert registry.stage_models("mmr") == ["mmr-gmm", "mmr-lattice"]
+    assert sorted(n for s in STAGES for n in registry.stage_models(s)) == sorted(MODELS)
+    with pytest.raises(ValueError, match="^unknown stage 'macro'; choose from "):
+        registry.stage_models("macro")
+    # one per level, richest first
+    assert registry.main_models() == ["submicro", "mma", "mmr-gmm", "mmc-recorded", "meanfield"]
+
+
+def test_each_module_names_its_variants_from_the_registry():
+    assert absolute.MODEL_NAMES == {True: "mma", False: "mma-nokin"}
+    assert submicro.MODES == {"full": "submicro", "kin": "submicro-kin"}
+    assert canonical.MODEL_NAMES == {"recorded": "mmc-recorded", "geometric": "mmc-geometric"}
+    assert relative.MODEL_NAMES == {"gmm": "mmr-gmm", "lattice": "mmr-lattice"}
+
+
+def test_model_function_binds_the_options_of_the_record():
+    for name, m in MODELS.items():
+        fn = model_function(name)
+        assert fn.keywords == dict(m.options)
+        assert f"{fn.func.__module__}:{fn.func.__name__}" == m.target
+        assert set(m.options) <= set(inspect.signature(fn.func).parameters)
+    with pytest.raises(KeyError, match="unknown model 'mmx'"):
+        model_function("mmx")
+
+
+def test_labels_including_the_uncalibrated_run():
+    assert registry.label("mma-nokin") == "µM-A (no kin)"
+    assert registry.label("mma-uncal") == "µM-A (uncalibrated)"
+    assert registry.label("other") == "other"
+
+
+def test_derived_tables_of_the_library():
+    assert stats.REFERENCES == {
+        "submicro-kin": "submicro", "mma": "submicro", "mma-nokin": "submicro",
+        "mmc-recorded": "mma", "mmc-geometric": "mma", "meanfield": "mma",
+        "mmr-gmm": "mma", "mmr-lattice": "mma",
+    }  # fmt: skip
+    assert list(stats.REFERENCES) == list(registry.references())  # the order of model_errors
+    assert speedups.PAPER_SPEEDUPS == {
+        "submicro": {4: 25, 10: 8, 20: 2, 40: 0.5, 100: 0.01},
+        "submicro-kin": {4: 28, 10: 9, 20: 2.3, 40: 0.5, 100: 0.01},
+        "mma": {4: 200, 10: 67, 20: 26, 40: 9, 100: 2},
+        "mmr-gmm": {4: 239, 10: 146, 20: 79, 40: 59, 100: 40},
+        "mmc-recorded": {4: 15000, 10: 8500, 20: 5000, 40: 3200, 100: 3000},
+    }  # Table 3 of the paper
+    colours = [m.colour for m in MODELS.values()]
+    assert len(set(colours)) == len(colours) and all(0 <= c < 10 for c in colours)
+    assert plots.registry is registry
+
+
+def test_records_cannot_be_edited_in_place():
+    with pytest.raises(TypeError):
+        MODELS["mma"].options["kinematics"] = False
+    with pytest.raises(TypeError):
+        MODELS["new"] = MODELS["mma"]
