@@ -105,8 +105,20 @@ def model_options(name: str) -> tuple[dict | None, str]:
     if name in PLACEHOLDER:
         return PLACEHOLDER[name], f"no {', '.join(missing)}: placeholder probabilities"
     if name == "mmr-lattice":
-        return {}, "d(N) solved in the run"
+        return {}, "d(N) solved before the run"
     return None, f"skipped: needs {', '.join(missing)}"
+
+
+def model_numbers(name: str, scen: Scenario, n: int, opts: dict) -> dict:
+    """The numbers the model takes at N = n: its calibration tables read (read before any
+    timing), uM-R's lattice solved when there is no lattice table."""
+    from flockpipe.calibration.inputs import model_inputs, solved_spacing, split_inputs
+
+    options, tables = split_inputs(opts)
+    numbers = {**model_inputs(scen, n, **tables), **options}
+    if name == "mmr-lattice" and "spacing" not in numbers:
+        numbers["spacing"] = solved_spacing(scen, n)
+    return numbers
 
 
 def bench_cli(model: str, n: int, config: str, options: dict | None = None) -> dict:
@@ -183,7 +195,8 @@ def section_models(cfg: dict, ns: list[int], repeat: int, budget_s: float, seed:
                 scen = scen.with_(ks=(1,))
             print(f"  {name} N={n}", flush=True)
             try:
-                t = time_model(sim, scen, n, seed, repeat, budget_s, **opts)
+                numbers = model_numbers(name, scen, n, opts)
+                t = time_model(sim, scen, n, seed, repeat, budget_s, **numbers)
             except (ValueError, TypeError, FileNotFoundError, KeyError) as exc:
                 rows.append({"model": name, "n": n, "note": f"failed: {exc}"})
                 break
@@ -366,10 +379,11 @@ def section_profiles(cfg: dict, profile_n: int, big_n: int, steps: int, seed: in
             prof[name] = submicro_share(scen, seed)
             continue
         try:
-            sim(s.with_(n_steps=3), 20, 1, seed, record_traj=False, **opts)
+            numbers = model_numbers(name, s, 20, opts)
+            sim(s.with_(n_steps=3), 20, 1, seed, record_traj=False, **numbers)
             pr = cProfile.Profile()
             pr.enable()
-            sim(s, 20, 1, seed, record_traj=False, **opts)
+            sim(s, 20, 1, seed, record_traj=False, **numbers)
             pr.disable()
         except (ValueError, TypeError, FileNotFoundError, KeyError) as exc:
             prof[name] = f"failed: {exc}"

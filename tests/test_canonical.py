@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 from scipy.stats import chisquare
 
+from flockpipe.calibration.inputs import recorded_chain_probabilities
 from flockpipe.models.canonical import (
     _alias_draw,
     build_rows,
@@ -257,7 +258,7 @@ def test_sources_and_options():
             for t in "RFA"
         ]
     )
-    rec = chain_probabilities(SCEN, 4, "recorded", transitions=table)
+    rec = recorded_chain_probabilities(table, 4, "eight")
     np.testing.assert_allclose(rec, [0.5, 0.0, 0.01, 0.02])  # unvisited zone R: outflow 0.5
     geo = chain_probabilities(SCEN, 4, "geometric", gamma=[1.0, 1.0, 1.0, 1.0], speed=0.1)
     assert geo[1] == pytest.approx(((0.46) ** 2 - 0.45**2) / (0.75**2 - 0.45**2))

@@ -115,6 +115,10 @@ BAD_ARGS = {
         sim("--option", "speed=2"),
         "model 'mma' has no option 'speed'; its options are [",
     ),
+    "a table the model takes no numbers from": (
+        sim("--option", "gmm=results/calibration/gmm.parquet"),
+        "error: model 'mma' takes no gmm table",
+    ),
     "missing --config": (
         sim("--config", "nonexistent.yaml"),
         "No such file or directory: 'nonexistent.yaml'",
@@ -265,3 +269,15 @@ def test_missing_calibration_file_is_named(capsys, tmp_path):
     assert f"error: {missing}: not a readable Parquet file (" in err
     assert "No such file or directory" in err
     assert not (tmp_path / "m.parquet").exists()
+
+
+def test_lattice_without_a_table_is_solved_from_d0(tmp_path, capsys):
+    """``simulate mmr-lattice`` with no lattice table solves d(N) (eqs. 18-21) from --option d0."""
+    from flockpipe.calibration.inputs import solved_spacing
+
+    out = tmp_path / "m.parquet"
+    argv = ["simulate", "mmr-lattice", "--n", "10", "--steps", "3", "--option", "d0=0.45"]
+    assert main([*argv, "--out", str(out)]) == 0
+    d, n_ngb = solved_spacing(Scenario(), 10, d0=0.45)
+    meta = read_metadata(out)
+    assert (meta["d"], meta["n_ngb"]) == (d, n_ngb)

@@ -1,5 +1,6 @@
 """The floors of the library: low-level modules never import the models, the calibrations or
-the analysis above them, and no two modules import each other at import time."""
+the analysis above them, the models import no calibration (they take numbers), and no modules
+import each other in a circle (imports inside functions included)."""
 
 import ast
 from pathlib import Path
@@ -25,13 +26,10 @@ def module_name(path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
-def imports(path: Path, top_level_only: bool) -> set[str]:
-    """flockpipe modules imported by ``path``: everywhere, or at import time only (module body,
-    not inside functions nor under ``if TYPE_CHECKING``)."""
-    tree = ast.parse(path.read_text())
-    nodes = tree.body if top_level_only else ast.walk(tree)
+def imports(path: Path) -> set[str]:
+    """flockpipe modules imported anywhere in ``path`` (inside functions too)."""
     found = set()
-    for node in nodes:
+    for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, ast.Import):
             found |= {a.name for a in node.names}
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
@@ -44,12 +42,19 @@ def imports(path: Path, top_level_only: bool) -> set[str]:
 @pytest.mark.parametrize("name", FLOOR)
 def test_floor_modules_import_nothing_above_them(name):
     path = PACKAGE / f"{name}.py"
-    upward = {m for m in imports(path, top_level_only=False) if m.startswith(ABOVE)}
+    upward = {m for m in imports(path) if m.startswith(ABOVE)}
     assert not upward, f"flockpipe.{name} imports {sorted(upward)}"
 
 
-def test_no_import_circle_at_import_time():
-    graph = {module_name(p): imports(p, True) for p in PACKAGE.rglob("*.py")}
+@pytest.mark.parametrize("path", sorted((PACKAGE / "models").glob("*.py")), ids=lambda p: p.stem)
+def test_models_read_no_calibration_and_no_analysis(path):
+    above = tuple(a for a in ABOVE if a != "flockpipe.models")
+    upward = {m for m in imports(path) if m.startswith(above)}
+    assert not upward, f"{module_name(path)} imports {sorted(upward)}"
+
+
+def test_no_import_circle():
+    graph = {module_name(p): imports(p) for p in PACKAGE.rglob("*.py")}
     state: dict[str, int] = {}  # 1 on the current path, 2 done
 
     def visit(node, path):
@@ -66,12 +71,8 @@ def test_no_import_circle_at_import_time():
             visit(node, [])
 
 
-def test_the_walker_sees_imports_inside_functions_only_when_asked(tmp_path):
-    """The floor test relies on imports inside functions being found; the circle test on
-    their being left out."""
+def test_the_walker_sees_imports_inside_functions(tmp_path):
+    """The floor and model tests rely on imports inside functions being found."""
     src = tmp_path / "probe.py"
-    src.write_text(
-        "import flockpipe.io\n\ndef f():\n    from flockpipe.models.base import Result\n"
-    )
-    assert imports(src, top_level_only=False) == {"flockpipe.io", "flockpipe.models.base"}
-    assert imports(src, top_level_only=True) == {"flockpipe.io"}
+    src.write_text("import flockpipe.io\ndef f():\n    from flockpipe.models.base import Result\n")
+    assert imports(src) == {"flockpipe.io", "flockpipe.models.base"}

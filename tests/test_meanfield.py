@@ -2,12 +2,12 @@
 
 import itertools
 import math
-import os
 
 import numpy as np
 import pandas as pd
 import pytest
 
+from flockpipe.calibration.inputs import model_inputs
 from flockpipe.geometry import initial_fractions
 from flockpipe.models import canonical, meanfield
 from flockpipe.scenario import Scenario
@@ -149,29 +149,27 @@ def transitions_file(path, p_rf):
     return str(path)
 
 
-def test_setup_memo_follows_the_calibration_file(tmp_path):
-    """A run's setup is memoised per argument set; a rewritten calibration file is read anew."""
+def test_setup_memo_follows_the_probabilities(tmp_path):
+    """A run's setup is memoised per argument set: the same p finds it, new p (a rewritten
+    calibration file, read again) builds a new one, and a caller's edit does not reach it."""
     scen = Scenario().with_(n_steps=50)
     path = transitions_file(tmp_path / "t.parquet", 0.2)
-    first = meanfield.simulate(scen, 10, 1, 0, transitions=path)
-    again = meanfield.simulate(scen, 10, 1, 0, transitions=path)
+    p = model_inputs(scen, 10, transitions=path)["p"]
+    first = meanfield.simulate(scen, 10, 1, 0, p=p)
+    again = meanfield.simulate(scen, 10, 1, 0, p=p)
     direct = meanfield.simulate(scen, 10, 1, 0, p=[0.2, 0.1, 0.05, 0.03])
     np.testing.assert_array_equal(first.metrics["md"], again.metrics["md"])
     np.testing.assert_array_equal(first.metrics["md"], direct.metrics["md"])
     assert again.metadata["p"] == [0.2, 0.1, 0.05, 0.03]
     again.metadata["p"][0] = -1.0  # a caller's edit does not reach the memo
-    assert meanfield.simulate(scen, 10, 1, 0, transitions=path).metadata["p"][0] == 0.2
+    assert meanfield.simulate(scen, 10, 1, 0, p=p).metadata["p"][0] == 0.2
     transitions_file(path, 0.3)
-    os.utime(path, ns=(1, 1))  # a new version even within the file system's time resolution
-    changed = meanfield.simulate(scen, 10, 1, 0, transitions=path)
+    changed = meanfield.simulate(scen, 10, 1, 0, **model_inputs(scen, 10, transitions=path))
     assert changed.metadata["p"][0] == 0.3
     assert not np.array_equal(changed.metrics["md"], first.metrics["md"])
     equal_copy = Scenario().with_(n_steps=50)
     assert equal_copy == scen and equal_copy is not scen
-    same = meanfield.simulate(equal_copy, 10, 1, 0, transitions=path)
+    same = meanfield.simulate(equal_copy, 10, 1, 0, p=[0.3, 0.1, 0.05, 0.03])
     np.testing.assert_array_equal(same.metrics["md"], changed.metrics["md"])
-    table = pd.read_parquet(path)  # a table cannot be frozen: not memoised, same numbers
-    from_table = meanfield.simulate(scen, 10, 1, 0, transitions=table)
-    np.testing.assert_array_equal(from_table.metrics["md"], changed.metrics["md"])
     with pytest.raises(ValueError, match="md mode"):
-        meanfield.simulate(scen, 10, 1, 0, transitions=path, md="other")
+        meanfield.simulate(scen, 10, 1, 0, p=p, md="other")

@@ -170,7 +170,7 @@ EXPECTED: dict[str, tuple | str] = {
     "mmr.pdf.bin_width": (0.055, {"neighbour_pdfs"}),
     **{f"mmr.gmm.{k}": ("+1", {"fit_gmm"}) for k in ("n_init", "max_iter", "subsample")},
     "mmr.gmm.silhouette_sample": (501, {"fit_gmm"}),
-    "mmr.lattice.d0": (0.55, {"lattice_geometry", "measure_speedups", "simulate_mmr"}),
+    "mmr.lattice.d0": (0.55, {"lattice_geometry"}),
     "mmr.lattice.noise": (0.22, {"measure_speedups", "simulate_mmr"}),
     "analysis.alpha": (0.055, {"summary"}),
     "analysis.tolerance.mc": (0.055, {"summary"}),

@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from flockpipe.calibration.inputs import model_inputs, solved_spacing
 from flockpipe.io import write_table
 from flockpipe.metrics import central_metrics
 from flockpipe.models import relative
@@ -113,9 +114,10 @@ def test_first_step_metric_is_eq_14_of_the_placed_neighbours():
     np.testing.assert_allclose(md[0, 0], md0)
 
 
-def test_simulate_lattice_without_a_table_is_seeded_and_shaped():
-    a = relative.simulate(SHORT, 10, 3, 7, neighbourhood="lattice", record_traj=True)
-    b = relative.simulate(SHORT, 10, 3, 7, neighbourhood="lattice")
+def test_simulate_lattice_is_seeded_and_shaped():
+    spacing = solved_spacing(SHORT, 10)
+    a = relative.simulate(SHORT, 10, 3, 7, "lattice", spacing=spacing, record_traj=True)
+    b = relative.simulate(SHORT, 10, 3, 7, neighbourhood="lattice", spacing=spacing)
     assert a.metadata["model"] == "mmr-lattice" and a.metadata["n_ngb"] == 9
     assert len(a.metrics) == 3 * (SHORT.n_steps + 1)
     pd.testing.assert_frame_equal(a.metrics, b.metrics)
@@ -124,8 +126,12 @@ def test_simulate_lattice_without_a_table_is_seeded_and_shaped():
     first = a.metrics[a.metrics["step"] == 0]
     assert first["mc"].nunique() == 3  # every run has its own neighbourhood
     lat = pd.DataFrame({"n": [10], "n_ngb": [9], "d": [a.metadata["d"]], "residual": [0.0]})
-    c = relative.simulate(SHORT, 10, 3, 7, neighbourhood="lattice", lattice=lat)
+    from_table = model_inputs(SHORT, 10, lattice=lat)
+    assert from_table == {"spacing": (a.metadata["d"], 9)}
+    c = relative.simulate(SHORT, 10, 3, 7, neighbourhood="lattice", **from_table)
     pd.testing.assert_frame_equal(a.metrics, c.metrics)
+    with pytest.raises(ValueError, match=r"^mmr-lattice needs its spacing=\(d, N_ngb\)"):
+        relative.simulate(SHORT, 10, 1, 7, neighbourhood="lattice")
 
 
 def test_simulate_gmm_from_a_parquet_table(tmp_path):
@@ -133,13 +139,15 @@ def test_simulate_gmm_from_a_parquet_table(tmp_path):
     means = 0.6 * np.c_[np.cos(angles), np.sin(angles)]
     tab = _gmm_table(4, means, np.full(4, 0.25), 0.05)
     path = write_table(tab, tmp_path / "gmm.parquet", "gmm")
-    res = relative.simulate(SHORT, 4, 4, 1, neighbourhood="gmm", gmm=str(path))
+    numbers = model_inputs(SHORT, 4, gmm=str(path))
+    np.testing.assert_array_equal(numbers["mixture"][1], means)
+    res = relative.simulate(SHORT, 4, 4, 1, neighbourhood="gmm", **numbers)
     assert res.metadata["n_ngb"] == 3 and res.metadata["n_components"] == 4
     assert np.isfinite(res.metrics["mc"]).all()
     # three neighbours near 0.6 m: the k = 3 metric starts close to zero error
     start = res.metrics[res.metrics["step"] == 0]
     assert start["mc"].abs().max() < 0.2
-    with pytest.raises(ValueError, match="needs a GMM table"):
+    with pytest.raises(ValueError, match=r"^mmr-gmm needs its mixture=\(weights, means, cov"):
         relative.simulate(SHORT, 4, 1, 1, neighbourhood="gmm")
     with pytest.raises(ValueError, match="1 <= k <= N - 1"):
-        relative.simulate(SHORT, 4, 1, 1, neighbourhood="gmm", gmm=tab, ks=[5])
+        relative.simulate(SHORT, 4, 1, 1, "gmm", **model_inputs(SHORT, 4, gmm=tab), ks=[5])

@@ -122,13 +122,13 @@ def test_recorded_probabilities_are_those_of_the_trajectory_asked_for(static_fir
 @pytest.mark.parametrize("static_first", [True, False])
 def test_recorded_uMC_runs_on_its_scenario_trajectory(static_first):
     """uM-C (recorded) takes the Table 1 column of its scenario's trajectory."""
-    from flockpipe.models.canonical import chain_probabilities
+    from flockpipe.calibration.inputs import model_inputs
     from flockpipe.scenario import Scenario
 
     table = both_trajectories(static_first)
     for traj, expected in (("static", HAND_P), ("eight", OTHER_P)):
         scen = Scenario().with_(kind=traj)
-        got = chain_probabilities(scen, 2, "recorded", transitions=table)
+        got = model_inputs(scen, 2, transitions=table)["p"]
         np.testing.assert_allclose(got, expected)
 
 

@@ -168,6 +168,39 @@ def _model_options(args: argparse.Namespace) -> dict[str, Any]:
     return dict(_parse_assignment(a) for a in args.option or [])
 
 
+def _model_kwargs(args: argparse.Namespace, scen: Any, sim: Any) -> dict[str, Any]:
+    """Keyword arguments of the model: the --option values, with calibration tables
+    (``transitions``, ``gamma``, ``gmm``, ``lattice`` = PATH) read into the numbers the model
+    takes (:mod:`flockpipe.calibration.inputs`). uM-R's lattice without a table is solved from
+    ``--option d0=...`` (default 0.5 m). A table made with other parameters is refused."""
+    import inspect
+
+    from flockpipe.calibration.inputs import (
+        TABLE_KEYWORDS,
+        model_inputs,
+        solved_spacing,
+        split_inputs,
+    )
+    from flockpipe.io import read_metadata
+    from flockpipe.provenance import check_params
+
+    options, tables = split_inputs(_model_options(args))
+    d0 = options.pop("d0", None) if args.model == "mmr-lattice" else None
+    _check_options(args.model, sim, options)
+    takes = inspect.signature(sim).parameters
+    open_ended = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in takes.values())
+    for table in tables:
+        if not open_ended and TABLE_KEYWORDS[table] not in takes:
+            raise ValueError(f"model {args.model!r} takes no {table} table")
+    for value in tables.values():
+        if isinstance(value, str) and value.endswith(".parquet"):
+            check_params(read_metadata(value), value, scen.flat_params(), args.out)
+    numbers = model_inputs(scen, args.n, **tables)
+    if args.model == "mmr-lattice" and "spacing" not in {**options, **numbers}:
+        numbers["spacing"] = solved_spacing(scen, args.n, 0.5 if d0 is None else float(d0))
+    return {**numbers, **options}  # an explicit option (speed=V) wins over its table
+
+
 def _add_model_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("model", choices=sorted(MODELS), help="model to run")
     p.add_argument("--n", type=_count, required=True, help="number of robots N")
@@ -198,16 +231,11 @@ def _add_model_args(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from flockpipe.io import read_metadata, write_table
-    from flockpipe.provenance import check_params
+    from flockpipe.io import write_table
 
     scen = _load_scenario(args)
     sim = model_function(args.model)
-    options = _model_options(args)
-    _check_options(args.model, sim, options)
-    for value in options.values():  # a calibration table made with other parameters is refused
-        if isinstance(value, str) and value.endswith(".parquet"):
-            check_params(read_metadata(value), value, scen.flat_params(), args.out)
+    options = _model_kwargs(args, scen, sim)
     t0 = time.perf_counter()
     res = sim(scen, args.n, args.runs, args.seed, **options)
     wall = time.perf_counter() - t0
@@ -266,8 +294,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     numba.set_num_threads(1)
     scen = _load_scenario(args)
     sim = model_function(args.model)
-    opts = _model_options(args)
-    _check_options(args.model, sim, opts)
+    opts = _model_kwargs(args, scen, sim)
     # at least --repeat runs and at least one second of runs (microsecond models: thousands)
     warm, best, _ = time_one_run(
         sim,

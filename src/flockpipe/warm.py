@@ -11,26 +11,30 @@ from __future__ import annotations
 
 import sys
 
+import numpy as np
+
 from flockpipe.models.loader import model_function
 from flockpipe.registry import MODELS
 from flockpipe.scenario import Scenario
 
-# Options that let each model run without calibration artifacts (only to compile its kernels).
+_RING = np.array([[1.0, 0.0], [-0.5, 0.75**0.5], [-0.5, -(0.75**0.5)]])
+# Numbers that stand in for each model's calibration (only to compile its kernels): the
+# kernels' argument types are those of real runs.
 WARM_OPTIONS: dict[str, dict] = {
     "mmc-recorded": {"p": [0.1, 0.1, 0.1, 0.1]},
     "mmc-geometric": {"p": [0.1, 0.1, 0.1, 0.1]},
     "meanfield": {"p": [0.1, 0.1, 0.1, 0.1]},
+    "mmr-gmm": {  # three neighbours at D = 0.6 m, 120 degrees apart
+        "mixture": (np.full(3, 1 / 3), 0.6 * _RING, np.broadcast_to(0.01 * np.eye(2), (3, 2, 2)))
+    },
+    "mmr-lattice": {"spacing": (0.6, 3)},
 }
-# Models whose kernels need an artifact even to compile; they compile in their first job.
-NOT_WARMED = ("mmr-gmm",)
 
 
 def warm_kernels(names: list[str]) -> None:
     """Compile the numba kernels of the named models (two steps of N = 4, one run each)."""
     scen = Scenario().with_(n_steps=2)
     for name in names:
-        if name in NOT_WARMED:
-            continue
         model_function(name)(scen, 4, 1, 0, record_traj=False, **WARM_OPTIONS.get(name, {}))
         print(f"warm: {name}", file=sys.stderr)
 

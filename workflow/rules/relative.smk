@@ -115,7 +115,7 @@ rule simulate_mmr:
         seed=SEED,
         runs=REPS["mmr"],
         ks=lambda wc: metric_ks(wc.n),
-        options={"lattice_noise": MMR["lattice"]["noise"], "d0": MMR["lattice"]["d0"]},
+        options={"lattice_noise": MMR["lattice"]["noise"]},
         calibration_inputs=lambda wc: MMR_TABLES[wc.model],
     script:
         "../scripts/simulate_model.py"

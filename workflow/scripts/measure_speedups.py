@@ -2,6 +2,7 @@
 
 import pandas as pd
 
+from flockpipe.calibration.inputs import model_inputs
 from flockpipe.io import write_table
 from flockpipe.jobs import job
 from flockpipe.models.loader import model_function
@@ -25,7 +26,7 @@ with job(sm.log[0], threads=1) as log:
             min_time=sm.params.min_time,
             record_traj=False,
             **call["options"],
-            **call["inputs"],
+            **model_inputs(scen, int(n), **call["inputs"]),  # read before the timing
         )
         rows.append(
             {

@@ -1,5 +1,6 @@
 """Run one model for one (N, trajectory) and write metrics (and trajectories) as Parquet."""
 
+from flockpipe.calibration.inputs import model_inputs
 from flockpipe.io import read_checked, read_metadata, write_table
 from flockpipe.jobs import job
 from flockpipe.models.loader import model_function
@@ -23,13 +24,15 @@ with job(sm.log[0], sm.threads) as log:
         motor, _ = read_checked(sm.input.calibration, "motor", own, sm.output.metrics)
         scen = apply_motor_calibration(scen, motor)
         meta["motor_calibration"] = str(sm.input.calibration)
-    options = {**dict(sm.params.get("options", {}) or {}), **calibration_inputs}
+    options = dict(sm.params.get("options", {}) or {})
+    numbers = model_inputs(scen, n, **calibration_inputs)  # the model reads no file
     sim = model_function(model)
     record = "traj" in sm.output.keys() and model in SPATIAL
     log.info("simulate %s N=%d traj=%s runs=%d", model, n, sm.wildcards.traj, sm.params.runs)
     kwargs = {"record_traj": record} if model in SPATIAL else {}
-    res = sim(scen, n, sm.params.runs, sm.params.seed, **options, **kwargs)
-    meta = {**res.metadata, **meta, "k_start": scen.k_start, "options": options}
+    res = sim(scen, n, sm.params.runs, sm.params.seed, **options, **numbers, **kwargs)
+    meta = {**res.metadata, **meta, "k_start": scen.k_start}
+    meta["options"] = {**options, **calibration_inputs}
     write_table(res.metrics, sm.output.metrics, "metrics", **meta)
     if record:
         write_table(res.traj, sm.output.traj, "traj", **meta)

@@ -19,10 +19,8 @@ the chains' loop holds no check for rows still to build; larger ones are built o
 
 from __future__ import annotations
 
-import copy
 import functools
 import math
-import os
 from functools import partial
 from typing import Any, NamedTuple
 
@@ -403,72 +401,38 @@ def check_probabilities(p) -> np.ndarray:
     return arr
 
 
-@functools.lru_cache(maxsize=64)
-def _from_file(path: str, kind: str, mtime_ns: int, size: int, derive, *args):
-    """``derive(table, *args)`` of a calibration file, computed once per file version."""
-    from flockpipe.io import read_table
-
-    return derive(read_table(path, kind), *args)
-
-
-def _calibration(obj: Any, kind: str, derive, *args):
-    """``derive(table, *args)`` of a calibration table given as a DataFrame or a Parquet path
-    (a path is read once per process and file version: path, mtime, size)."""
-    if isinstance(obj, (str, os.PathLike)):
-        stat = os.stat(obj)
-        key = (os.fspath(obj), kind, stat.st_mtime_ns, stat.st_size)
-        value = _from_file(*key, derive, *args)
-        return value.copy() if isinstance(value, np.ndarray) else copy.deepcopy(value)
-    return derive(obj, *args)
-
-
 def chain_probabilities(
     scenario: Scenario,
     n_robots: int,
     source: str,
     *,
     p=None,
-    transitions=None,
     gamma=None,
     speed: float | None = None,
     R_p: float | None = None,
 ) -> np.ndarray:
-    """The four transition probabilities of the chains at N = n_robots.
+    """The four transition probabilities (p_R-F, p_F-R, p_F-A, p_A-F) of the chains at N.
 
-    ``p`` (explicit list) wins. ``recorded``: Table 1 row of N from ``transitions`` (path or table);
-    a zone uM-A never visited after k_start gets outflow UNVISITED_P. ``geometric``: eq. 8 with
-    V = ``speed`` (default: the speed stored in the gamma table) times Gamma (eq. 9) from
-    ``gamma`` (path, table, or list of four).
+    ``p`` wins (``recorded``: Table 1's row of N, see
+    :func:`flockpipe.calibration.inputs.recorded_chain_probabilities`). ``geometric``: eq. 9, P_T of
+    eq. 8 at V = ``speed`` [m/s] times ``gamma`` (Gamma_R-F, Gamma_F-R, Gamma_F-A, Gamma_A-F of
+    Table 2), with transition-zone width ``R_p`` [m] (default: the robot's diameter).
     """
     if p is not None:
         return check_probabilities(p)
     if source == "recorded":
-        if transitions is None:
-            raise ValueError("uM-C recorded needs --option transitions=PATH (or p=[...])")
-        import flockpipe.calibration.transitions  # noqa: F401 (registers the table's schema)
-
-        return _calibration(
-            transitions, "transitions", _recorded_chain_p, n_robots, scenario.trajectory.kind
+        raise ValueError(
+            "uM-C recorded needs its probabilities p=[p_R-F, p_F-R, p_F-A, p_A-F] "
+            "(or --option transitions=PATH on the command line)"
         )
     if source == "geometric":
-        if gamma is None:
-            raise ValueError("uM-C geometric needs --option gamma=PATH or gamma=[...] and speed=V")
-        from flockpipe.calibration.sysid import gamma_and_speed
-
-        g, v = _calibration(gamma, "gamma", gamma_and_speed)
-        v = v if speed is None else float(speed)
-        if v is None:
-            raise ValueError("uM-C geometric with an explicit gamma list also needs speed=V")
-        return check_probabilities(geometric_probabilities(scenario, v, g, R_p))
+        if gamma is None or speed is None:
+            raise ValueError(
+                "uM-C geometric needs gamma=[four Gammas] and speed=V "
+                "(or --option gamma=PATH on the command line)"
+            )
+        return check_probabilities(geometric_probabilities(scenario, float(speed), gamma, R_p))
     raise ValueError(f"unknown source {source!r}; choose from {SOURCES}")
-
-
-def _recorded_chain_p(table, n_robots: int, traj: str) -> np.ndarray:
-    """Checked Table 1 probabilities at N, a zone never visited given outflow UNVISITED_P."""
-    from flockpipe.calibration.transitions import recorded_probabilities
-
-    rec = recorded_probabilities(table, n_robots, traj)
-    return check_probabilities(np.where(np.isnan(rec), UNVISITED_P, rec))
 
 
 def run_metadata(
@@ -517,7 +481,7 @@ def simulate(
     """uM-C: ``n_runs`` runs of ``n_robots`` chains (one per robot), metrics M_d,k per step.
 
     ``record_traj`` is accepted and ignored (the model is not spatial). ``options`` are those of
-    :func:`chain_probabilities` (p, transitions, gamma, speed, R_p). With ``record_counts`` the
+    :func:`chain_probabilities` (p, or gamma and speed, R_p). With ``record_counts`` the
     metadata holds ``counts``, an int array (runs, steps + 1, chains, 3) of the zone counts.
     The setup of a run set is memoised per argument set (:data:`setup`).
     """

@@ -11,17 +11,13 @@ lattice of edge d(N) plus Gaussian noise (Section 5.2.2). Runs are batched in on
 from __future__ import annotations
 
 import math
-import os
-from functools import lru_cache, partial
+from functools import partial
 
 import numba as nb
 import numpy as np
-import pandas as pd
 
-from flockpipe.calibration.neighbourhood import gmm_components, lattice_spacing
 from flockpipe.control import controller_step, to_body_frame
 from flockpipe.geometry import n_neighbours
-from flockpipe.io import read_table
 from flockpipe.kinematics import diff_drive_step
 from flockpipe.metrics import accumulate_knn, check_ks, nearest_distances
 from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
@@ -31,7 +27,6 @@ from flockpipe.scenario import Scenario
 from flockpipe.sensing import aggregated_reading
 
 MODEL_NAMES = names_by_option(__name__, "neighbourhood")  # {"gmm": "mmr-gmm", ...}
-TableSource = pd.DataFrame | str | os.PathLike
 MAX_PLACEMENT_TRIES = 10_000
 
 
@@ -202,58 +197,6 @@ def draw_lattice_neighbours(
     )
 
 
-@lru_cache(maxsize=32)
-def _cached_table(path: str, mtime: float, kind: str) -> pd.DataFrame:
-    return read_table(path, kind)
-
-
-def _with_cholesky(weights: np.ndarray, means: np.ndarray, covs: np.ndarray):
-    return weights, means, np.linalg.cholesky(covs)
-
-
-@lru_cache(maxsize=256)
-def _cached_mixture(path: str, mtime: float, n_robots: int, traj: str):
-    return _with_cholesky(*gmm_components(_cached_table(path, mtime, "gmm"), n_robots, traj))
-
-
-def _table(source: TableSource, kind: str) -> pd.DataFrame:
-    """A calibration table given as a DataFrame or a Parquet path (read once per file version)."""
-    if isinstance(source, pd.DataFrame):
-        return source
-    path = os.fspath(source)
-    return _cached_table(path, os.path.getmtime(path), kind)
-
-
-def mixture(
-    gmm: TableSource, n_robots: int, traj: str
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Kept GMM of N and traj, from a table or Parquet path (parsed once): weights, means and
-    Cholesky factors of the covariances."""
-    if isinstance(gmm, pd.DataFrame):
-        return _with_cholesky(*gmm_components(gmm, n_robots, traj))
-    path = os.fspath(gmm)
-    return _cached_mixture(path, os.path.getmtime(path), n_robots, traj)
-
-
-@lru_cache(maxsize=256)
-def _solved_spacing(n_robots: int, D: float, R_w: float, d0: float) -> tuple[float, int]:
-    d, n_ngb, _ = lattice_spacing(n_robots, D, R_w, d0)
-    return d, n_ngb
-
-
-def lattice_geometry(
-    scenario: Scenario, n_robots: int, lattice: TableSource | None = None, d0: float = 0.5
-) -> tuple[float, int]:
-    """(d, N_ngb) of the lattice for N: from a lattice table, or solved on the fly (eqs. 18-21)."""
-    if lattice is None:
-        return _solved_spacing(n_robots, scenario.controller.D, scenario.sensing.range, d0)
-    tab = _table(lattice, "lattice")
-    row = tab[tab["n"] == n_robots]
-    if row.empty:
-        raise ValueError(f"the lattice table has no row for N = {n_robots}")
-    return float(row["d"].iloc[0]), int(row["n_ngb"].iloc[0])
-
-
 # --- the model -----------------------------------------------------------------------------------
 
 
@@ -263,18 +206,20 @@ def simulate(
     n_runs: int,
     seed: int,
     neighbourhood: str = "gmm",
-    gmm: TableSource | None = None,
-    lattice: TableSource | None = None,
+    mixture: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+    spacing: tuple[float, int] | None = None,
     lattice_noise: float = 0.2,
-    d0: float = 0.5,
     record_traj: bool = False,
     ks=None,
 ) -> Result:
     """uM-R: ``n_runs`` runs of the central robot among an averaged neighbourhood of a flock of N.
 
-    ``gmm``: GMM table (DataFrame or Parquet path, from :func:`fit_gmm`), needed for
-    ``neighbourhood="gmm"``. ``lattice``: lattice table or path; without it d(N) is solved here
-    from ``d0``. Run r draws its neighbours and its noise from the streams (model, N, traj, r).
+    ``mixture``: the GMM of the neighbours' body-frame positions at N, (weights (K,), means
+    (K, 2) [m], covariances (K, 2, 2) [m^2]), needed for ``neighbourhood="gmm"``. ``spacing``:
+    (d [m], N_ngb) of the lattice (eqs. 18-21), needed for ``"lattice"``; its sites are displaced
+    by N(0, ``lattice_noise``^2) [m]. :func:`flockpipe.calibration.inputs.model_inputs` reads
+    both from their calibration tables. Run r draws its neighbours and its noise from the streams
+    (model, N, traj, r).
     """
     if neighbourhood not in MODEL_NAMES:
         raise ValueError(
@@ -292,9 +237,13 @@ def simulate(
         motor_gain=scenario.motor_gain,
     )
     if neighbourhood == "gmm":
-        if gmm is None:
-            raise ValueError("mmr-gmm needs a GMM table, e.g. --option gmm=PATH.parquet")
-        weights, means, chols = mixture(gmm, n_robots, traj)
+        if mixture is None:
+            raise ValueError(
+                "mmr-gmm needs its mixture=(weights, means, covariances) "
+                "(or --option gmm=PATH.parquet on the command line)"
+            )
+        weights, means, covs = (np.asarray(a, dtype=np.float64) for a in mixture)
+        chols = np.linalg.cholesky(covs)
         n_ngb = n_neighbours(n_robots, scenario.controller.D, scenario.sensing.range)
 
         def draw(rng):
@@ -302,7 +251,12 @@ def simulate(
 
         meta["n_components"] = int(weights.size)
     else:
-        d, n_ngb = lattice_geometry(scenario, n_robots, lattice, d0)
+        if spacing is None:
+            raise ValueError(
+                "mmr-lattice needs its spacing=(d, N_ngb) "
+                "(or --option lattice=PATH.parquet on the command line)"
+            )
+        d, n_ngb = float(spacing[0]), int(spacing[1])
 
         def draw(rng):
             return draw_lattice_neighbours(rng, d, n_ngb, lattice_noise, min_distance)

@@ -1,0 +1,99 @@
+"""The numbers a model takes, read from its calibration artifacts.
+
+Models take numbers: uM-C and the mean field their transition probabilities ``p`` (or Gamma and
+the speed V), uM-R its mixture arrays or its lattice spacing. This module is where the workflow's
+scripts, the CLI and the benchmarks turn calibration tables (a Parquet path or a DataFrame) into
+those numbers, so that no model reads a file:
+
+=============  =========================================  =======================================
+table          model keyword it gives                     from
+=============  =========================================  =======================================
+transitions    ``p``: (p_R-F, p_F-R, p_F-A, p_A-F)        Table 1 at N and the trajectory (4.2.1)
+gamma          ``gamma`` (4,) and ``speed`` V [m/s]       Table 2 (4.2.2)
+gmm            ``mixture``: weights (K,), means (K, 2),   the kept GMM at N and the trajectory
+               covariances (K, 2, 2) [m, m^2]             (5.2.1)
+lattice        ``spacing``: (d [m], N_ngb)                the lattice table's row of N (5.2.2)
+=============  =========================================  =======================================
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from flockpipe.calibration.neighbourhood import gmm_components, lattice_spacing
+from flockpipe.calibration.sysid import gamma_and_speed
+from flockpipe.calibration.transitions import recorded_probabilities
+from flockpipe.io import read_table
+from flockpipe.models.canonical import UNVISITED_P, check_probabilities
+from flockpipe.scenario import Scenario
+
+TABLE_KEYWORDS = {"transitions": "p", "gamma": "gamma", "gmm": "mixture", "lattice": "spacing"}
+"""Each calibration table, by the name that names it, and the model keyword it gives."""
+TABLES = tuple(TABLE_KEYWORDS)
+
+Table = pd.DataFrame | str | os.PathLike
+
+
+def _read(table: Table, kind: str) -> pd.DataFrame:
+    return table if isinstance(table, pd.DataFrame) else read_table(table, kind)
+
+
+def recorded_chain_probabilities(table: Table, n_robots: int, traj: str) -> np.ndarray:
+    """(p_R-F, p_F-R, p_F-A, p_A-F) of the chains at N = n_robots on ``traj`` from Table 1,
+    checked; a zone uM-A never visited after k_start gets outflow UNVISITED_P."""
+    rec = recorded_probabilities(_read(table, "transitions"), n_robots, traj)
+    return check_probabilities(np.where(np.isnan(rec), UNVISITED_P, rec))
+
+
+def lattice_row(table: Table, n_robots: int) -> tuple[float, int]:
+    """(d [m], N_ngb) of the lattice table's row for N = n_robots."""
+    tab = _read(table, "lattice")
+    row = tab[tab["n"] == n_robots]
+    if row.empty:
+        raise ValueError(f"the lattice table has no row for N = {n_robots}")
+    return float(row["d"].iloc[0]), int(row["n_ngb"].iloc[0])
+
+
+def solved_spacing(scenario: Scenario, n_robots: int, d0: float = 0.5) -> tuple[float, int]:
+    """(d [m], N_ngb) of the lattice for N solved here from ``d0`` (eqs. 18-21), for a uM-R run
+    without a lattice table."""
+    d, n_ngb, _ = lattice_spacing(n_robots, scenario.controller.D, scenario.sensing.range, d0)
+    return d, n_ngb
+
+
+def model_inputs(scenario: Scenario, n_robots: int, **tables: Table | None) -> dict[str, Any]:
+    """Keyword arguments of a model's ``simulate`` from its calibration tables, e.g.
+    ``model_inputs(scen, 20, transitions="results/calibration/transitions.parquet")`` =
+    ``{"p": array([...])}``. ``tables`` are named as in :data:`TABLES`; None is left out. The
+    trajectory of the tables' rows is the scenario's."""
+    unknown = sorted(set(tables) - set(TABLES))
+    if unknown:
+        raise ValueError(f"unknown calibration table {', '.join(unknown)}; choose from {TABLES}")
+    traj = scenario.trajectory.kind
+    out: dict[str, Any] = {}
+    if tables.get("transitions") is not None:
+        out["p"] = recorded_chain_probabilities(tables["transitions"], n_robots, traj)
+    if tables.get("gamma") is not None:
+        gamma, speed = gamma_and_speed(_read(tables["gamma"], "gamma"))
+        out.update(gamma=gamma, speed=speed)
+    if tables.get("gmm") is not None:
+        out["mixture"] = gmm_components(_read(tables["gmm"], "gmm"), n_robots, traj)
+    if tables.get("lattice") is not None:
+        out["spacing"] = lattice_row(tables["lattice"], n_robots)
+    return out
+
+
+def split_inputs(options: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(model options, calibration tables) of a mapping that holds both, e.g. the options of a
+    command line (``--option transitions=PATH --option init=area``). A table is a path or a
+    DataFrame under a name of :data:`TABLES`; ``gamma=[four numbers]`` stays a model option."""
+
+    def is_table(key: str, value: Any) -> bool:
+        return key in TABLES and isinstance(value, (str, os.PathLike, pd.DataFrame))
+
+    tables = {k: v for k, v in options.items() if is_table(k, v)}
+    return {k: v for k, v in options.items() if k not in tables}, tables

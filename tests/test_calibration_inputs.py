@@ -1,0 +1,76 @@
+"""flockpipe.calibration.inputs: calibration tables read into the numbers the models take."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from flockpipe.calibration.inputs import (
+    TABLES,
+    lattice_row,
+    model_inputs,
+    recorded_chain_probabilities,
+    solved_spacing,
+    split_inputs,
+)
+from flockpipe.calibration.neighbourhood import lattice_spacing
+from flockpipe.calibration.sysid import GAMMA_NAMES
+from flockpipe.io import write_table
+from flockpipe.scenario import Scenario
+
+SCEN = Scenario()
+
+
+def gamma_table():
+    row = dict(zip(GAMMA_NAMES, [0.9, 0.8, 0.7, 0.6], strict=True))
+    return pd.DataFrame([{**row, "speed": 0.12}])
+
+
+def test_gamma_table_gives_gamma_and_speed():
+    got = model_inputs(SCEN, 10, gamma=gamma_table())
+    assert set(got) == {"gamma", "speed"}
+    np.testing.assert_array_equal(got["gamma"], [0.9, 0.8, 0.7, 0.6])
+    assert got["speed"] == 0.12
+
+
+def test_lattice_row_of_n_and_a_missing_n():
+    lat = pd.DataFrame({"n": [4, 10], "n_ngb": [3, 9], "d": [0.55, 0.61], "residual": [0.0, 0.0]})
+    assert lattice_row(lat, 10) == (0.61, 9)
+    assert model_inputs(SCEN, 4, lattice=lat) == {"spacing": (0.55, 3)}
+    with pytest.raises(ValueError, match="^the lattice table has no row for N = 20$"):
+        lattice_row(lat, 20)
+
+
+def test_solved_spacing_is_the_fixed_point_of_eqs_18_to_21():
+    d, n_ngb, _ = lattice_spacing(10, SCEN.controller.D, SCEN.sensing.range, 0.4)
+    assert solved_spacing(SCEN, 10, d0=0.4) == (d, n_ngb)
+
+
+def test_recorded_probabilities_fill_an_unvisited_zone(tmp_path):
+    rows = [
+        {"traj": "eight", "n": 4, "n_ngb": 3, "source": s, "target": t, "count": 0, "total": 0,
+         "p": {"R-F": np.nan, "F-R": 0.1, "F-A": 0.2, "A-F": 0.3}.get(f"{s}-{t}", 0.0),
+         "occupancy": 1.0, "speed": 0.1}
+        for s in "RFA" for t in "RFA"
+    ]  # fmt: skip
+    path = write_table(pd.DataFrame(rows), tmp_path / "t.parquet", "transitions")
+    np.testing.assert_array_equal(
+        recorded_chain_probabilities(path, 4, "eight"), [0.5, 0.1, 0.2, 0.3]
+    )
+    np.testing.assert_array_equal(
+        model_inputs(SCEN, 4, transitions=str(path))["p"], [0.5, 0.1, 0.2, 0.3]
+    )
+
+
+def test_unknown_table_and_none_left_out():
+    assert model_inputs(SCEN, 4, gmm=None, lattice=None) == {}
+    with pytest.raises(ValueError, match=r"^unknown calibration table motor; choose from \("):
+        model_inputs(SCEN, 4, motor="m.parquet")
+
+
+def test_split_keeps_numbers_as_options():
+    options, tables = split_inputs(
+        {"transitions": "t.parquet", "gamma": [0.5] * 4, "speed": 0.2, "init": "area"}
+    )
+    assert tables == {"transitions": "t.parquet"}
+    assert options == {"gamma": [0.5] * 4, "speed": 0.2, "init": "area"}
+    assert TABLES == ("transitions", "gamma", "gmm", "lattice")
