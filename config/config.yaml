@@ -1,4 +1,4 @@
-# flockpipe: the paper's experiment (Baumann & Martinoli, 2023), with the decisions of SCENARIO.md.
+# flockpipe: the paper's experiment (Baumann & Martinoli, 2023); docs/scenario.md gives the reasons.
 # Every key is typed, ranged and described in workflow/schemas/config.schema.yaml and explained in
 # config/README.md. The Snakefile validates this file before any job runs.
 

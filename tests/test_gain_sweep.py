@@ -1,5 +1,5 @@
 """The controller-gain sweep (flockpipe.gain_sweep): its measures on hand-made poses and the
-order of its criteria (SCENARIO.md, Controller)."""
+order of its criteria (docs/scenario.md, Controller)."""
 
 import numpy as np
 import pandas as pd

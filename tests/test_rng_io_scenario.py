@@ -93,7 +93,7 @@ def _key(**change):
 
 def test_streams_depend_on_every_key_part():
     """Seed, model, N, trajectory and run each change the noise stream; all but the model
-    change the placement's stream (common start poses, SCENARIO.md, Runs).
+    change the placement's stream (common start poses, docs/scenario.md, Runs).
 
     Catches a stream key that drops or ignores any one part (e.g. every run keyed as run 0, or
     the model name left out): the two streams that differ in that part only would coincide.
@@ -139,7 +139,7 @@ def test_every_run_starts_from_its_own_placement():
 
 
 def test_every_spatial_model_starts_run_r_from_the_same_placement():
-    """Common start poses (SCENARIO.md, Runs): step 0 of run r is the same in sub-uM (both
+    """Common start poses (docs/scenario.md, Runs): step 0 of run r is the same in sub-uM (both
     modes), uM-A with and without kinematics, while their noise streams differ by model."""
     from flockpipe.models import absolute, submicro
     from flockpipe.models.base import traj_array

@@ -1,6 +1,6 @@
 """THE flocking controller, shared by every spatial model (sub-uM, uM-A, uM-R).
 
-Per robot and control period T (SCENARIO.md, Controller):
+Per robot and control period T (docs/scenario.md, Controller):
 
 1. flocking vector ``F = (1/N_seen) sum_j u(z_j) e_j`` with the pairwise control law
    ``u(z) = 1 - D^7 / z^7`` (eq. 2, the derivative of the potential of eq. 1), z clamped below
@@ -107,7 +107,7 @@ def migration_vector(x, y, ref, k_mig, k_nav):
 
 @nb.njit(inline="always")
 def wheel_speeds(xx, xy, k_u, k_w, axle, v_max):
-    """Differential-drive conversion of a body-frame target X (SCENARIO.md, step 3).
+    """Differential-drive conversion of a body-frame target X (docs/scenario.md, Controller).
 
     alpha = atan2(X_y, X_x), v = K_u |X| cos(alpha), omega = K_w alpha,
     v_l,r = v -+ omega L / 2; if a wheel exceeds v_max both are scaled by the same factor,

@@ -1,5 +1,5 @@
 """The controller-gain sweep that chooses K_u, K_w, k_mig and k_nav once, before any comparison
-between models (SCENARIO.md, Controller), run in uM-A with kinematics:
+between models (docs/scenario.md, Controller), run in uM-A with kinematics:
 
     python -m flockpipe.gain_sweep --out results/gain_sweep.parquet [--runs 20] [--jobs 2]
     python -m flockpipe.gain_sweep --confirm submicro --k-u 0.6 --k-w 2 --k-mig 2 --k-nav 0.1

@@ -1,7 +1,7 @@
 """Seeded random streams, usable inside numba kernels.
 
 Every stream is derived from ``numpy.random.SeedSequence(seed, spawn_key=(model, N, traj, run))``
-(DESIGN.md, Reproducibility), so a run's numbers do not depend on job order, ``-j`` or the executor.
+(docs/design.md, Reproducibility): a run's numbers do not depend on job order, ``-j`` or executor.
 Inside kernels each run owns a xoshiro256** state (Blackman & Vigna) seeded from that sequence, and
 Gaussian draws use the Marsaglia-Tsang ziggurat, two normals per 64-bit draw (one sensor reading's
 range and bearing errors): numba's own ``np.random`` has one global state per thread and a slow

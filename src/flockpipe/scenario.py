@@ -24,7 +24,7 @@ TRAJ_CODE = {"static": 0, "eight": 1}
 
 @dataclass(frozen=True)
 class Robot:
-    """Khepera IV geometry and motor limits (SCENARIO.md, Robot)."""
+    """Khepera IV geometry and motor limits (docs/scenario.md, Robot)."""
 
     body_radius: float = 0.0704
     body_height: float = 0.053
@@ -282,7 +282,7 @@ def _typed(name: str, old: Any, new: Any) -> Any:
 def initial_positions(rng: np.random.Generator, n_robots: int, min_distance: float) -> np.ndarray:
     """Uniform positions in a sqrt(N) x sqrt(N) m square centred on 0, pairwise >= min_distance.
 
-    Rejection sampling robot by robot (SCENARIO.md, Runs); raises if the square is too crowded.
+    Rejection sampling robot by robot (docs/scenario.md, Runs); raises if the square is too crowded.
     Accepted robots are kept in a grid of cells of side min_distance, so a candidate is compared
     with the robots of its 3 x 3 cells only (any other robot is farther than min_distance): the
     same draws and decisions as comparing with every robot, in O(N) instead of O(N^2).
@@ -317,7 +317,7 @@ def initial_poses(seed: int, traj: str, n_robots: int, n_runs: int, min_distance
 
     The stream of run r is keyed (seed, N, trajectory, r), without the model's name: every
     spatial model starts run r of (N, trajectory) from the same placement, so that two models'
-    runs differ only by the models (SCENARIO.md, Runs). Noise streams stay keyed by model
+    runs differ only by the models (docs/scenario.md, Runs). Noise streams stay keyed by model
     (:func:`flockpipe.rng.kernel_states`).
     """
     from flockpipe.rng import generator

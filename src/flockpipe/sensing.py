@@ -49,7 +49,7 @@ def aggregated_reading(dx, dy, sigma_range, sigma_bearing, s):
     return noisy_offset(dx, dy, sigma_range, sigma_bearing, s)
 
 
-# --- sub-uM: the range-and-bearing board (Pugh et al., 2009; SCENARIO.md, Sensing) ---------------
+# --- sub-uM: the range-and-bearing board (Pugh et al., 2009; docs/scenario.md, Sensing) ---------
 #
 # Every control period each neighbour j within R_w sends one message to robot i. A message is lost
 # with probability p_loss; a neighbour outside R_w sends nothing that arrives. Robot i keeps, per

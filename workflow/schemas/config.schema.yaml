@@ -1,7 +1,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 title: flockpipe configuration
 description: >-
-  The experiment of Baumann & Martinoli (2023) with the decisions of SCENARIO.md. Every number
+  The experiment of Baumann & Martinoli (2023) with the decisions of docs/scenario.md. Every number
   lives here; the library never hard-codes one. Units are SI (m, s, kg, rad).
 type: object
 additionalProperties: false
@@ -68,7 +68,7 @@ properties:
     type: object
     additionalProperties: false
     required: [D, z_min, k_u, k_w, k_mig, k_nav]
-    description: The shared controller (SCENARIO.md, Controller); gains chosen as described in config/README.md.
+    description: The shared controller (docs/scenario.md, Controller); gains chosen as described in config/README.md.
     properties:
       D: {type: number, exclusiveMinimum: 0, default: 0.6, description: "Desired inter-robot distance D of eq. 2 [m]."}
       z_min: {type: number, exclusiveMinimum: 0, default: 0.14, description: "Lower clamp of z in u(z) (robot diameter) [m]."}

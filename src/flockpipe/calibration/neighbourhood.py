@@ -7,7 +7,7 @@
 * :func:`lattice_spacing`: the spacing d of the ideal hexagonal flock, the fixed point of eq. 21
   and eq. 18 with D replaced by d, found with Nelder-Mead (Section 5.2.2).
 
-Every function is pure: arrays and DataFrames in, small DataFrames out (DESIGN.md).
+Every function is pure: arrays and DataFrames in, small DataFrames out (docs/design.md).
 """
 
 from __future__ import annotations

@@ -94,7 +94,7 @@ def _flat_params(scenario: Scenario) -> dict[str, Any]:
 def provenance(
     model: str, scenario: Scenario, n_robots: int, seed: int, n_runs: int, **extra: Any
 ) -> dict[str, Any]:
-    """Provenance metadata every model stores with its artifacts (DESIGN.md, Reproducibility)."""
+    """Provenance metadata of every model's artifacts (docs/design.md, Reproducibility)."""
     return {
         "model": model,
         "n": n_robots,

@@ -1,4 +1,4 @@
-"""sub-uM, the submicroscopic ground truth: Khepera IV robots in MuJoCo (Section 2, SCENARIO.md).
+"""sub-uM, the submicroscopic ground truth: Khepera IVs in MuJoCo (Section 2; docs/scenario.md).
 
 Each robot is a cylinder body on two wheels (hinge joints driven by velocity servos with a torque
 limit) and two frictionless casters, on an unbounded plane; robot bodies collide with each other.
@@ -173,7 +173,7 @@ class Physics:
 
 
 def mjcf(robot: Robot, poses: np.ndarray, physics: Physics) -> str:
-    """MJCF of N Khepera IV robots at ``poses`` (N, 3) on an unbounded plane (SCENARIO.md, Robot).
+    """MJCF of N Khepera IVs at ``poses`` (N, 3) on an unbounded plane (docs/scenario.md, Robot).
 
     Wheels (left at +y, right at -y) are hinge joints driven by velocity actuators of gain
     ``physics.wheel_kv`` [N m s/rad], torques limited to +-``wheel_torque`` [N m]. Casters are
