@@ -50,6 +50,12 @@ SET_KEYS: dict[str, str] = {
 }
 
 
+# tables with at most this many rows are printed whole by ``flockpipe inspect`` (--max-rows)
+INSPECT_MAX_ROWS = 40
+# and of a larger one, its first rows
+INSPECT_HEAD_ROWS = 10
+
+
 def _load_config(path: str) -> dict[str, Any]:
     """A --config file, checked as the workflow checks its config: the schema, then the rules."""
     import yaml
@@ -210,13 +216,36 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     res = sim(scen, args.n, args.runs, args.seed, **options)
     wall = time.perf_counter() - t0
-    meta = {**res.metadata, "wall_s": round(wall, 3)}
+    meta = {**res.metadata, "k_start": scen.k_start, "wall_s": round(wall, 3)}
     write_table(res.metrics, args.out, "metrics", **meta)
     print(f"wrote {args.out}: {len(res.metrics)} rows in {wall:.2f} s")
     if args.traj_out and res.traj is not None:
         write_table(res.traj, args.traj_out, "traj", **meta)
         print(f"wrote {args.traj_out}: {len(res.traj)} rows")
     return 0
+
+
+def inspect_k_start(meta: dict[str, Any], last_step: int) -> tuple[int, str]:
+    """The first step of the eq. 5 means of a metrics artifact, and where it came from.
+
+    The k_start its metadata stores (top level, as the workflow and ``flockpipe simulate``
+    write it, or under ``params``) whatever the run's length; a file that stores none gets the
+    default k_start when it has more steps than that, else step 0 (a short foreign run would
+    otherwise have no step to average). A stored k_start past ``last_step`` is used too: the
+    caller reports that no step is left rather than silently averaging other steps.
+    """
+    stored = meta.get("k_start", (meta.get("params") or {}).get("k_start"))
+    if stored is not None:
+        return int(stored), "the stored k_start"
+    default = Scenario().k_start
+    if last_step > default:
+        return default, f"no k_start stored; the default {default}"
+    return 0, f"no k_start stored and only {last_step} steps; from the first"
+
+
+def _format_value(value: Any) -> str:
+    """A table cell for ``flockpipe inspect``: floats to 4 significant digits."""
+    return f"{value:.4g}"
 
 
 def cmd_inspect(args: argparse.Namespace) -> int:
@@ -231,8 +260,9 @@ def cmd_inspect(args: argparse.Namespace) -> int:
     except (ArtifactError, OSError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    n_rows = pf.metadata.num_rows
     print(f"file: {path}")
-    print(f"rows: {pf.metadata.num_rows}")
+    print(f"rows: {n_rows}")
     print("schema:")
     for field in pf.schema_arrow:
         print(f"  {field.name}: {field.type}")
@@ -246,10 +276,21 @@ def cmd_inspect(args: argparse.Namespace) -> int:
         df = pf.read(
             columns=[c for c in ("run", "step", "k", "mc", "md") if c in names]
         ).to_pandas()
-        k_start = int(meta.get("k_start", 400)) if df["step"].max() > 400 else 0
+        last_step = int(df["step"].max())
+        k_start, source = inspect_k_start(meta, last_step)
+        if k_start > last_step:
+            print(f"eq. 5 means: none, {source} ({k_start}) is past the last step {last_step}")
+            return 0
         summ = summary_over_runs(time_mean(df, k_start))
-        print(f"eq. 5 means over steps >= {k_start} (mean and std over runs):")
-        print(summ.to_string(index=False))
+        print(f"eq. 5 means over steps >= {k_start} ({source}; mean and std over runs):")
+        print(summ.to_string(index=False, float_format=_format_value))
+    elif n_rows <= args.max_rows:
+        print("values:")
+        print(pf.read().to_pandas().to_string(index=False, float_format=_format_value))
+    elif n_rows:
+        head = next(pf.iter_batches(batch_size=INSPECT_HEAD_ROWS)).to_pandas()
+        print(f"values: the first {len(head)} of {n_rows} rows (--max-rows {n_rows} prints all):")
+        print(head.to_string(index=False, float_format=_format_value))
     return 0
 
 
@@ -292,19 +333,41 @@ def build_parser() -> argparse.ArgumentParser:
         prog="flockpipe", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("simulate", help="run one model and write its metrics as Parquet")
+    p = sub.add_parser(
+        "simulate",
+        help="run one model and write its metrics as Parquet",
+    )
     _add_model_args(p)
     p.add_argument("--runs", type=_count, default=1, help="number of independent runs")
     p.add_argument("--out", required=True, help="metrics Parquet file to write")
-    p.add_argument("--traj-out", help="trajectory Parquet file to write (spatial models)")
+    p.add_argument(
+        "--traj-out", help="trajectory Parquet file to write (spatial models; default: none)"
+    )
     p.set_defaults(func=cmd_simulate, subparser=p)
     p = sub.add_parser(
-        "inspect", help="print schema, metadata, rows and a metric summary of a Parquet file"
+        "inspect",
+        help="print schema, metadata, rows and a metric summary of a Parquet file",
+        description=(
+            "Print a Parquet artifact's schema and metadata, then: for a metrics table the\n"
+            "eq. 5 means over the steps from the k_start its metadata stores; for any other\n"
+            "small table (calibration, stats) its values, to 4 significant digits."
+        ),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("file")
+    p.add_argument("file", help="Parquet file")
+    p.add_argument(
+        "--max-rows",
+        type=_count,
+        default=INSPECT_MAX_ROWS,
+        help=(
+            "print every row of a table (other than metrics) of at most this many rows, "
+            f"else its first {INSPECT_HEAD_ROWS}"
+        ),
+    )
     p.set_defaults(func=cmd_inspect, subparser=p)
     p = sub.add_parser(
-        "bench", help="time one run after warm-up on one thread; last line 'speedup: X'"
+        "bench",
+        help="time one run after warm-up on one thread; last line 'speedup: X'",
     )
     _add_model_args(p)
     p.add_argument(

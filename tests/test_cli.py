@@ -1,0 +1,130 @@
+"""What ``flockpipe`` does with good arguments: inspect."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from flockpipe import cli
+from flockpipe.calibration.motor import KIND as MOTOR
+from flockpipe.cli import main
+from flockpipe.io import write_table
+from flockpipe.scenario import Scenario
+
+
+def run_cli(argv: list[str], capsys) -> tuple[int, str, str]:
+    """Exit code, stdout and stderr of ``flockpipe argv`` run in-process."""
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = exc.code
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def metrics_artifact(path, n_steps: int, **meta) -> None:
+    """A metrics table of 2 runs, k = 3, steps 0 .. n_steps with M_c = step, M_d = 2 step:
+    the eq. 5 mean from step k0 is (k0 + n_steps) / 2 for M_c, twice that for M_d."""
+    steps = np.arange(n_steps + 1)
+    df = pd.DataFrame(
+        {
+            "run": np.repeat([0, 1], steps.size).astype(np.int32),
+            "step": np.tile(steps, 2).astype(np.int32),
+            "t": np.tile(steps * 0.05, 2),
+            "k": np.full(2 * steps.size, 3, np.int16),
+            "mc": np.tile(steps, 2).astype(float),
+            "md": np.tile(2.0 * steps, 2),
+        }
+    )
+    write_table(df, path, "metrics", model="mma", **meta)
+
+
+def summary_row(out: str) -> dict[str, float]:
+    """The k = 3 row of the eq. 5 summary that ``flockpipe inspect`` prints last."""
+    lines = out.splitlines()
+    at = next(i for i, line in enumerate(lines) if line.startswith("eq. 5 means"))
+    header, row = lines[at + 1].split(), lines[at + 2].split()
+    return dict(zip(header, map(float, row), strict=True))
+
+
+# --- inspect --------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "meta",
+    [{"k_start": 100}, {"params": {"k_start": 100}}],
+    ids=["top level, as simulate writes it", "under params, as a model records it"],
+)
+def test_inspect_averages_from_the_stored_k_start_of_a_short_run(meta, capsys, tmp_path):
+    """A 300-step run (shorter than the default k_start of 400) that stores k_start = 100:
+    the means are over steps 100 .. 300, not over every step."""
+    path = tmp_path / "short.parquet"
+    metrics_artifact(path, 300, **meta)
+    code, out, err = run_cli(["inspect", str(path)], capsys)
+    assert code == 0, err
+    assert "eq. 5 means over steps >= 100 (the stored k_start;" in out
+    row = summary_row(out)
+    assert row["mc_mean"] == 200 and row["md_mean"] == 400 and row["n_runs"] == 2
+
+
+def test_inspect_honours_a_stored_k_start_of_a_long_run(capsys, tmp_path):
+    path = tmp_path / "long.parquet"
+    metrics_artifact(path, 1000, k_start=600)
+    code, out, _ = run_cli(["inspect", str(path)], capsys)
+    assert code == 0 and summary_row(out)["mc_mean"] == 800
+
+
+@pytest.mark.parametrize(("n_steps", "first"), [(300, 0), (1000, 400)])
+def test_inspect_without_a_stored_k_start(n_steps, first, capsys, tmp_path):
+    """No k_start stored: the default 400 when the run is longer, else every step."""
+    path = tmp_path / "foreign.parquet"
+    metrics_artifact(path, n_steps)
+    code, out, _ = run_cli(["inspect", str(path)], capsys)
+    assert code == 0 and f"eq. 5 means over steps >= {first} (no k_start stored" in out
+    assert summary_row(out)["mc_mean"] == (first + n_steps) / 2
+
+
+def test_inspect_says_when_the_stored_k_start_leaves_no_step(capsys, tmp_path):
+    path = tmp_path / "cut.parquet"
+    metrics_artifact(path, 50, k_start=100)
+    code, out, _ = run_cli(["inspect", str(path)], capsys)
+    assert code == 0
+    assert "eq. 5 means: none, the stored k_start (100) is past the last step 50" in out
+
+
+def motor_table(path, gain: float, range_noise: float = 0.08, bearing_noise: float = 0.1):
+    """A ``motor`` calibration table with the given values, recorded at the default scenario."""
+    df = pd.DataFrame(
+        {
+            "parameter": ["motor_gain", "range_noise", "bearing_noise"],
+            "value": [gain, range_noise, bearing_noise],
+            "stderr": [0.001234567, 0.0, 0.0],
+            "n_samples": [1000, 1000, 1000],
+        }
+    )
+    write_table(df, path, MOTOR, params=Scenario().flat_params())
+    return path
+
+
+def test_inspect_prints_the_values_of_a_small_table(capsys, tmp_path):
+    path = motor_table(tmp_path / "motor.parquet", gain=0.987654321)
+    code, out, _ = run_cli(["inspect", str(path)], capsys)
+    assert code == 0
+    values = out.split("values:\n", 1)[1].splitlines()
+    assert values[0].split() == ["parameter", "value", "stderr", "n_samples"]
+    assert values[1].split() == ["motor_gain", "0.9877", "0.001235", "1000"]
+    assert [v.split()[0] for v in values[1:]] == ["motor_gain", "range_noise", "bearing_noise"]
+
+
+def test_inspect_prints_the_first_rows_of_a_large_table(capsys, tmp_path, monkeypatch):
+    monkeypatch.setattr(cli, "INSPECT_HEAD_ROWS", 2)
+    path = motor_table(tmp_path / "motor.parquet", gain=0.5)
+    code, out, _ = run_cli(["inspect", "--max-rows", "2", str(path)], capsys)
+    assert code == 0
+    head = out.split("values: the first 2 of 3 rows (--max-rows 3 prints all):\n", 1)[1]
+    assert [line.split()[0] for line in head.splitlines()] == [
+        "parameter",
+        "motor_gain",
+        "range_noise",
+    ]
