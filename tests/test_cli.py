@@ -1,4 +1,4 @@
-"""What ``flockpipe`` does with good arguments: inspect."""
+"""What ``flockpipe`` does with good arguments: inspect, --version and --help."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+import flockpipe
 from flockpipe import cli
 from flockpipe.calibration.motor import KIND as MOTOR
 from flockpipe.cli import main
@@ -128,3 +129,28 @@ def test_inspect_prints_the_first_rows_of_a_large_table(capsys, tmp_path, monkey
         "motor_gain",
         "range_noise",
     ]
+
+
+# --- --version, --help ----------------------------------------------------------------------
+
+
+def test_version_prints_the_package_version(capsys):
+    code, out, _ = run_cli(["--version"], capsys)
+    assert code == 0 and out.strip() == flockpipe.__version__
+
+
+@pytest.mark.parametrize(
+    ("command", "shown"),
+    [
+        ("simulate", ["(default: eight)", "(default: 2023)", "(default: 1)", "experiment.n_steps"]),
+        ("bench", ["(default: 3)", "(default: 2023)"]),
+        ("inspect", ["(default: 40)"]),
+    ],
+)
+def test_help_shows_the_defaults(command, shown, capsys):
+    code, out, _ = run_cli([command, "--help"], capsys)
+    assert code == 0 and "(default:" in out
+    flat = " ".join(out.split())  # argparse wraps the help lines
+    for text in shown:
+        assert text in flat, f"{text!r} not in {command} --help"
+    assert "(default: None)" not in flat

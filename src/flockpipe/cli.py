@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from flockpipe import __version__
 from flockpipe.configcheck import (
     ConfigError,
     check_changed,
@@ -54,6 +55,16 @@ SET_KEYS: dict[str, str] = {
 INSPECT_MAX_ROWS = 40
 # and of a larger one, its first rows
 INSPECT_HEAD_ROWS = 10
+
+
+class _HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
+    """Keeps the description's line breaks and appends "(default: X)" to every option that has
+    a default; an option without one (None) says in its own help what it falls back to."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        if action.default is None:
+            return action.help
+        return super()._get_help_string(action)
 
 
 def _load_config(path: str) -> dict[str, Any]:
@@ -177,12 +188,23 @@ def _add_model_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("model", choices=sorted(MODELS), help="model to run")
     p.add_argument("--n", type=_count, required=True, help="number of robots N")
     p.add_argument("--traj", choices=TRAJECTORIES, default="eight", help="reference trajectory")
-    p.add_argument("--seed", type=_seed, default=2023, help="root seed (>= 0)")
+    p.add_argument("--seed", type=_seed, default=2023, help="root seed, an integer >= 0")
     p.add_argument(
-        "--config", help="config YAML (default: the paper's values built into flockpipe)"
+        "--config",
+        metavar="YAML",
+        help="config YAML (default: the paper's values built into flockpipe)",
     )
-    p.add_argument("--k", type=_count, nargs="+", help="metric neighbour counts k (default 3)")
-    p.add_argument("--steps", type=_count, help="control steps per run (default 2400)")
+    p.add_argument(
+        "--k",
+        type=_count,
+        nargs="+",
+        help="metric neighbour counts k (default: the config's metrics.k, [3])",
+    )
+    p.add_argument(
+        "--steps",
+        type=_count,
+        help="control steps per run (default: the config's experiment.n_steps, 2400)",
+    )
     p.add_argument(
         "--set",
         action="append",
@@ -191,14 +213,17 @@ def _add_model_args(p: argparse.ArgumentParser) -> None:
         help=(
             "override a scenario parameter, e.g. --set k_u=0.4 (repeatable); checked against the "
             "config schema's type and range and, with the values it meets, the cross-key rules "
-            "of the config (k_start < n_steps, ...)"
+            "of the config (k_start < n_steps, ...) (default: none)"
         ),
     )
     p.add_argument(
         "--option",
         action="append",
         metavar="KEY=VALUE",
-        help="model option, e.g. --option transitions=results/calibration/transitions.parquet",
+        help=(
+            "model option, e.g. --option transitions=results/calibration/transitions.parquet "
+            "(default: none)"
+        ),
     )
 
 
@@ -330,12 +355,15 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
-        prog="flockpipe", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+        prog="flockpipe", description=__doc__, formatter_class=_HelpFormatter
     )
+    parser.add_argument("--version", action="version", version=__version__)
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser(
         "simulate",
         help="run one model and write its metrics as Parquet",
+        description="Run one model and write its metrics (and trajectories) as Parquet.",
+        formatter_class=_HelpFormatter,
     )
     _add_model_args(p)
     p.add_argument("--runs", type=_count, default=1, help="number of independent runs")
@@ -352,7 +380,7 @@ def build_parser() -> argparse.ArgumentParser:
             "eq. 5 means over the steps from the k_start its metadata stores; for any other\n"
             "small table (calibration, stats) its values, to 4 significant digits."
         ),
-        formatter_class=argparse.RawDescriptionHelpFormatter,
+        formatter_class=_HelpFormatter,
     )
     p.add_argument("file", help="Parquet file")
     p.add_argument(
@@ -368,6 +396,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "bench",
         help="time one run after warm-up on one thread; last line 'speedup: X'",
+        description="Time one run of a model after warm-up, on one thread.",
+        formatter_class=_HelpFormatter,
     )
     _add_model_args(p)
     p.add_argument(
