@@ -1,16 +1,18 @@
-"""What ``flockpipe`` does with good arguments: inspect, --version and --help."""
+"""What ``flockpipe`` does with good arguments: inspect, --version and --help, config
+overlays."""
 
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 
 import flockpipe
 from flockpipe import cli
 from flockpipe.calibration.motor import KIND as MOTOR
 from flockpipe.cli import main
-from flockpipe.io import write_table
+from flockpipe.io import read_metadata, write_table
 from flockpipe.scenario import Scenario
 
 
@@ -154,3 +156,43 @@ def test_help_shows_the_defaults(command, shown, capsys):
     for text in shown:
         assert text in flat, f"{text!r} not in {command} --help"
     assert "(default: None)" not in flat
+
+
+# --- --config overlays ----------------------------------------------------------------------
+
+
+def changed_params(path) -> dict[str, tuple]:
+    """The recorded params of a 2-step artifact that differ from the default scenario's."""
+    own = read_metadata(path)["params"]
+    base = Scenario().with_(n_steps=2).flat_params()
+    return {k: (base[k], v) for k, v in own.items() if base[k] != v}
+
+
+@pytest.mark.parametrize(
+    ("overlay", "changed"),
+    [
+        ({"controller": {"k_u": 0.4}}, {"controller.k_u": (0.6, 0.4)}),
+        # two levels down: the other keys of sensing.board stay the paper's
+        (
+            {"sensing": {"board": {"range_noise": 0.05}}},
+            {"sensing.board_range_noise": (0.08, 0.05)},
+        ),
+        ({}, {}),
+    ],
+    ids=["one key", "nested key", "empty"],
+)
+def test_config_overlay_changes_exactly_the_overlaid_key(overlay, changed, capsys, tmp_path):
+    path = tmp_path / "overlay.yaml"
+    path.write_text(yaml.safe_dump(overlay))
+    out = tmp_path / "m.parquet"
+    argv = ["simulate", "mma", "--n", "4", "--steps", "2", "--config", str(path)]
+    code, _, err = run_cli([*argv, "--out", str(out)], capsys)
+    assert code == 0, err
+    assert changed_params(out) == changed
+
+
+def test_merge_config_merges_mappings_and_replaces_the_rest():
+    base = {"a": {"b": 1, "c": [1, 2]}, "d": 2}
+    merged = cli.merge_config(base, {"a": {"c": [3]}, "e": 5})
+    assert merged == {"a": {"b": 1, "c": [3]}, "d": 2, "e": 5}
+    assert base == {"a": {"b": 1, "c": [1, 2]}, "d": 2}

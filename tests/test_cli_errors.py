@@ -265,3 +265,33 @@ def test_missing_calibration_file_is_named(capsys, tmp_path):
     assert f"error: {missing}: not a readable Parquet file (" in err
     assert "No such file or directory" in err
     assert not (tmp_path / "m.parquet").exists()
+
+
+@pytest.mark.parametrize(
+    ("overlay", "key", "where"),
+    [
+        ({"controller": {"k_uu": 0.4}}, "controller.k_uu", "section 'controller'"),
+        ({"sead": 7}, "sead", "the config"),
+        ({"sensing": {"board": {"noise": 0.1}}}, "sensing.board.noise", "section 'sensing.board'"),
+    ],
+)
+def test_config_overlay_key_not_in_the_schema_is_named(
+    overlay, key, where, capsys, tmp_path, monkeypatch
+):
+    monkeypatch.chdir(tmp_path)
+    path = tmp_path / "overlay.yaml"
+    path.write_text(yaml.safe_dump(overlay))
+    code, err = run_cli(sim("--config", str(path)), capsys)
+    assert code == 2 and "usage: flockpipe simulate" in err
+    errors = [line for line in err.splitlines() if "error:" in line]
+    assert len(errors) == 1, err
+    assert f"error: {path}: unknown config key {key!r}; the keys of {where} are " in errors[0]
+    assert not (tmp_path / "x.parquet").exists()
+
+
+def test_config_overlay_must_be_a_mapping(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    path = tmp_path / "overlay.yaml"
+    path.write_text("- controller\n- k_u\n")
+    code, err = run_cli(sim("--config", str(path)), capsys)
+    assert code == 2 and f"{path}: a config overlay must be a mapping, got list" in err

@@ -3,6 +3,8 @@
 flockpipe simulate MODEL --n N --runs R --seed S --traj {static,eight} --out FILE
 flockpipe inspect FILE
 flockpipe bench MODEL --n N
+
+--config takes a partial YAML file merged over config/config.yaml (the paper's values).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from flockpipe.configcheck import (
     check_changed,
     check_config,
     check_value,
+    load_schema,
     validate_config,
 )
 from flockpipe.registry import MODELS, model_function
@@ -67,12 +70,56 @@ class _HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefa
         return super()._get_help_string(action)
 
 
+def merge_config(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    """``over`` merged into a copy of ``base``: mappings merge key by key, recursively; any other
+    value (a list, a number) replaces the base's, as Snakemake merges a --configfile."""
+    out = dict(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge_config(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def _check_keys(over: dict[str, Any], path: str) -> None:
+    """Raise ConfigError naming the first key of the overlay ``over`` the config schema lacks,
+    with the keys its section has (a typo would otherwise merge in and fail less clearly)."""
+
+    def walk(node: dict[str, Any], schema: dict[str, Any], prefix: str) -> None:
+        props = schema.get("properties")
+        if props is None:  # a free-form mapping: the schema's own validation judges it
+            return
+        for key, value in node.items():
+            dotted = f"{prefix}{key}"
+            if key not in props:
+                where = f"section {prefix[:-1]!r}" if prefix else "the config"
+                raise ConfigError(
+                    f"{path}: unknown config key {dotted!r}; the keys of {where} are "
+                    f"{', '.join(sorted(props))}"
+                )
+            if isinstance(value, dict):
+                walk(value, props[key], f"{dotted}.")
+
+    walk(over, load_schema(), "")
+
+
 def _load_config(path: str) -> dict[str, Any]:
-    """A --config file, checked as the workflow checks its config: the schema, then the rules."""
+    """config/config.yaml with the --config file ``path`` merged over it (:func:`merge_config`),
+    checked as the workflow checks its config: the overlay's keys, the schema, then the rules."""
     import yaml
 
+    from flockpipe.configdoc import CONFIG
+
     with open(path) as fh:
-        config = yaml.safe_load(fh)
+        over = yaml.safe_load(fh)
+    if over is None:
+        over = {}
+    if not isinstance(over, dict):
+        raise ConfigError(f"{path}: a config overlay must be a mapping, got {type(over).__name__}")
+    _check_keys(over, path)
+    with open(CONFIG) as fh:
+        config = merge_config(yaml.safe_load(fh), over)
     validate_config(config)
     check_config(config)
     return config
@@ -81,7 +128,7 @@ def _load_config(path: str) -> dict[str, Any]:
 def _load_scenario(args: argparse.Namespace) -> Scenario:
     if args.config:
         scen = Scenario.from_config(_load_config(args.config), traj=args.traj)
-    else:
+    else:  # the same values as config/config.yaml (a test checks it)
         scen = Scenario().with_(kind=args.traj)
     overrides = dict(args.set or [])
     if args.k:
@@ -192,7 +239,11 @@ def _add_model_args(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--config",
         metavar="YAML",
-        help="config YAML (default: the paper's values built into flockpipe)",
+        help=(
+            "config overlay: a partial YAML file whose keys are merged over config/config.yaml "
+            "(mappings key by key, lists replaced), e.g. 'controller: {k_u: 0.4}'; a key the "
+            "config schema lacks is an error (default: config/config.yaml as it is)"
+        ),
     )
     p.add_argument(
         "--k",
