@@ -1,5 +1,5 @@
-"""What ``flockpipe`` does with good arguments: inspect, --version and --help, config
-overlays."""
+"""What ``flockpipe`` does with good arguments: inspect, --version and --help, config overlays,
+the calibrated uM-A."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import flockpipe
 from flockpipe import cli
 from flockpipe.calibration.motor import KIND as MOTOR
 from flockpipe.cli import main
-from flockpipe.io import read_metadata, write_table
+from flockpipe.io import read_metadata, read_table, write_table
 from flockpipe.scenario import Scenario
 
 
@@ -196,3 +196,56 @@ def test_merge_config_merges_mappings_and_replaces_the_rest():
     merged = cli.merge_config(base, {"a": {"c": [3]}, "e": 5})
     assert merged == {"a": {"b": 1, "c": [3]}, "d": 2, "e": 5}
     assert base == {"a": {"b": 1, "c": [1, 2]}, "d": 2}
+
+
+# --- calibrated uM-A ------------------------------------------------------------------------
+
+
+def first_step_displacement(traj_path) -> np.ndarray:
+    """Distance each robot of run 0 moved between steps 0 and 1 [m], shape (N,)."""
+    t = read_table(traj_path, "traj").sort_values(["step", "robot"])
+    p0 = t[t["step"] == 0][["x", "y"]].to_numpy(float)
+    p1 = t[t["step"] == 1][["x", "y"]].to_numpy(float)
+    return np.hypot(*(p1 - p0).T)
+
+
+def test_mma_with_a_half_gain_table_moves_at_half_the_speed(capsys, tmp_path):
+    """A motor table of gain 0.5 (and the nominal sigmas, so the same readings and commands):
+    each robot covers half the uncalibrated distance in the first step. The arc of a wheeled
+    robot is a little longer than half its chord at half the turn: within 3 %."""
+    table = motor_table(tmp_path / "motor.parquet", gain=0.5)
+    runs = {}
+    for name, extra in (("cal", ["--calibration", str(table)]), ("uncal", [])):
+        argv = ["simulate", "mma", "--n", "6", "--steps", "1", "--traj", "static", *extra]
+        out, traj = tmp_path / f"{name}.parquet", tmp_path / f"{name}.traj.parquet"
+        code, _, err = run_cli([*argv, "--out", str(out), "--traj-out", str(traj)], capsys)
+        assert code == 0, err
+        runs[name] = (read_metadata(out), first_step_displacement(traj), err)
+    (meta_cal, d_cal, err_cal), (meta_un, d_un, err_un) = runs["cal"], runs["uncal"]
+    assert (d_un > 1e-3).all()
+    np.testing.assert_allclose(d_cal / d_un, 0.5, rtol=0.03)
+    assert meta_cal["motor_gain"] == 0.5 and meta_cal["motor_calibration"] == str(table)
+    assert meta_un["motor_gain"] == 1.0 and meta_un["motor_calibration"] is None
+    assert "uncalibrated" not in err_cal
+    assert "flockpipe simulate: note: mma is uncalibrated (motor_gain = 1," in err_un
+
+
+def test_calibration_sets_the_sensor_sigmas_too(capsys, tmp_path):
+    table = motor_table(tmp_path / "motor.parquet", gain=0.9, range_noise=0.05, bearing_noise=0.2)
+    out = tmp_path / "m.parquet"
+    argv = ["simulate", "mma-nokin", "--n", "4", "--steps", "2", "--calibration", str(table)]
+    code, _, err = run_cli([*argv, "--out", str(out)], capsys)
+    assert code == 0, err
+    assert changed_params(out) == {
+        "motor_gain": (1.0, 0.9),
+        "sensing.range_noise": (0.08, 0.05),
+        "sensing.bearing_noise": (0.1, 0.2),
+    }
+
+
+def test_other_models_say_nothing_of_calibration(capsys, tmp_path):
+    out = tmp_path / "m.parquet"
+    argv = ["simulate", "mmc-recorded", "--n", "10", "--steps", "5"]
+    code, _, err = run_cli([*argv, "--option", "p=[0.2,0.1,0.05,0.03]", "--out", str(out)], capsys)
+    assert code == 0, err
+    assert "calibrat" not in err and "motor_calibration" not in read_metadata(out)

@@ -7,12 +7,14 @@ import subprocess
 import sys
 from dataclasses import is_dataclass
 
+import pandas as pd
 import pytest
 import yaml
 
+from flockpipe.calibration.motor import KIND as MOTOR
 from flockpipe.cli import SET_KEYS, main, scenario_param
 from flockpipe.configcheck import schema_of
-from flockpipe.io import read_metadata
+from flockpipe.io import read_metadata, write_table
 from flockpipe.scenario import Scenario
 
 
@@ -295,3 +297,63 @@ def test_config_overlay_must_be_a_mapping(capsys, tmp_path, monkeypatch):
     path.write_text("- controller\n- k_u\n")
     code, err = run_cli(sim("--config", str(path)), capsys)
     assert code == 2 and f"{path}: a config overlay must be a mapping, got list" in err
+
+
+MOTOR_VALUES = {"motor_gain": 0.5, "range_noise": 0.08, "bearing_noise": 0.1}
+
+
+def write_calibration(path, case: str) -> None:
+    """A motor table (``case`` "a motor table"), or a file that is not a usable one."""
+    params = Scenario().flat_params()
+    if case == "not Parquet":
+        path.write_text("parameter,value\nmotor_gain,0.5\n")
+    elif case == "a metrics table":
+        df = pd.DataFrame({"run": [0], "step": [0], "t": [0.0], "k": [3], "mc": [0.1], "md": [0.6]})
+        df = df.astype({"run": "int32", "step": "int32", "k": "int16"})
+        write_table(df, path, "metrics", params=params)
+    elif case.startswith("a motor table"):
+        values = MOTOR_VALUES if case == "a motor table" else {"motor_gain": 0.5}
+        df = pd.DataFrame(
+            {"parameter": list(values), "value": list(values.values()), "stderr": 0.0}
+        ).assign(n_samples=1)
+        write_table(df, path, MOTOR, params=params)
+
+
+@pytest.mark.parametrize(
+    ("case", "message"),
+    [
+        ("missing", "file does not exist"),
+        ("not Parquet", "not a readable Parquet file"),
+        ("a metrics table", "is a 'metrics' table, expected 'motor'"),
+        ("a motor table without the sigmas", "lacks ['range_noise', 'bearing_noise']"),
+    ],
+)
+def test_wrong_calibration_file_is_named(case, message, capsys, tmp_path):
+    """One line, no usage (the arguments are right, the file is not), naming the file."""
+    path = tmp_path / "motor.parquet"
+    write_calibration(path, case)
+    out = tmp_path / "m.parquet"
+    argv = ["simulate", "mma", "--n", "4", "--steps", "2", "--calibration", str(path)]
+    code, err = run_cli([*argv, "--out", str(out)], capsys)
+    assert code == 2
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"flockpipe: error: {path}: "), err
+    assert message in lines[0]
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["mmc-recorded"], "--calibration (a motor table) applies to mma and mma-nokin only"),
+        (["mma", "--set", "motor_gain=0.7"], "do not --set motor_gain"),
+    ],
+)
+def test_calibration_where_it_does_not_apply(extra, message, capsys, tmp_path):
+    table = tmp_path / "motor.parquet"
+    write_calibration(table, "a motor table")
+    out = tmp_path / "m.parquet"
+    argv = ["simulate", *extra, "--n", "4", "--steps", "2", "--calibration", str(table)]
+    code, err = run_cli([*argv, "--out", str(out)], capsys)
+    assert code == 2 and "usage: flockpipe simulate" in err and message in err
+    assert not out.exists()

@@ -1,6 +1,7 @@
 """The ``flockpipe`` command: simulate one model, inspect an artifact, benchmark a model.
 
 flockpipe simulate MODEL --n N --runs R --seed S --traj {static,eight} --out FILE
+flockpipe simulate mma --n N --calibration results/calibration/motor.parquet --out FILE
 flockpipe inspect FILE
 flockpipe bench MODEL --n N
 
@@ -54,6 +55,10 @@ SET_KEYS: dict[str, str] = {
 }
 
 
+# uM-A, the models that --calibration (a ``motor`` table) applies to, as in the workflow
+MOTOR_MODELS = ("mma", "mma-nokin")
+# the --set names whose values a motor calibration sets (calibration.motor.PARAMETERS)
+MOTOR_SET_NAMES = ("motor_gain", "range_noise", "bearing_noise")
 # tables with at most this many rows are printed whole by ``flockpipe inspect`` (--max-rows)
 INSPECT_MAX_ROWS = 40
 # and of a larger one, its first rows
@@ -276,6 +281,63 @@ def _add_model_args(p: argparse.ArgumentParser) -> None:
             "(default: none)"
         ),
     )
+    p.add_argument(
+        "--calibration",
+        metavar="PARQUET",
+        help=(
+            f"uM-A ({', '.join(MOTOR_MODELS)}) only: the motor calibration table "
+            "(results/calibration/motor.parquet) whose motor_gain and sensor sigmas the run "
+            "uses, as the workflow's uM-A does (default: none; uM-A runs uncalibrated, with "
+            "the config's mma.motor_gain and nominal sigmas)"
+        ),
+    )
+
+
+def _motor_calibration(
+    args: argparse.Namespace, scen: Scenario, consumer: str
+) -> tuple[Scenario, dict[str, Any]]:
+    """The scenario with --calibration's motor table applied, and the metadata that records it.
+
+    As the workflow's uM-A jobs do: the table's motor_gain, range_noise and bearing_noise
+    replace the scenario's (:func:`flockpipe.calibration.motor.apply_motor_calibration`), after
+    the table's recorded parameters are checked against the scenario's. Without --calibration
+    uM-A runs with the configured coefficient and nominal sigmas, which stderr and the
+    metadata (``motor_calibration: None``) say.
+    """
+    from flockpipe.io import ArtifactError, read_metadata, read_table
+    from flockpipe.provenance import check_params
+
+    if args.calibration is None:
+        if args.model not in MOTOR_MODELS:
+            return scen, {}
+        print(
+            f"flockpipe {args.command}: note: {args.model} is uncalibrated (motor_gain = "
+            f"{scen.motor_gain:g}, range_noise = {scen.sensing.range_noise:g}, bearing_noise = "
+            f"{scen.sensing.bearing_noise:g}); --calibration results/calibration/motor.parquet "
+            "runs the calibrated uM-A of the workflow",
+            file=sys.stderr,
+        )
+        return scen, {"motor_calibration": None}
+    if args.model not in MOTOR_MODELS:
+        raise ValueError(
+            f"--calibration (a motor table) applies to {' and '.join(MOTOR_MODELS)} only, "
+            f"not {args.model!r}"
+        )
+    clash = sorted({name for name, _ in args.set or []} & set(MOTOR_SET_NAMES))
+    if clash:
+        raise ValueError(
+            f"--calibration sets {', '.join(MOTOR_SET_NAMES)}; do not --set {', '.join(clash)}"
+        )
+    from flockpipe.calibration.motor import KIND, apply_motor_calibration
+
+    path = args.calibration
+    table = read_table(path, KIND)
+    check_params(read_metadata(path), path, scen.flat_params(), consumer)
+    try:
+        scen = apply_motor_calibration(scen, table)
+    except ValueError as exc:  # a motor table without one of the parameters
+        raise ArtifactError(f"{path}: {exc}") from None
+    return scen, {"motor_calibration": str(path)}
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
@@ -286,13 +348,14 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     sim = model_function(args.model)
     options = _model_options(args)
     _check_options(args.model, sim, options)
+    scen, calibration = _motor_calibration(args, scen, args.out)
     for value in options.values():  # a calibration table made with other parameters is refused
         if isinstance(value, str) and value.endswith(".parquet"):
             check_params(read_metadata(value), value, scen.flat_params(), args.out)
     t0 = time.perf_counter()
     res = sim(scen, args.n, args.runs, args.seed, **options)
     wall = time.perf_counter() - t0
-    meta = {**res.metadata, "k_start": scen.k_start, "wall_s": round(wall, 3)}
+    meta = {**res.metadata, **calibration, "k_start": scen.k_start, "wall_s": round(wall, 3)}
     write_table(res.metrics, args.out, "metrics", **meta)
     print(f"wrote {args.out}: {len(res.metrics)} rows in {wall:.2f} s")
     if args.traj_out and res.traj is not None:
@@ -384,6 +447,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     sim = model_function(args.model)
     opts = _model_options(args)
     _check_options(args.model, sim, opts)
+    scen, _ = _motor_calibration(args, scen, "flockpipe bench")
     # at least --repeat runs and at least one second of runs (microsecond models: thousands)
     warm, best, _ = time_one_run(
         sim,
