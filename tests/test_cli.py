@@ -1,7 +1,9 @@
 """What ``flockpipe`` does with good arguments: inspect, --version and --help, config overlays,
-the calibrated uM-A."""
+the calibrated uM-A and the progress bar of simulate."""
 
 from __future__ import annotations
+
+import sys
 
 import numpy as np
 import pandas as pd
@@ -249,3 +251,46 @@ def test_other_models_say_nothing_of_calibration(capsys, tmp_path):
     code, _, err = run_cli([*argv, "--option", "p=[0.2,0.1,0.05,0.03]", "--out", str(out)], capsys)
     assert code == 0, err
     assert "calibrat" not in err and "motor_calibration" not in read_metadata(out)
+
+
+# --- progress -------------------------------------------------------------------------------
+
+SUBMICRO = ["simulate", "submicro", "--n", "4", "--runs", "2", "--steps", "5", "--seed", "3"]
+
+
+def simulate_submicro(tmp_path, name: str, capsys, *extra: str):
+    """Metrics and trajectories of 2 tiny sub-uM runs, and stderr."""
+    out, traj = tmp_path / f"{name}.parquet", tmp_path / f"{name}.traj.parquet"
+    argv = [*SUBMICRO, *extra, "--out", str(out), "--traj-out", str(traj)]
+    code, _, err = run_cli(argv, capsys)
+    assert code == 0, err
+    return read_table(out, "metrics"), read_table(traj, "traj"), err
+
+
+def test_progress_changes_no_number(capsys, tmp_path, monkeypatch):
+    """The bar is drawn (no delay here) and the runs are those of a call without it."""
+    monkeypatch.setattr(cli, "PROGRESS_DELAY_S", 0.0)
+    m_on, t_on, err_on = simulate_submicro(tmp_path, "on", capsys, "--progress")
+    m_off, t_off, err_off = simulate_submicro(tmp_path, "off", capsys, "--no-progress")
+    assert "submicro N=4" in err_on and "2/2" in err_on
+    assert "2/2" not in err_off
+    pd.testing.assert_frame_equal(m_on, m_off)
+    pd.testing.assert_frame_equal(t_on, t_off)
+
+
+def test_progress_only_on_a_terminal(capsys, tmp_path, monkeypatch):
+    """Without --progress / --no-progress the bar is drawn when stderr is a terminal."""
+    monkeypatch.setattr(cli, "PROGRESS_DELAY_S", 0.0)
+    assert not sys.stderr.isatty()  # capsys's stream
+    *_, quiet = simulate_submicro(tmp_path, "pipe", capsys)
+    assert "submicro N=4" not in quiet and "2/2" not in quiet
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    *_, shown = simulate_submicro(tmp_path, "tty", capsys)
+    assert "submicro N=4" in shown and "2/2" in shown
+
+
+def test_no_progress_before_the_delay(capsys, tmp_path, monkeypatch):
+    """A call shorter than PROGRESS_DELAY_S prints no bar even when asked for one."""
+    monkeypatch.setattr(cli, "PROGRESS_DELAY_S", 60.0)
+    *_, err = simulate_submicro(tmp_path, "short", capsys, "--progress")
+    assert "submicro N=4" not in err

@@ -13,7 +13,10 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import threading
 import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -195,7 +198,11 @@ def _check_options(model: str, sim: Any, options: dict[str, Any]) -> None:
         return
     fixed = set(getattr(sim, "keywords", {}) or {})
     named = (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
-    known = [n for n, p in list(params.items())[4:] if n not in fixed and p.kind in named]
+    known = [
+        n
+        for n, p in list(params.items())[4:]
+        if n not in fixed and n != "progress" and p.kind in named
+    ]
     unknown = sorted(set(options) - set(known))
     if unknown:
         raise ValueError(
@@ -340,7 +347,57 @@ def _motor_calibration(
     return scen, {"motor_calibration": str(path)}
 
 
+# seconds a simulate call runs before its progress bar appears, and between refreshes
+PROGRESS_DELAY_S = 2.0
+PROGRESS_REFRESH_S = 1.0
+
+
+@contextmanager
+def _run_progress(total: int, desc: str, enabled: bool) -> Iterator[Callable[[], None] | None]:
+    """A progress bar of runs on stderr (runs done, elapsed, time left), as a callback for the
+    model to call once per finished run; None when ``enabled`` is false.
+
+    The bar appears only once the call has run PROGRESS_DELAY_S, so short calls print nothing,
+    and a thread redraws it every PROGRESS_REFRESH_S so that the elapsed time moves between two
+    runs. It only draws: the model's runs, seeds and numbers are the same with or without it.
+    """
+    if not enabled:
+        yield None
+        return
+    from tqdm import tqdm
+
+    bar = tqdm(total=total, desc=desc, unit="run", file=sys.stderr, delay=PROGRESS_DELAY_S)
+    stop = threading.Event()
+
+    def redraw() -> None:
+        if stop.wait(PROGRESS_DELAY_S):
+            return
+        while True:
+            bar.refresh()
+            if stop.wait(PROGRESS_REFRESH_S):
+                return
+
+    thread = threading.Thread(target=redraw, daemon=True)
+    thread.start()
+    try:
+        yield lambda: bar.update(1)
+    finally:
+        stop.set()
+        thread.join()
+        bar.close()
+
+
+def _show_progress(args: argparse.Namespace) -> bool:
+    """--progress / --no-progress, else whether stderr (where the bar is drawn) is a terminal."""
+    if args.progress is not None:
+        return args.progress
+    isatty = getattr(sys.stderr, "isatty", None)
+    return bool(isatty and isatty())
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
+    import inspect
+
     from flockpipe.io import read_metadata, write_table
     from flockpipe.provenance import check_params
 
@@ -352,8 +409,14 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     for value in options.values():  # a calibration table made with other parameters is refused
         if isinstance(value, str) and value.endswith(".parquet"):
             check_params(read_metadata(value), value, scen.flat_params(), args.out)
+    # models that run their runs one by one report each finished run (sub-uM); the others
+    # (one batched kernel, or fast) get no bar
+    reports = "progress" in inspect.signature(sim).parameters
+    enabled = reports and _show_progress(args)
     t0 = time.perf_counter()
-    res = sim(scen, args.n, args.runs, args.seed, **options)
+    with _run_progress(args.runs, f"{args.model} N={args.n}", enabled) as progress:
+        extra = {"progress": progress} if progress is not None else {}
+        res = sim(scen, args.n, args.runs, args.seed, **options, **extra)
     wall = time.perf_counter() - t0
     meta = {**res.metadata, **calibration, "k_start": scen.k_start, "wall_s": round(wall, 3)}
     write_table(res.metrics, args.out, "metrics", **meta)
@@ -485,6 +548,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="metrics Parquet file to write")
     p.add_argument(
         "--traj-out", help="trajectory Parquet file to write (spatial models; default: none)"
+    )
+    p.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        help=(
+            "progress bar of finished runs on stderr, for models that run their runs one by "
+            f"one (sub-uM), after {PROGRESS_DELAY_S:g} s (default: when stderr is a terminal)"
+        ),
     )
     p.set_defaults(func=cmd_simulate, subparser=p)
     p = sub.add_parser(

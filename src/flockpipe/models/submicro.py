@@ -23,6 +23,7 @@ from __future__ import annotations
 import functools
 import math
 import multiprocessing
+from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, replace
 from functools import partial
@@ -574,6 +575,16 @@ def log_frame(logs: np.ndarray) -> pd.DataFrame:
     return frame
 
 
+def _each_run(outs: Iterable[tuple], progress: Callable[[], object] | None) -> list[tuple]:
+    """The runs' outputs as a list, calling ``progress`` after each one."""
+    done = []
+    for out in outs:
+        done.append(out)
+        if progress is not None:
+            progress()
+    return done
+
+
 def simulate(
     scenario: Scenario,
     n_robots: int,
@@ -589,6 +600,7 @@ def simulate(
     contact_timeconst: float = Physics.contact_timeconst,
     processes: int = 1,
     native_step: bool = True,
+    progress: Callable[[], object] | None = None,
 ) -> SubmicroResult:
     """sub-uM: ``n_runs`` independent runs of ``n_robots`` Khepera IV robots (``mode`` full or kin).
 
@@ -596,6 +608,8 @@ def simulate(
     ``seed``; ``processes > 1`` spreads runs over worker processes with identical results.
     The keyword arguments after ``ks`` are the :class:`Physics` settings (config ``submicro``).
     ``native_step=False`` steps MuJoCo from Python instead of the jitted loop (same numbers).
+    ``progress``, when given, is called once per finished run, in run order (a progress bar:
+    it sees no state and changes no number).
     """
     if mode not in MODES:
         raise ValueError(f"unknown sub-uM mode {mode!r}; choose from {sorted(MODES)}")
@@ -622,9 +636,9 @@ def simulate(
     if processes > 1 and n_runs > 1:
         ctx = multiprocessing.get_context("fork")
         with ProcessPoolExecutor(max_workers=min(processes, n_runs), mp_context=ctx) as pool:
-            outs = list(pool.map(_run_one, jobs))
+            outs = _each_run(pool.map(_run_one, jobs), progress)
     else:
-        outs = [_run_one(j) for j in jobs]
+        outs = _each_run(map(_run_one, jobs), progress)
     mc = np.stack([o[0] for o in outs])
     md = np.stack([o[1] for o in outs])
     logs = np.stack([o[3] for o in outs])
