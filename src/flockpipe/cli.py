@@ -1,8 +1,11 @@
 """The ``flockpipe`` command: simulate one model, inspect an artifact, benchmark a model.
 
 flockpipe simulate MODEL --n N --runs R --seed S --traj {static,eight} --out FILE
+flockpipe simulate mma --n N --calibration results/calibration/motor.parquet --out FILE
 flockpipe inspect FILE
 flockpipe bench MODEL --n N
+
+--config takes a partial YAML file merged over config/config.yaml (the paper's values).
 """
 
 from __future__ import annotations
@@ -10,15 +13,20 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import threading
 import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from flockpipe import __version__
 from flockpipe.configcheck import (
     ConfigError,
     check_changed,
     check_config,
     check_value,
+    load_schema,
     validate_config,
 )
 from flockpipe.models.loader import model_function
@@ -51,12 +59,76 @@ SET_KEYS: dict[str, str] = {
 }
 
 
+# uM-A, the models that --calibration (a ``motor`` table) applies to, as in the workflow
+MOTOR_MODELS = ("mma", "mma-nokin")
+# the --set names whose values a motor calibration sets (calibration.motor.PARAMETERS)
+MOTOR_SET_NAMES = ("motor_gain", "range_noise", "bearing_noise")
+# tables with at most this many rows are printed whole by ``flockpipe inspect`` (--max-rows)
+INSPECT_MAX_ROWS = 40
+# and of a larger one, its first rows
+INSPECT_HEAD_ROWS = 10
+
+
+class _HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
+    """Keeps the description's line breaks and appends "(default: X)" to every option that has
+    a default; an option without one (None) says in its own help what it falls back to."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        if action.default is None:
+            return action.help
+        return super()._get_help_string(action)
+
+
+def merge_config(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    """``over`` merged into a copy of ``base``: mappings merge key by key, recursively; any other
+    value (a list, a number) replaces the base's, as Snakemake merges a --configfile."""
+    out = dict(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge_config(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def _check_keys(over: dict[str, Any], path: str) -> None:
+    """Raise ConfigError naming the first key of the overlay ``over`` the config schema lacks,
+    with the keys its section has (a typo would otherwise merge in and fail less clearly)."""
+
+    def walk(node: dict[str, Any], schema: dict[str, Any], prefix: str) -> None:
+        props = schema.get("properties")
+        if props is None:  # a free-form mapping: the schema's own validation judges it
+            return
+        for key, value in node.items():
+            dotted = f"{prefix}{key}"
+            if key not in props:
+                where = f"section {prefix[:-1]!r}" if prefix else "the config"
+                raise ConfigError(
+                    f"{path}: unknown config key {dotted!r}; the keys of {where} are "
+                    f"{', '.join(sorted(props))}"
+                )
+            if isinstance(value, dict):
+                walk(value, props[key], f"{dotted}.")
+
+    walk(over, load_schema(), "")
+
+
 def _load_config(path: str) -> dict[str, Any]:
-    """A --config file, checked as the workflow checks its config: the schema, then the rules."""
+    """config/config.yaml with the --config file ``path`` merged over it (:func:`merge_config`),
+    checked as the workflow checks its config: the overlay's keys, the schema, then the rules."""
     import yaml
 
+    from flockpipe.configdoc import CONFIG
+
     with open(path) as fh:
-        config = yaml.safe_load(fh)
+        over = yaml.safe_load(fh)
+    if over is None:
+        over = {}
+    if not isinstance(over, dict):
+        raise ConfigError(f"{path}: a config overlay must be a mapping, got {type(over).__name__}")
+    _check_keys(over, path)
+    with open(CONFIG) as fh:
+        config = merge_config(yaml.safe_load(fh), over)
     validate_config(config)
     check_config(config)
     return config
@@ -65,7 +137,7 @@ def _load_config(path: str) -> dict[str, Any]:
 def _load_scenario(args: argparse.Namespace) -> Scenario:
     if args.config:
         scen = Scenario.from_config(_load_config(args.config), traj=args.traj)
-    else:
+    else:  # the same values as config/config.yaml (a test checks it)
         scen = Scenario().with_(kind=args.traj)
     overrides = dict(args.set or [])
     if args.k:
@@ -127,7 +199,11 @@ def _check_options(model: str, sim: Any, options: dict[str, Any]) -> None:
         return
     fixed = set(getattr(sim, "keywords", {}) or {})
     named = (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
-    known = [n for n, p in list(params.items())[4:] if n not in fixed and p.kind in named]
+    known = [
+        n
+        for n, p in list(params.items())[4:]
+        if n not in fixed and n != "progress" and p.kind in named
+    ]
     unknown = sorted(set(options) - set(known))
     if unknown:
         raise ValueError(
@@ -205,12 +281,27 @@ def _add_model_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("model", choices=sorted(MODELS), help="model to run")
     p.add_argument("--n", type=_count, required=True, help="number of robots N")
     p.add_argument("--traj", choices=TRAJECTORIES, default="eight", help="reference trajectory")
-    p.add_argument("--seed", type=_seed, default=2023, help="root seed (>= 0)")
+    p.add_argument("--seed", type=_seed, default=2023, help="root seed, an integer >= 0")
     p.add_argument(
-        "--config", help="config YAML (default: the paper's values built into flockpipe)"
+        "--config",
+        metavar="YAML",
+        help=(
+            "config overlay: a partial YAML file whose keys are merged over config/config.yaml "
+            "(mappings key by key, lists replaced), e.g. 'controller: {k_u: 0.4}'; a key the "
+            "config schema lacks is an error (default: config/config.yaml as it is)"
+        ),
     )
-    p.add_argument("--k", type=_count, nargs="+", help="metric neighbour counts k (default 3)")
-    p.add_argument("--steps", type=_count, help="control steps per run (default 2400)")
+    p.add_argument(
+        "--k",
+        type=_count,
+        nargs="+",
+        help="metric neighbour counts k (default: the config's metrics.k, [3])",
+    )
+    p.add_argument(
+        "--steps",
+        type=_count,
+        help="control steps per run (default: the config's experiment.n_steps, 2400)",
+    )
     p.add_argument(
         "--set",
         action="append",
@@ -219,33 +310,173 @@ def _add_model_args(p: argparse.ArgumentParser) -> None:
         help=(
             "override a scenario parameter, e.g. --set k_u=0.4 (repeatable); checked against the "
             "config schema's type and range and, with the values it meets, the cross-key rules "
-            "of the config (k_start < n_steps, ...)"
+            "of the config (k_start < n_steps, ...) (default: none)"
         ),
     )
     p.add_argument(
         "--option",
         action="append",
         metavar="KEY=VALUE",
-        help="model option, e.g. --option transitions=results/calibration/transitions.parquet",
+        help=(
+            "model option, e.g. --option transitions=results/calibration/transitions.parquet "
+            "(default: none)"
+        ),
+    )
+    p.add_argument(
+        "--calibration",
+        metavar="PARQUET",
+        help=(
+            f"uM-A ({', '.join(MOTOR_MODELS)}) only: the motor calibration table "
+            "(results/calibration/motor.parquet) whose motor_gain and sensor sigmas the run "
+            "uses, as the workflow's uM-A does (default: none; uM-A runs uncalibrated, with "
+            "the config's mma.motor_gain and nominal sigmas)"
+        ),
     )
 
 
+def _motor_calibration(
+    args: argparse.Namespace, scen: Scenario, consumer: str
+) -> tuple[Scenario, dict[str, Any]]:
+    """The scenario with --calibration's motor table applied, and the metadata that records it.
+
+    As the workflow's uM-A jobs do: the table's motor_gain, range_noise and bearing_noise
+    replace the scenario's (:func:`flockpipe.calibration.motor.apply_motor_calibration`), after
+    the table's recorded parameters are checked against the scenario's. Without --calibration
+    uM-A runs with the configured coefficient and nominal sigmas, which stderr and the
+    metadata (``motor_calibration: None``) say.
+    """
+    from flockpipe.io import ArtifactError, read_metadata, read_table
+    from flockpipe.provenance import check_params
+
+    if args.calibration is None:
+        if args.model not in MOTOR_MODELS:
+            return scen, {}
+        print(
+            f"flockpipe {args.command}: note: {args.model} is uncalibrated (motor_gain = "
+            f"{scen.motor_gain:g}, range_noise = {scen.sensing.range_noise:g}, bearing_noise = "
+            f"{scen.sensing.bearing_noise:g}); --calibration results/calibration/motor.parquet "
+            "runs the calibrated uM-A of the workflow",
+            file=sys.stderr,
+        )
+        return scen, {"motor_calibration": None}
+    if args.model not in MOTOR_MODELS:
+        raise ValueError(
+            f"--calibration (a motor table) applies to {' and '.join(MOTOR_MODELS)} only, "
+            f"not {args.model!r}"
+        )
+    clash = sorted({name for name, _ in args.set or []} & set(MOTOR_SET_NAMES))
+    if clash:
+        raise ValueError(
+            f"--calibration sets {', '.join(MOTOR_SET_NAMES)}; do not --set {', '.join(clash)}"
+        )
+    from flockpipe.calibration.motor import KIND, apply_motor_calibration
+
+    path = args.calibration
+    table = read_table(path, KIND)
+    check_params(read_metadata(path), path, scen.flat_params(), consumer)
+    try:
+        scen = apply_motor_calibration(scen, table)
+    except ValueError as exc:  # a motor table without one of the parameters
+        raise ArtifactError(f"{path}: {exc}") from None
+    return scen, {"motor_calibration": str(path)}
+
+
+# seconds a simulate call runs before its progress bar appears, and between refreshes
+PROGRESS_DELAY_S = 2.0
+PROGRESS_REFRESH_S = 1.0
+
+
+@contextmanager
+def _run_progress(total: int, desc: str, enabled: bool) -> Iterator[Callable[[], None] | None]:
+    """A progress bar of runs on stderr (runs done, elapsed, time left), as a callback for the
+    model to call once per finished run; None when ``enabled`` is false.
+
+    The bar appears only once the call has run PROGRESS_DELAY_S, so short calls print nothing,
+    and a thread redraws it every PROGRESS_REFRESH_S so that the elapsed time moves between two
+    runs. It only draws: the model's runs, seeds and numbers are the same with or without it.
+    """
+    if not enabled:
+        yield None
+        return
+    from tqdm import tqdm
+
+    bar = tqdm(total=total, desc=desc, unit="run", file=sys.stderr, delay=PROGRESS_DELAY_S)
+    stop = threading.Event()
+
+    def redraw() -> None:
+        if stop.wait(PROGRESS_DELAY_S):
+            return
+        while True:
+            bar.refresh()
+            if stop.wait(PROGRESS_REFRESH_S):
+                return
+
+    thread = threading.Thread(target=redraw, daemon=True)
+    thread.start()
+    try:
+        yield lambda: bar.update(1)
+    finally:
+        stop.set()
+        thread.join()
+        bar.close()
+
+
+def _show_progress(args: argparse.Namespace) -> bool:
+    """--progress / --no-progress, else whether stderr (where the bar is drawn) is a terminal."""
+    if args.progress is not None:
+        return args.progress
+    isatty = getattr(sys.stderr, "isatty", None)
+    return bool(isatty and isatty())
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
+    import inspect
+
     from flockpipe.io import write_table
 
     scen = _load_scenario(args)
     sim = model_function(args.model)
+    scen, calibration = _motor_calibration(args, scen, args.out)
     options = _model_kwargs(args, scen, sim)
+    # models that run their runs one by one report each finished run (sub-uM); the others
+    # (one batched kernel, or fast) get no bar
+    reports = "progress" in inspect.signature(sim).parameters
+    enabled = reports and _show_progress(args)
     t0 = time.perf_counter()
-    res = sim(scen, args.n, args.runs, args.seed, **options)
+    with _run_progress(args.runs, f"{args.model} N={args.n}", enabled) as progress:
+        extra = {"progress": progress} if progress is not None else {}
+        res = sim(scen, args.n, args.runs, args.seed, **options, **extra)
     wall = time.perf_counter() - t0
-    meta = {**res.metadata, "wall_s": round(wall, 3)}
+    meta = {**res.metadata, **calibration, "k_start": scen.k_start, "wall_s": round(wall, 3)}
     write_table(res.metrics, args.out, "metrics", **meta)
     print(f"wrote {args.out}: {len(res.metrics)} rows in {wall:.2f} s")
     if args.traj_out and res.traj is not None:
         write_table(res.traj, args.traj_out, "traj", **meta)
         print(f"wrote {args.traj_out}: {len(res.traj)} rows")
     return 0
+
+
+def inspect_k_start(meta: dict[str, Any], last_step: int) -> tuple[int, str]:
+    """The first step of the eq. 5 means of a metrics artifact, and where it came from.
+
+    The k_start its metadata stores (top level, as the workflow and ``flockpipe simulate``
+    write it, or under ``params``) whatever the run's length; a file that stores none gets the
+    default k_start when it has more steps than that, else step 0 (a short foreign run would
+    otherwise have no step to average). A stored k_start past ``last_step`` is used too: the
+    caller reports that no step is left rather than silently averaging other steps.
+    """
+    stored = meta.get("k_start", (meta.get("params") or {}).get("k_start"))
+    if stored is not None:
+        return int(stored), "the stored k_start"
+    default = Scenario().k_start
+    if last_step > default:
+        return default, f"no k_start stored; the default {default}"
+    return 0, f"no k_start stored and only {last_step} steps; from the first"
+
+
+def _format_value(value: Any) -> str:
+    """A table cell for ``flockpipe inspect``: floats to 4 significant digits."""
+    return f"{value:.4g}"
 
 
 def cmd_inspect(args: argparse.Namespace) -> int:
@@ -260,8 +491,9 @@ def cmd_inspect(args: argparse.Namespace) -> int:
     except (ArtifactError, OSError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    n_rows = pf.metadata.num_rows
     print(f"file: {path}")
-    print(f"rows: {pf.metadata.num_rows}")
+    print(f"rows: {n_rows}")
     print("schema:")
     for field in pf.schema_arrow:
         print(f"  {field.name}: {field.type}")
@@ -275,10 +507,21 @@ def cmd_inspect(args: argparse.Namespace) -> int:
         df = pf.read(
             columns=[c for c in ("run", "step", "k", "mc", "md") if c in names]
         ).to_pandas()
-        k_start = int(meta.get("k_start", 400)) if df["step"].max() > 400 else 0
+        last_step = int(df["step"].max())
+        k_start, source = inspect_k_start(meta, last_step)
+        if k_start > last_step:
+            print(f"eq. 5 means: none, {source} ({k_start}) is past the last step {last_step}")
+            return 0
         summ = summary_over_runs(time_mean(df, k_start))
-        print(f"eq. 5 means over steps >= {k_start} (mean and std over runs):")
-        print(summ.to_string(index=False))
+        print(f"eq. 5 means over steps >= {k_start} ({source}; mean and std over runs):")
+        print(summ.to_string(index=False, float_format=_format_value))
+    elif n_rows <= args.max_rows:
+        print("values:")
+        print(pf.read().to_pandas().to_string(index=False, float_format=_format_value))
+    elif n_rows:
+        head = next(pf.iter_batches(batch_size=INSPECT_HEAD_ROWS)).to_pandas()
+        print(f"values: the first {len(head)} of {n_rows} rows (--max-rows {n_rows} prints all):")
+        print(head.to_string(index=False, float_format=_format_value))
     return 0
 
 
@@ -294,6 +537,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     numba.set_num_threads(1)
     scen = _load_scenario(args)
     sim = model_function(args.model)
+    scen, _ = _motor_calibration(args, scen, "flockpipe bench")
     opts = _model_kwargs(args, scen, sim)
     # at least --repeat runs and at least one second of runs (microsecond models: thousands)
     warm, best, _ = time_one_run(
@@ -317,22 +561,57 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
-        prog="flockpipe", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+        prog="flockpipe", description=__doc__, formatter_class=_HelpFormatter
     )
+    parser.add_argument("--version", action="version", version=__version__)
     sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("simulate", help="run one model and write its metrics as Parquet")
+    p = sub.add_parser(
+        "simulate",
+        help="run one model and write its metrics as Parquet",
+        description="Run one model and write its metrics (and trajectories) as Parquet.",
+        formatter_class=_HelpFormatter,
+    )
     _add_model_args(p)
     p.add_argument("--runs", type=_count, default=1, help="number of independent runs")
     p.add_argument("--out", required=True, help="metrics Parquet file to write")
-    p.add_argument("--traj-out", help="trajectory Parquet file to write (spatial models)")
+    p.add_argument(
+        "--traj-out", help="trajectory Parquet file to write (spatial models; default: none)"
+    )
+    p.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        help=(
+            "progress bar of finished runs on stderr, for models that run their runs one by "
+            f"one (sub-uM), after {PROGRESS_DELAY_S:g} s (default: when stderr is a terminal)"
+        ),
+    )
     p.set_defaults(func=cmd_simulate, subparser=p)
     p = sub.add_parser(
-        "inspect", help="print schema, metadata, rows and a metric summary of a Parquet file"
+        "inspect",
+        help="print schema, metadata, rows and a metric summary of a Parquet file",
+        description=(
+            "Print a Parquet artifact's schema and metadata, then: for a metrics table the\n"
+            "eq. 5 means over the steps from the k_start its metadata stores; for any other\n"
+            "small table (calibration, stats) its values, to 4 significant digits."
+        ),
+        formatter_class=_HelpFormatter,
     )
-    p.add_argument("file")
+    p.add_argument("file", help="Parquet file")
+    p.add_argument(
+        "--max-rows",
+        type=_count,
+        default=INSPECT_MAX_ROWS,
+        help=(
+            "print every row of a table (other than metrics) of at most this many rows, "
+            f"else its first {INSPECT_HEAD_ROWS}"
+        ),
+    )
     p.set_defaults(func=cmd_inspect, subparser=p)
     p = sub.add_parser(
-        "bench", help="time one run after warm-up on one thread; last line 'speedup: X'"
+        "bench",
+        help="time one run after warm-up on one thread; last line 'speedup: X'",
+        description="Time one run of a model after warm-up, on one thread.",
+        formatter_class=_HelpFormatter,
     )
     _add_model_args(p)
     p.add_argument(
