@@ -58,8 +58,13 @@ def _rotl(x, k):
 
 
 @nb.njit(inline="always")
-def _step(s0, s1, s2, s3):
-    """One xoshiro256** step on a state held in four scalars: (output, new state)."""
+def xoshiro_step(s0, s1, s2, s3):
+    """One xoshiro256** step on a state held in four uint64 scalars s0..s3: (output, s0, s1, s2,
+    s3), the 64-bit output and the new state.
+
+    Kernels that draw in a loop keep the state in these scalars (registers) and call this,
+    instead of :func:`next_u64` on a state array whose loads and stores each draw then waits
+    for; they read the array once before the loop and write it back after it."""
     result = _rotl(s1 * _U64(5), 7) * _U64(9)
     t = s1 << _U64(17)
     s2 ^= s0
@@ -74,7 +79,7 @@ def _step(s0, s1, s2, s3):
 @nb.njit(inline="always")
 def next_u64(s):
     """Next 64-bit output of xoshiro256** with state ``s`` (uint64[4], updated in place)."""
-    result, s[0], s[1], s[2], s[3] = _step(s[0], s[1], s[2], s[3])
+    result, s[0], s[1], s[2], s[3] = xoshiro_step(s[0], s[1], s[2], s[3])
     return result
 
 
@@ -141,17 +146,17 @@ def _beyond(iz, hz, s0, s1, s2, s3):
         x = hz * _WN[iz]
         if iz == 0:
             while True:
-                u, s0, s1, s2, s3 = _step(s0, s1, s2, s3)
+                u, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
                 xt = -np.log(_uniform_of(u)) / _R_TAIL
-                u, s0, s1, s2, s3 = _step(s0, s1, s2, s3)
+                u, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
                 y = -np.log(_uniform_of(u))
                 if y + y >= xt * xt:
                     break
             return (_R_TAIL + xt if hz > 0 else -_R_TAIL - xt), s0, s1, s2, s3
-        u, s0, s1, s2, s3 = _step(s0, s1, s2, s3)
+        u, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
         if _FN[iz] + _uniform_of(u) * (_FN[iz - 1] - _FN[iz]) < np.exp(-0.5 * x * x):
             return x, s0, s1, s2, s3
-        u, s0, s1, s2, s3 = _step(s0, s1, s2, s3)
+        u, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
         iz, hz = _half(u)
         if abs(hz) < _KN[iz]:
             return hz * _WN[iz], s0, s1, s2, s3
@@ -165,7 +170,7 @@ def _pair_of(s0, s1, s2, s3):
     resolution of the classic 32-bit ziggurat, at half the generator steps of one draw per
     normal (1.87 against 2.15 ns per normal, filling 3,600 at a time).
     Rejected candidates go on with further draws, the first one's first."""
-    u, s0, s1, s2, s3 = _step(s0, s1, s2, s3)
+    u, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
     iz, hz = _half(u)
     jz, gz = _half(u >> _U64(32))
     if (abs(hz) < _KN[iz]) & (abs(gz) < _KN[jz]):

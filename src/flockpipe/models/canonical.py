@@ -39,8 +39,7 @@ from flockpipe.indexing import ix
 from flockpipe.memo import SetupMemo
 from flockpipe.metrics import check_ks
 from flockpipe.models.base import Result, metrics_frame, provenance
-from flockpipe.rng import _step as xoshiro_step
-from flockpipe.rng import kernel_states, uniform
+from flockpipe.rng import kernel_states, uniform, xoshiro_step
 from flockpipe.scenario import Scenario
 
 SOURCES = ("recorded", "geometric")
