@@ -49,7 +49,7 @@ def _replay(level: int):
 
     @nb.njit(error_model="numpy")
     def replay(poses, use_cells, ks, state, range2, eps, prm):
-        D = prm[0]
+        D = prm.D
         n = poses.shape[2]
         nbr = np.empty(n, np.int64)
         work = scratch(n)

@@ -681,7 +681,9 @@ def write_report(
         "per step between) against the cell list (cells of side R_w, `neighbours.py`), from "
         "the random initial placement, over the steps given (N > 1000: the first steps only, "
         "when the flock is sparser and faster than later, so those rates are not those of a "
-        "whole run; `absolute.CELL_LIST_MIN_N` records whole-run timings). The two paths "
+        "whole run; whole runs of 2400 steps on the figure eight, seed 0, CPU seconds, Verlet "
+        "against cells: N = 1500 1.30 against 1.77, N = 2000 2.03 against 2.23, N = 2500 2.96 "
+        "against 2.93, N = 3000 3.76 against 3.42). The two paths "
         "give bit-identical results: same neighbours, "
         "noise drawn in the same order (neighbour indices sorted), same kNN metrics "
         "(`tests/test_neighbours.py`).",

@@ -264,7 +264,7 @@ def test_move_block_moves_every_robot_as_robot_move(scenario, kinematics):
     out = [np.empty(n) for _ in range(5)]
     ctl = absolute._move_work(n)
     absolute.move_block(0, n, seg, tx, ty, ctl, x, y, th, cth, sth, kinematics, ref, prm, *out)
-    fxs, fys, _, _, dths = ctl
+    fxs, fys, dths = ctl.fx, ctl.fy, ctl.dth
     for i in range(n):
         want = absolute._robot_move.py_func(
             x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kinematics, ref, prm

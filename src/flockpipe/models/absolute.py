@@ -16,6 +16,7 @@ order, same arithmetic), whatever the block size.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -56,11 +57,9 @@ MODEL_NAMES = {True: "mma", False: "mma-nokin"}
 
 
 # Flocks of at least this many robots use the cell list (neighbours.py) by default; smaller ones
-# use Verlet lists refreshed by an all-pairs pass every few steps, which are cheaper over a whole
-# run up to here (CPU seconds of 2400 steps on the figure eight, seed 0, session 6: N = 1500
-# Verlet 1.30 s, cells 1.77 s; N = 2000 2.03 s against 2.23 s; N = 2500 2.96 s against 2.93 s;
-# N = 3000 3.76 s against 3.42 s). The Verlet lists hold N (N - 1) indices at most (50 MB at
-# N = 2500), a few dozen per robot in a flock.
+# use Verlet lists refreshed by an all-pairs pass every few steps: below 2500 robots they are
+# faster than the cell list over a whole run (BENCHMARKS.md, Flocks of 10,000). The Verlet
+# lists hold N (N - 1) indices at most (50 MB at N = 2500), a few dozen per robot in a flock.
 CELL_LIST_MIN_N = 2500
 NEIGHBOUR_MODES = ("auto", "all", "cells")
 
@@ -68,8 +67,43 @@ NEIGHBOUR_MODES = ("auto", "all", "cells")
 # Readings gathered (robot by robot) before their noise and flocking terms are computed in one
 # pass; a block holds up to this many plus one robot's candidates (N - 1 at most). A step of a
 # 100-robot flock (about 1,800 readings) is one block: each block costs calls and loop set-ups,
-# and with blocks of 512 readings `flockpipe bench mma --n 100` was 4 % slower, with 128 20 %.
+# so blocks of 512 readings make `flockpipe bench mma --n 100` about 4 % slower, of 128 20 %.
 READING_BLOCK = 4096
+
+
+class Params(NamedTuple):
+    """The scenario's numbers that the uM-A kernels read (:func:`kernel_params`), SI units."""
+
+    D: float  # desired inter-robot distance of eq. 2 [m]
+    z_min: float  # lower clamp of z in u(z), the robot diameter [m]
+    k_u: float  # forward gain K_u [m/s per unit of |X|]
+    k_w: float  # angular gain K_w [rad/s per rad]
+    k_mig: float  # migration gain on the reference velocity [1/(m/s)]
+    k_nav: float  # navigational feedback gain on s(p_ref - p) (0: velocity-only migration)
+    axle: float  # distance between the wheels L [m]
+    v_max: float  # wheel speed limit [m/s]
+    gain: float  # motor coefficient: displacement per commanded displacement (Section 3.2)
+    dt: float  # control period T [s]
+    sig_r: float  # range noise sigma, a fraction of the range
+    sig_b: float  # bearing noise sigma [rad]
+
+
+class TrajectoryParams(NamedTuple):
+    """The reference trajectory as :func:`flockpipe.scenario.reference_state` reads it."""
+
+    code: int  # 0: static, 1: figure eight
+    amplitude: float  # A of the figure eight [m]
+    period: float  # P of the figure eight [s]
+
+
+class MoveWork(NamedTuple):
+    """Work arrays of :func:`move_block`, one entry per robot (shape (N,) each)."""
+
+    fx: np.ndarray  # mean flocking vector F, common frame, x
+    fy: np.ndarray  # and y
+    xx: np.ndarray  # body-frame x of the target X = F + M
+    alpha: np.ndarray  # bearing of the target [rad]
+    dth: np.ndarray  # turn of the step [rad]
 
 
 @nb.njit(inline="always")
@@ -85,13 +119,13 @@ def _flocking_terms(dxs, dys, nrm, count, prm, tx, ty):
     """Flocking terms u(z') r' / z' (eq. 2) of the noisy readings r' of the offsets dxs, dys.
 
     Reading r uses the standard normals nrm[2 r] (range) and nrm[2 r + 1] (bearing), drawn in
-    that order as :func:`flockpipe.sensing.noisy_offset` draws them; ``prm`` as from
-    :func:`kernel_params`. The pass over all readings is branch-free and vectorised (Taylor
-    polynomials for the bearing rotation); the rare readings with a bearing error beyond their
-    range are then redone with libm, so every term is the one ``flocking_term(noisy_offset(...))``
-    gives, to the last bit.
+    that order as :func:`flockpipe.sensing.noisy_offset` draws them; ``prm`` is the
+    :class:`Params` of :func:`kernel_params`. The pass over all readings is branch-free and
+    vectorised (Taylor polynomials for the bearing rotation); the rare readings with a bearing
+    error beyond their range are then redone with libm, so every term is the one
+    ``flocking_term(noisy_offset(...))`` gives, to the last bit.
     """
-    D, z_min, sig_r, sig_b = prm[0], prm[1], prm[10], prm[11]
+    D, z_min, sig_r, sig_b = prm.D, prm.z_min, prm.sig_r, prm.sig_b
     for r in range(count):
         c, sn = taylor_cos_sin(sig_b * nrm[2 * r + 1])
         tx[r], ty[r] = _reading_term(dxs[r], dys[r], nrm[2 * r], sig_r, c, sn, D, z_min)
@@ -114,7 +148,8 @@ def gather_block(
     The robots' loop is compiled three times: for the cell list, and for the Verlet lists with
     kmax <= KNN_IN_REGISTERS (the paper's k = 3) without the kNN path of larger k (``small_k``
     of :func:`flockpipe.neighbours.verlet_scan`) or with it. Each copy holds one neighbour
-    search only: the cell list's code in the Verlet loop made whole 100-robot runs 8 % slower.
+    search only: with the cell list's code in it, the Verlet loop makes whole 100-robot runs
+    about 8 % slower.
     """
     if use_cells:
         return _gather_robots(
@@ -181,18 +216,18 @@ def _robot_move(x, y, th, c, s, fx, fy, kin, ref, prm):
     reference state ``ref`` of the step (:func:`flockpipe.scenario.reference_state`).
 
     F + M is rotated into the body frame once (``control.body_target``). ``prm`` holds the
-    scenario's numbers (see :func:`kernel_params`). Returns the new pose and cos / sin of heading.
+    scenario's numbers (:class:`Params`). Returns the new pose and cos / sin of heading.
     Scalars only: arrays passed to an inlined function cost atomic reference-count updates
     per call wherever numba cannot prune them (see :func:`flockpipe.neighbours.verlet_scan`).
     """
-    D, z_min, k_u, k_w, k_mig, k_nav, axle, v_max, gain, dt, sig_r, sig_b = prm
-    mx, my = migration_vector(x, y, ref, k_mig, k_nav)
+    mx, my = migration_vector(x, y, ref, prm.k_mig, prm.k_nav)
+    gain, dt = prm.gain, prm.dt
     if kin:
         xx, xy = body_target(fx, fy, c, s, mx, my)
-        vl, vr = wheel_speeds(xx, xy, k_u, k_w, axle, v_max)
-        return diff_drive_arc(x, y, th, c, s, gain * vl, gain * vr, axle, dt)
+        vl, vr = wheel_speeds(xx, xy, prm.k_u, prm.k_w, prm.axle, prm.v_max)
+        return diff_drive_arc(x, y, th, c, s, gain * vl, gain * vr, prm.axle, dt)
     xx, xy = body_target(fx, fy, 1.0, 0.0, mx, my)
-    vx, vy = holonomic_velocity(xx, xy, k_u, v_max)
+    vx, vy = holonomic_velocity(xx, xy, prm.k_u, prm.v_max)
     nth = math.atan2(vy, vx) if vx != 0.0 or vy != 0.0 else th
     return x + gain * vx * dt, y + gain * vy * dt, nth, 1.0, 0.0
 
@@ -203,16 +238,16 @@ def move_block(
 ):  # fmt: skip
     """Robots i0 .. i1 - 1 of a block: each one's mean flocking term from its readings' terms
     tx, ty (seg as from :func:`gather_block`), then its move (:func:`_robot_move`) into nx, ny,
-    nth, ncth, nsth; ``ctl`` holds five work arrays of N (:func:`_move_work`).
+    nth, ncth, nsth; ``ctl`` is the :class:`MoveWork` of :func:`_move_work`.
 
     Each stage is a pass over the block's robots of its own: the sums, so that the robots' sums
-    overlap (and the function is not inlined: 3 to 5 % faster in whole runs of `flockpipe
-    bench`); with kinematics the bearings of the targets (atan2, a libm call), then the wheel
+    overlap (and the function is not inlined, which makes whole runs of `flockpipe bench` 3 to
+    5 % faster); with kinematics the bearings of the targets (atan2, a libm call), then the wheel
     speeds and arcs in one vectorised pass (Taylor polynomials for the cosine and sine of the
     turn), then the rare robots that turned by more than SMALL_ANGLE redone by
     :func:`_robot_move`: every robot moves as :func:`_robot_move` moves it, to the last bit.
     """
-    fxs, fys, xxs, als, dths = ctl
+    fxs, fys, xxs, als, dths = ctl.fx, ctl.fy, ctl.xx, ctl.alpha, ctl.dth
     for q in range(i0, i1):
         i = ix(q)
         fx = 0.0
@@ -230,7 +265,8 @@ def move_block(
                 x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kin, ref, prm
             )
         return
-    _, _, k_u, k_w, k_mig, k_nav, axle, v_max, gain, dt, _, _ = prm
+    k_u, k_w, k_mig, k_nav = prm.k_u, prm.k_w, prm.k_mig, prm.k_nav
+    axle, v_max, gain, dt = prm.axle, prm.v_max, prm.gain, prm.dt
     for q in range(i0, i1):
         i = ix(q)
         mx, my = migration_vector(x[i], y[i], ref, k_mig, k_nav)
@@ -258,9 +294,8 @@ def move_block(
 
 @nb.njit(cache=True)
 def _move_work(n):
-    """Work arrays of :func:`move_block` for n robots: flocking vectors F (x, y), the targets'
-    body-frame x and bearings, and the turns."""
-    return np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    """The :class:`MoveWork` of :func:`move_block` for n robots (uninitialised)."""
+    return MoveWork(np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -291,9 +326,15 @@ def _run(
     computed in one vectorised pass (:func:`_flocking_terms`), and each robot sums its own and
     moves. A block ends with the robot that brings it to ``block`` readings; the block size does
     not change the numbers. No N x N matrix is stored.
+
+    pose0 (N, 3) and pose_out (S+1, N, 3) or (1, N, 3) hold (x [m], y [m], theta [rad]);
+    ``state`` is the run's xoshiro256** state (4,), advanced in place; ``traj`` the
+    :class:`TrajectoryParams`, ``prm`` the :class:`Params`; range2 = R_w^2 [m^2]; ``ks`` the
+    k of the metrics (K,), ascending, with ``eps`` [m] of eq. 4; mc_out, md_out (S+1, K) get
+    M_c,k and M_d,k of every step. ``record``: whether poses are written; ``use_cells``: the
+    cell list instead of the Verlet lists; ``block``: readings per block (at least 1).
     """
-    traj_code, amp, period = traj
-    D, dt = prm[0], prm[9]
+    D, dt = prm.D, prm.dt
     n = pose0.shape[0]
     x = pose0[:, 0].copy()
     y = pose0[:, 1].copy()
@@ -337,7 +378,7 @@ def _run(
         md = md_out[step]
         mc[:] = 0.0
         md[:] = 0.0
-        ref = reference_state(step * dt, traj_code, amp, period)
+        ref = reference_state(step * dt, traj.code, traj.amplitude, traj.period)
         i0 = 0
         while i0 < n:
             i1, count = gather_block(
@@ -415,10 +456,10 @@ def _check_block(block: int) -> int:
     return int(block)
 
 
-def kernel_params(scenario: Scenario) -> tuple[float, ...]:
-    """The scenario's numbers in the order :func:`_robot_move` unpacks them."""
+def kernel_params(scenario: Scenario) -> Params:
+    """The scenario's numbers that the kernels read (:class:`Params`)."""
     c, r, se = scenario.controller, scenario.robot, scenario.sensing
-    return (
+    return Params(
         c.D,
         c.z_min,
         c.k_u,
@@ -461,7 +502,7 @@ def run_arrays(
     md = np.full((n_runs, steps + 1, karr.size), np.nan)
     shape = (n_runs, steps + 1 if record_traj else 1, n_rob, 3)
     poses = np.empty(shape)
-    traj = (s.trajectory.code, s.trajectory.amplitude, s.trajectory.period)
+    traj = TrajectoryParams(s.trajectory.code, s.trajectory.amplitude, s.trajectory.period)
     prm = kernel_params(s)
     _run_batch(
         poses0,
