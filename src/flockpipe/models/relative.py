@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import os
 from functools import lru_cache, partial
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -37,26 +38,45 @@ MAX_PLACEMENT_TRIES = 10_000
 # --- the kernel ----------------------------------------------------------------------------------
 
 
-# Scalar parameters of the kernel, packed in this order by :func:`kernel_params`.
-_P = ("dt", "D", "z_min", "k_u", "k_w", "axle", "v_max", "gain", "range2", "sig_r", "sig_b", "eps")
-DT, D_, Z_MIN, K_U, K_W, AXLE, V_MAX, GAIN, RANGE2, SIG_R, SIG_B, EPS = range(len(_P))
+class Params(NamedTuple):
+    """The scenario's numbers that the uM-R kernel reads (:func:`kernel_params`), SI units."""
+
+    dt: float  # control period T [s]
+    D: float  # desired inter-robot distance of eq. 2 [m]
+    z_min: float  # lower clamp of z in u(z), the robot diameter [m]
+    k_u: float  # forward gain K_u [m/s per unit of |X|]
+    k_w: float  # angular gain K_w [rad/s per rad]
+    axle: float  # distance between the wheels L [m]
+    v_max: float  # wheel speed limit [m/s]
+    gain: float  # motor coefficient: displacement per commanded displacement (Section 3.2)
+    range2: float  # squared sensing range R_w^2 [m^2]
+    sig_r: float  # range noise sigma, a fraction of the range
+    sig_b: float  # bearing noise sigma [rad]
+    eps: float  # half-width of the zone D -+ eps of M_d,k (eq. 4) [m]
 
 
-def kernel_params(scenario: Scenario) -> np.ndarray:
-    """The scenario's scalars in the order of ``_P`` (controller, robot, sensor, metric)."""
+def kernel_params(scenario: Scenario) -> Params:
+    """The scenario's numbers that the kernel reads (controller, robot, sensor, metric)."""
     s, c, rb, se = scenario, scenario.controller, scenario.robot, scenario.sensing
-    return np.array(
-        [s.dt, c.D, c.z_min, c.k_u, c.k_w, rb.axle_length, rb.max_wheel_speed, s.motor_gain,
-         se.range**2, se.range_noise, se.bearing_noise, s.eps]
+    return Params(
+        s.dt, c.D, c.z_min, c.k_u, c.k_w, rb.axle_length, rb.max_wheel_speed, s.motor_gain,
+        se.range**2, se.range_noise, se.bearing_noise, s.eps,
     )  # fmt: skip
 
 
 @nb.njit(cache=True)
 def _run(nbx, nby, state, n_steps, p, ks, mc_out, md_out, pose_out, record):
-    """One run: the central robot senses, controls and moves; the neighbours stay put (eq. 14)."""
-    D, eps, range2, sig_r, sig_b = p[D_], p[EPS], p[RANGE2], p[SIG_R], p[SIG_B]
-    z_min, k_u, k_w, axle = p[Z_MIN], p[K_U], p[K_W], p[AXLE]
-    v_max, gain, dt = p[V_MAX], p[GAIN], p[DT]
+    """One run: the central robot senses, controls and moves; the neighbours stay put (eq. 14).
+
+    nbx, nby (N_ngb,): the neighbours' positions [m], common frame, the central robot starting
+    at the origin with heading 0; ``state`` the run's xoshiro256** state (4,), advanced in
+    place; ``p`` the :class:`Params`; ``ks`` the k of the metrics (K,), ascending; mc_out,
+    md_out (S+1, K) get M_c,k and M_d,k of every step; with ``record`` pose_out (S+1, 1, 3)
+    gets the central robot's (x [m], y [m], theta [rad]).
+    """
+    D, eps, range2, sig_r, sig_b = p.D, p.eps, p.range2, p.sig_r, p.sig_b
+    z_min, k_u, k_w, axle = p.z_min, p.k_u, p.k_w, p.axle
+    v_max, gain, dt = p.v_max, p.gain, p.dt
     n = nbx.size
     x = 0.0
     y = 0.0
