@@ -119,9 +119,21 @@ def _transition_row(r, f, a, b_rf, b_fr, b_fa, b_af, grid, xbuf, ybuf):
                     grid[rr, aa] += xr * ybuf[aa]
 
 
+class AliasTable(NamedTuple):
+    """Walker alias table of the one-step law of eq. 7 (:func:`new_table`), S states."""
+
+    pmfs: np.ndarray  # (4, N_ngb + 1, N_ngb + 1) binomial pmfs R-F, F-R, F-A | not R, A-F
+    sid: np.ndarray  # (N_ngb + 1, N_ngb + 1) int64: state of counts (n_R, n_A), -1 if none
+    counts: np.ndarray  # (S, 3) int64: counts (n_R, n_F, n_A) of each state
+    rows: np.ndarray  # (S + 1,) uint64: (offset << 24) | length of each row, rows[S] next free
+    packed: np.ndarray  # (S * S,) uint64: the slots, (threshold << 32) | (column << 16) | alias
+    scratch: np.ndarray  # float64 work space of the row builder
+
+
 @nb.njit(cache=True)
 def new_table(p, n_ngb):
-    """Empty alias table of the one-step law of eq. 7: (pmfs, sid, counts, rows, packed, scratch).
+    """Empty :class:`AliasTable` of the one-step law of eq. 7 for probabilities
+    p = (p_R-F, p_F-R, p_F-A, p_A-F) (checked, :func:`check_probabilities`) and N_ngb.
 
     Rows are built on a chain's first visit (:func:`build_row`): a run visits few of the S states.
     ``scratch`` is the work space of the row builder.
@@ -129,18 +141,20 @@ def new_table(p, n_ngb):
     length >= 1), and rows[S] the next free slot: one load finds a row. Each slot of ``packed``
     is (threshold << 32) | (column << 16) | alias, column and alias being state indices.
     """
+    p_rf, p_fr, p_fa, p_af = p[0], p[1], p[2], p[3]
     sid, counts = state_tables(n_ngb)
     n_states = counts.shape[0]
     pmfs = np.empty((4, n_ngb + 1, n_ngb + 1))
-    pmfs[0] = _binomial_pmfs(p[0], n_ngb)  # R -> F
-    pmfs[1] = _binomial_pmfs(p[1], n_ngb)  # F -> R
-    pmfs[2] = _binomial_pmfs(p[2] / (1.0 - p[1]) if p[1] < 1.0 else 0.0, n_ngb)  # F -> A | not R
-    pmfs[3] = _binomial_pmfs(p[3], n_ngb)  # A -> F
+    pmfs[0] = _binomial_pmfs(p_rf, n_ngb)
+    pmfs[1] = _binomial_pmfs(p_fr, n_ngb)
+    pmfs[2] = _binomial_pmfs(p_fa / (1.0 - p_fr) if p_fr < 1.0 else 0.0, n_ngb)  # F-A | not R
+    pmfs[3] = _binomial_pmfs(p_af, n_ngb)
     if n_states > 0xFFFF:
         raise ValueError("uM-C's alias slots hold state indices in 16 bits: N_ngb <= 360")
     rows = np.zeros(n_states + 1, dtype=np.uint64)
     scratch = np.empty((n_ngb + 3) * (n_ngb + 1) + 6 * n_states)
-    return pmfs, sid, counts, rows, np.empty(n_states * n_states, dtype=np.uint64), scratch
+    packed = np.empty(n_states * n_states, dtype=np.uint64)
+    return AliasTable(pmfs, sid, counts, rows, packed, scratch)
 
 
 EAGER_STATES = 2000  # tables with at most this many states are built whole (N_ngb <= 61)
@@ -156,18 +170,18 @@ def shared_table(p: tuple[float, ...], n_ngb: int):
     built on the chains' first visits. The draws are the same either way.
     """
     table = new_table(np.asarray(p, dtype=np.float64), n_ngb)
-    if table[2].shape[0] <= EAGER_STATES:
+    if table.counts.shape[0] <= EAGER_STATES:
         build_rows(table)
     return table
 
 
 @nb.njit(cache=True)
 def build_rows(table):
-    """Build every row of an alias table (:func:`new_table`) not built yet."""
-    pmfs, sid, counts, rows, packed, scratch = table
-    for s in range(counts.shape[0]):
-        if rows[s] == 0:
-            build_row(s, pmfs, sid, counts, rows, packed, scratch)
+    """Build every row of an :class:`AliasTable` not built yet."""
+    t = table
+    for s in range(t.counts.shape[0]):
+        if t.rows[s] == 0:
+            build_row(s, t.pmfs, t.sid, t.counts, t.rows, t.packed, t.scratch)
 
 
 @nb.njit(cache=True)
@@ -245,10 +259,11 @@ def build_row(s, pmfs, sid, counts, rows, packed, scratch):
 @nb.njit(cache=True)
 def row_law(table, s):
     """The next-state probabilities of state s as the alias table encodes them (for tests)."""
-    pmfs, sid, counts, rows, packed, scratch = table
-    if rows[s] == 0:
-        build_row(s, pmfs, sid, counts, rows, packed, scratch)
-    law = np.zeros(counts.shape[0])
+    t = table
+    if t.rows[s] == 0:
+        build_row(s, t.pmfs, t.sid, t.counts, t.rows, t.packed, t.scratch)
+    rows, packed = t.rows, t.packed
+    law = np.zeros(t.counts.shape[0])
     off, m = rows[s] >> _S24, np.int64(rows[s] & _LENGTH)
     for j in range(m):
         e = packed[off + j]
@@ -286,10 +301,10 @@ def _chain_means(cur, md_rows, inv, out):
 @nb.njit(cache=True)
 def _build_rows_of(cur, c0, c1, table):
     """Build the unbuilt rows of the states of chains c0 .. c1 - 1."""
-    pmfs, sid, counts, rows, packed, scratch = table
+    t = table
     for c in range(c0, c1):
-        if rows[ix(cur[c])] == 0:
-            build_row(cur[c], pmfs, sid, counts, rows, packed, scratch)
+        if t.rows[ix(cur[c])] == 0:
+            build_row(cur[c], t.pmfs, t.sid, t.counts, t.rows, t.packed, t.scratch)
 
 
 @nb.njit(inline="always")
@@ -312,9 +327,9 @@ def run_chains(n_chains, n_steps, fractions, table, md_rows, state, md_out, stat
     The loop is compiled twice: for a table whose rows are all built (:func:`shared_table`
     builds them when there are few states) it holds no row check and no call of the row
     builder. That call passes the table's six arrays (about forty machine words), and with it
-    in the loop the generator's state was spilled to memory: 12 % of a 100-chain run.
+    in the loop the generator's state is spilled to memory, about 12 % of a 100-chain run.
     """
-    rows = table[3]
+    rows = table.rows
     for s in range(rows.size - 1):
         if rows[s] == 0:
             _run_chains(
@@ -333,12 +348,12 @@ def _run_chains(
 ):
     """:func:`run_chains` for a literal ``lazy``: build a row on a chain's first visit to it.
 
-    The generator's state is kept in registers for the run (through memory, each draw waited
-    for the stores of the one before: 6 % of a 100-chain run); one 64-bit draw serves a pair
+    The generator's state is kept in registers for the run (through memory, each draw waits
+    for the stores of the one before: about 6 % of a 100-chain run); one 64-bit draw serves a pair
     of chains (its low word the first). With one k (the paper's), the new states' M_d is summed
     in the transition loop itself, in chain order: the same sum as a pass of its own, faster.
     """
-    pmfs, sid, counts, rows, packed, scratch = table
+    sid, rows, packed = table.sid, table.rows, table.packed
     n_ngb = sid.shape[0] - 1
     cur = np.empty(n_chains, dtype=np.int64)
     for c in range(n_chains):
