@@ -42,8 +42,8 @@ STAGES = ("neighbours", "metrics", "noise", "terms", "controller")
 @functools.cache
 def _replay(level: int):
     """The step replayed up to stage ``level``, compiled for that stage: the level is a
-    constant of the compiled code (as a runtime flag it left every stage's code in the loop,
-    and the full replay of a 100-robot run took 30 % longer than the run itself)."""
+    constant of the compiled code (as a runtime flag it would leave every stage's code in the
+    loop, and the full replay of a 100-robot run would take 30 % longer than the run itself)."""
 
     ref = (0.1, 0.1, 0.0, 0.0)  # a reference state (v_ref, p_ref) of the figure eight's size
 

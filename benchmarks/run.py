@@ -110,7 +110,7 @@ def model_options(name: str) -> tuple[dict | None, str]:
 
 def bench_cli(model: str, n: int, config: str, options: dict | None = None) -> dict:
     """``flockpipe bench MODEL --n N --config CONFIG [--option K=V ...]``, run in this process:
-    the measurement the issues name for their speed targets (best of at least 3 runs and 1 s
+    the measurement the speed targets are stated in (best of at least 3 runs and 1 s
     of runs, fresh seeds); its last line is parsed for the speed-up."""
     import contextlib
 
@@ -242,8 +242,8 @@ def section_mesa(scen: Scenario, stat_n: int, stat_runs: int, speed_steps: int, 
 
 def section_limit(scen: Scenario, ns: list[int], repeat: int, seed: int):
     """The limit kernel (best run) against uM-A (median run, fresh seeds), timed in alternation,
-    one run of each per round: a slow spell of the machine then costs both alike (a block of
-    limit runs of its own once read 44 ms instead of the 29 ms of every other measurement)."""
+    one run of each per round: a slow spell of the machine then costs both alike, where it would
+    skew a block of limit runs of its own by half their time."""
     rows = []
     for n in ns:
         s = scen.with_(ks=(1,) if n < 4 else scen.ks)

@@ -1,4 +1,4 @@
-"""Invalid configs stop Snakemake before any job runs, with a message that names the key (issue 7).
+"""Invalid configs stop Snakemake before any job runs, with a message that names the key.
 
 Each case is the valid small test config with one change. The Snakefile validates the config
 against workflow/schemas/config.schema.yaml (types, ranges, enums, unknown keys) and then
@@ -88,7 +88,7 @@ INVALID = {
     ),
     "z_min above D": ({"controller": {"z_min": 0.8}}, "controller.z_min must not exceed"),
     "ideal range beyond sensing range": ({"controller": {"D": 1.45}}, "controller.D + metrics.eps"),
-    # what one stage needs of another's keys (issue 7: sets, trajectories, sizes)
+    # what one stage needs of another's keys (sets, trajectories, sizes)
     "comparison N without uM-C transitions": (
         {"experiment": {"n_robots": [4, 10, 30]}},
         "mmc.n_robots must contain every N of experiment.n_robots, but lacks N = 30",
@@ -258,9 +258,10 @@ def test_snakemake_command_exits_nonzero(case, tmp_path):
 
 
 def test_dry_run_of_all_refuses_n_without_transitions(tmp_path):
-    """The issue's case, as a user runs it: `snakemake -n all --directory` with an overlay on
-    config/test.yaml that compares N = 30 while uM-C records transitions at the paper's N only.
-    Before, the dry run passed and about ten jobs ran before simulate_mmc failed."""
+    """The case the rule is for, as a user runs it: `snakemake -n all --directory` with an
+    overlay on config/test.yaml that compares N = 30 while uM-C records transitions at the
+    paper's N only.
+    Without the rule the dry run passes and about ten jobs run before simulate_mmc fails."""
     overlay = {
         "experiment": {"n_robots": [30]},
         "metrics": {"sensitivity": {"n_robots": 30}},

@@ -1,4 +1,4 @@
-"""flockpipe.configcheck on config dicts: the schema helpers and the cross-key rules (issue 7).
+"""flockpipe.configcheck on config dicts: the schema helpers and the cross-key rules.
 
 In-process and fast. tests/test_config_errors.py runs the same rules through Snakemake, to show
 that they stop it before any job runs.
@@ -55,7 +55,7 @@ def test_every_rule_reads_schema_keys():
 
 # name -> (base config, change, phrase the message must contain)
 BAD = {
-    # The issue's case: a comparison N that uM-C has no recorded transitions for.
+    # The case the rule is for: a comparison N that uM-C has no recorded transitions for.
     "experiment N lacking from mmc.n_robots": (
         PAPER,
         {"experiment": {"n_robots": [30]}, "metrics": {"sensitivity": {"n_robots": 30}}},

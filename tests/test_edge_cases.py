@@ -1,4 +1,4 @@
-"""Numerical edge cases (issue 7): each has a defined result or a clear error.
+"""Numerical edge cases: each has a defined result or a clear error.
 
 - N = 1: no neighbour, so no k satisfies 1 <= k <= N - 1: the metrics table is empty, the robot
   moves by migration alone; asking for a metric of one robot is an error naming k.

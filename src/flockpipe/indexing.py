@@ -4,8 +4,7 @@ numba wraps a negative signed index around (``a[-1]`` is the last element), so e
 index LLVM cannot prove non-negative (an index read from an array, a loop that starts at a value
 read from memory, an offset plus a count) carries a compare and a select, which also keeps a
 loop from being vectorised. An unsigned index skips the test (numba/numba#929). In uM-A's
-neighbour loop this was 40 % of the loop's time (22.4 against 12.7 ms for the 2400 steps of a
-100-robot flock, ``benchmarks`` micro-benchmark of session 4).
+neighbour loop the signed indices would take about 40 % of the loop's time.
 """
 
 from __future__ import annotations

@@ -275,7 +275,8 @@ def gather_all(x, y, i, ident, range2, kmax, knn, nbr, work):
 # R_w while no robot has moved more than skin / 2 since: the lists are exact, and one all-pairs
 # pass every few steps replaces one per step. Robots move at most v_max T = 0.04 m per period;
 # flocks move much slower than that: with a skin of 0.3 m a 100-robot run of 2400 steps on the
-# figure eight rebuilt 174 times, and a robot's list holds about 1.3 times its neighbours.
+# figure eight rebuilds its lists about 170 times, and a robot's list holds about 1.3 times its
+# neighbours.
 VERLET_SKIN = 0.3
 
 
@@ -333,9 +334,9 @@ def verlet_scan(x, y, i, cand, start, range2, kmax, knn, nbr, nd2, dxs, dys, off
 
     The kNN are complete when :func:`knn_done`; otherwise :func:`knn_rest` completes them.
     That branch belongs to the caller's loop over robots, not to this inlined function: inside
-    it, the out-of-line call kept numba from pruning the reference counts of the arrays passed
-    in, six atomic updates per robot that made the neighbour loop of a 100-robot flock take
-    21.4 instead of 14.8 ms (2400 steps, session 6 micro-benchmark).
+    it, the out-of-line call keeps numba from pruning the reference counts of the arrays passed
+    in, six atomic updates per robot, which make the neighbour loop of a 100-robot flock about
+    45 % slower.
     """
     xi = x[i]
     yi = y[i]

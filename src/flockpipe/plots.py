@@ -104,7 +104,7 @@ def comparison_figure(
     return fig
 
 
-# ---- issue 6: figures 1, 2, 3 (+ GIF), 4, 5, 6, 14, 15 ------------------------------------------
+# ---- figures 1, 2, 3 (+ GIF), 4, 5, 6, 14, 15 ---------------------------------------------------
 from matplotlib.collections import EllipseCollection, LineCollection  # noqa: E402
 from matplotlib.patches import Circle, Wedge  # noqa: E402
 
@@ -454,7 +454,7 @@ def meanfield_figure(
     return fig
 
 
-# ---- issue 5: figures 9A/B, 10 (uM-R neighbourhood; 11A/B and 13 use models_figure) -----------
+# ---- figures 9A/B, 10 (uM-R neighbourhood; 11A/B and 13 use models_figure) --------------------
 
 
 def _pdf_panel(

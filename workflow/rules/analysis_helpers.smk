@@ -1,6 +1,6 @@
-# Helpers of the analysis, figure and report rules (issue 6), kept apart from the rules
-# (snakemake --lint). Only models whose simulation rules exist take part: a model whose issue
-# has not landed yet is simply left out (and the summary says "not available").
+# Helpers of the analysis, figure and report rules, kept apart from the rules
+# (snakemake --lint). Only models whose simulation rules exist take part: a model without them
+# is simply left out (and the summary says "not available").
 from snakemake.iocontainers import Wildcards
 
 from flockpipe.registry import MODELS

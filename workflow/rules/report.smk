@@ -5,7 +5,7 @@
 report: "../report/workflow.rst"
 
 
-# Tables of the uM-C and uM-R issues; each is taken from the first candidate that a rule makes.
+# Tables of uM-C and uM-R; each is taken from the first candidate that a rule makes.
 TABLE_CANDIDATES = {
     "Cohesion: runs that are one group (first and last step), per model and N": [
         "results/stats/cohesion.parquet"

@@ -1,4 +1,4 @@
-# Flocks of thousands (issue 8): uM-A with the cell list on the figure eight, metrics only.
+# Flocks of thousands: uM-A with the cell list on the figure eight, metrics only.
 # Optional target `scale`, not part of `all`: snakemake -j1 scale
 
 SCALE_N = lookup(dpath="scale/n_robots", within=config)

@@ -156,7 +156,7 @@ properties:
         items: {type: string, enum: [full, kin]}
         default: [full, kin]
         description: "full: MuJoCo contact dynamics; kin: poses integrated from wheel speeds (the paper's sub-uM (kin))."
-      physics_timestep: {type: number, exclusiveMinimum: 0, maximum: 0.05, default: 0.00625, description: "MuJoCo timestep [s] (the control period must be a multiple): the largest step of the convergence check of benchmarks/submicro_timestep.py that meets its criteria, open-loop steady speed and yaw rate within 1 % of those at 0.001 s and, N = 10 flocks, 20 runs, both trajectories, eq. 5 means of M_c and M_d within 2 standard errors of those at 0.001 s. 0.00625 s: speed -0.17 %, yaw rate -0.35 %, eq. 5 means within 1.6 standard errors; 0.005 s passes too (within 1.9) and was used before, at 20 % more physics steps (sub-uM N = 4 then runs at about 197x real time instead of 240x); 0.01 s fails: the wheels chatter (speed ripple 0.05 m/s, mean 5.5 % low)."}
+      physics_timestep: {type: number, exclusiveMinimum: 0, maximum: 0.05, default: 0.00625, description: "MuJoCo timestep [s] (the control period must be a multiple): the largest step of the convergence check of benchmarks/submicro_timestep.py that meets its criteria, open-loop steady speed and yaw rate within 1 % of those at 0.001 s and, N = 10 flocks, 20 runs, both trajectories, eq. 5 means of M_c and M_d within 2 standard errors of those at 0.001 s. 0.00625 s: speed -0.17 %, yaw rate -0.35 %, eq. 5 means within 1.6 standard errors; 0.005 s passes too (within 1.9) but takes 20 % more physics steps (sub-uM N = 4 at about 197x real time instead of 240x); 0.01 s fails: the wheels chatter (speed ripple 0.05 m/s, mean 5.5 % low)."}
       floor_friction: {type: number, minimum: 0, default: 1.0, description: "Sliding friction coefficient of wheel on floor."}
       threads: {type: integer, minimum: 1, default: 2, description: "Processes used for independent runs of one sub-uM job."}
       wheel_kv: {type: number, exclusiveMinimum: 0, default: 0.05, description: "Gain of the wheel velocity servos [N m s/rad] (MuJoCo velocity actuator kv): the loaded wheel's time constant (m/2) r^2 / kv = 2.6 ms, well inside one control period, like the Khepera's motor PID."}
@@ -257,7 +257,7 @@ properties:
   analysis:
     type: object
     additionalProperties: false
-    description: "Statistics, speed-ups, figures and the summary's criteria (issue 6: Sections 3.2 and 6, Table 3)."
+    description: "Statistics, speed-ups, figures and the summary's criteria (Sections 3.2 and 6, Table 3)."
     required: [alpha, tolerance, speedup_repeat, speedup_min_time, speedup_max_steps, snapshot_n_robots, gif_frames, gif_fps]
     properties:
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: "Significance level of the two-sided Mann-Whitney U tests (Section 3.2)."}
@@ -279,7 +279,7 @@ properties:
   scale:
     type: object
     additionalProperties: false
-    description: "Flocks of thousands (issue 8): the optional `scale` target, not part of `all`."
+    description: "Flocks of thousands: the optional `scale` target, not part of `all`."
     required: [n_robots, runs]
     properties:
       n_robots:

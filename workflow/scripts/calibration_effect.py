@@ -1,4 +1,4 @@
-"""sub-uM, calibrated uM-A and uM-A with coefficient 1, eq. 5 side by side (issue 3)."""
+"""sub-uM, calibrated uM-A and uM-A with coefficient 1, eq. 5 side by side."""
 
 from flockpipe.calibration.effect import EFFECT_SOURCES, calibration_effect
 from flockpipe.io import read_table

@@ -18,11 +18,11 @@ loss and held readings together). Both are fitted from the per-period sub-uM log
   (as ``motor_gain_closed_loop``). In the flock the commands jitter faster than the
   acceleration-limited wheels follow (sensor noise through K_w), so this slope measures how much
   of that jitter the wheels pass (about 0.2), not how far a commanded robot goes: applied, it
-  makes uM-A robots move at a fifth of their commanded speed (issue 3 note);
+  makes uM-A robots move at a fifth of their commanded speed;
 * ``distance_ratio`` (reported, not applied): ``sum(d) / sum(c)``, the ratio of realised to
   commanded wheel travel; it is not a usable gain either (about 1.35-1.4 here: the rate limit
-  clips the command spikes asymmetrically), which is why the issue note discusses modelling the
-  rate-limited ramp in uM-A instead;
+  clips the command spikes asymmetrically): modelling the rate-limited ramp in uM-A would be the
+  way to capture it;
 * ``range_noise``: RMS of the multiplicative range error ``z_used / z_true - 1``;
 * ``bearing_noise``: RMS of the bearing error ``b_used - b_true`` [rad].
 

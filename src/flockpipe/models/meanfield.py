@@ -93,9 +93,10 @@ def expected_counts(p, n_ngb, fractions, zones, k, bits, weights, exact, md_row)
 
     A zone without inflow (p_F-R = 0 or p_F-A = 0, as Table 1 records at N = 4) drains
     geometrically, and its count, then the powers of it in M_d, pass through subnormal floats,
-    whose arithmetic costs about a hundred cycles an operation (it made the N = 4 run 70 %
-    slower). The counts of R and A are therefore set to 0 below FLUSH_BELOW = 1e-150 neighbours,
-    which changes M_d by less than 1e-149 and keeps x^2 of the exact M_d above the subnormals.
+    whose arithmetic costs about a hundred cycles an operation (they would make the N = 4 run
+    about 70 % slower). The counts of R and A are therefore set to 0 below FLUSH_BELOW = 1e-150
+    neighbours, which changes M_d by less than 1e-149 and keeps x^2 of the exact M_d above the
+    subnormals.
     """
     A = _matrix(p)
     n_r, n_f, n_a = zones[0], zones[1], zones[2]
