@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from flockpipe.control import (
     action,
     action_np,
+    body_target,
     bounded,
     controller_step,
     flocking_term,
@@ -17,10 +18,15 @@ from flockpipe.control import (
     holonomic_velocity,
     migration_vector,
     potential,
+    target_bearing,
     target_vector,
+    to_body_frame,
     wheel_speeds,
+    wheel_speeds_at,
 )
 from flockpipe.kinematics import diff_drive_step
+from flockpipe.models import absolute
+from flockpipe.scenario import Scenario
 
 D, ZMIN, AXLE, VMAX = 0.6, 0.14, 0.1054, 0.81
 
@@ -161,6 +167,47 @@ def test_turning_follows_the_arc():
         x, y, th = diff_drive_step(x, y, th, vl, vr, AXLE, dt)
     assert abs(x) < 1e-9 and abs(y) < 1e-9
     assert th == pytest.approx(2 * math.pi)
+
+
+def test_um_a_controller_is_controller_step():
+    """uM-A sums the flocking vector F in the common frame and rotates F + M into the body
+    frame once (``body_target``, then ``target_bearing`` and ``wheel_speeds_at`` in
+    absolute.move_block, ``wheel_speeds`` in absolute._robot_move); sub-uM and uM-R rotate each
+    reading into the body frame and call ``controller_step``. Both give the same wheel speeds,
+    and _robot_move the same new pose as a differential drive at controller_step's speeds, to
+    rounding: for random readings, poses, reference states and nonzero k_mig and k_nav.
+    (tests/test_absolute.py ties move_block's passes to _robot_move, to the last bit.)"""
+    rng = np.random.default_rng(11)
+    for case in range(300):
+        k_mig, k_nav = rng.uniform(0.2, 3.0), rng.uniform(0.05, 1.5)
+        k_u, k_w = rng.uniform(0.1, 1.5), rng.uniform(0.5, 8.0)
+        scen = Scenario().with_(k_mig=k_mig, k_nav=k_nav, k_u=k_u, k_w=k_w, motor_gain=0.8)
+        prm = absolute.kernel_params(scen)
+        n = case % 13  # 0 to 12 readings, some closer than z_min
+        dx, dy = rng.uniform(-2.5, 2.5, (2, n))
+        x, y = rng.uniform(-3.0, 3.0, 2)
+        th = rng.uniform(-math.pi, math.pi)
+        c, s = math.cos(th), math.sin(th)
+        ref = tuple(rng.uniform(-2.0, 2.0, 4))  # (v_ref x, v_ref y, p_ref x, p_ref y)
+        # uM-A: F in the common frame, one rotation of F + M
+        fx, fy = flocking_vector(dx, dy, n, prm.D, prm.z_min)
+        mx, my = migration_vector(x, y, ref, prm.k_mig, prm.k_nav)
+        xx, xy = body_target(fx, fy, c, s, mx, my)
+        got = wheel_speeds_at(xx, target_bearing(xx, xy), k_u, k_w, prm.axle, prm.v_max)
+        # sub-uM and uM-R: readings in the body frame, controller_step
+        bx = np.empty(n)
+        by = np.empty(n)
+        for j in range(n):
+            bx[j], by[j] = to_body_frame(dx[j], dy[j], th)
+        want = controller_step(
+            bx, by, n, th, mx, my, prm.D, prm.z_min, k_u, k_w, prm.axle, prm.v_max
+        )
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-15, err_msg=f"case {case}")
+        assert wheel_speeds(xx, xy, k_u, k_w, prm.axle, prm.v_max) == got
+        moved = absolute._robot_move.py_func(x, y, th, c, s, fx, fy, True, ref, prm)
+        vl, vr = want
+        pose = diff_drive_step(x, y, th, prm.gain * vl, prm.gain * vr, prm.axle, prm.dt)
+        np.testing.assert_allclose(moved[:3], pose, rtol=1e-12, atol=1e-14, err_msg=f"{case}")
 
 
 def test_controller_step_drives_towards_far_neighbour():

@@ -150,6 +150,14 @@ MUTANTS: tuple[Mutant, ...] = (
         "wheel-speed cap clips each wheel instead of scaling both (the arc's curvature changes)",
     ),
     Mutant(
+        "control-body-target-turned-the-wrong-way",
+        "src/flockpipe/control.py",
+        "return cos_th * wx + sin_th * wy, -sin_th * wx + cos_th * wy",
+        "return cos_th * wx - sin_th * wy, sin_th * wx + cos_th * wy",
+        (f"{T_CONTROL}::test_um_a_controller_is_controller_step",),
+        "control.body_target (uM-A's one rotation of F + M) turns by +theta into the body frame",
+    ),
+    Mutant(
         "kinematics-turn-sign",
         "src/flockpipe/kinematics.py",
         "omega = (vr - vl) / axle",
