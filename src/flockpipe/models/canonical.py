@@ -178,10 +178,11 @@ def shared_table(p: tuple[float, ...], n_ngb: int):
 @nb.njit(cache=True)
 def build_rows(table):
     """Build every row of an :class:`AliasTable` not built yet."""
-    t = table
-    for s in range(t.counts.shape[0]):
-        if t.rows[s] == 0:
-            build_row(s, t.pmfs, t.sid, t.counts, t.rows, t.packed, t.scratch)
+    pmfs, sid, counts, rows = table.pmfs, table.sid, table.counts, table.rows
+    packed, scratch = table.packed, table.scratch
+    for s in range(counts.shape[0]):
+        if rows[s] == 0:
+            build_row(s, pmfs, sid, counts, rows, packed, scratch)
 
 
 @nb.njit(cache=True)
@@ -259,11 +260,11 @@ def build_row(s, pmfs, sid, counts, rows, packed, scratch):
 @nb.njit(cache=True)
 def row_law(table, s):
     """The next-state probabilities of state s as the alias table encodes them (for tests)."""
-    t = table
-    if t.rows[s] == 0:
-        build_row(s, t.pmfs, t.sid, t.counts, t.rows, t.packed, t.scratch)
-    rows, packed = t.rows, t.packed
-    law = np.zeros(t.counts.shape[0])
+    pmfs, sid, counts, rows = table.pmfs, table.sid, table.counts, table.rows
+    packed, scratch = table.packed, table.scratch
+    if rows[s] == 0:
+        build_row(s, pmfs, sid, counts, rows, packed, scratch)
+    law = np.zeros(counts.shape[0])
     off, m = rows[s] >> _S24, np.int64(rows[s] & _LENGTH)
     for j in range(m):
         e = packed[off + j]
@@ -301,10 +302,11 @@ def _chain_means(cur, md_rows, inv, out):
 @nb.njit(cache=True)
 def _build_rows_of(cur, c0, c1, table):
     """Build the unbuilt rows of the states of chains c0 .. c1 - 1."""
-    t = table
+    pmfs, sid, counts, rows = table.pmfs, table.sid, table.counts, table.rows
+    packed, scratch = table.packed, table.scratch
     for c in range(c0, c1):
-        if t.rows[ix(cur[c])] == 0:
-            build_row(cur[c], t.pmfs, t.sid, t.counts, t.rows, t.packed, t.scratch)
+        if rows[ix(cur[c])] == 0:
+            build_row(cur[c], pmfs, sid, counts, rows, packed, scratch)
 
 
 @nb.njit(inline="always")
