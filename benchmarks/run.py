@@ -123,7 +123,7 @@ def model_numbers(name: str, scen: Scenario, n: int, opts: dict) -> dict:
 
 def bench_cli(model: str, n: int, config: str, options: dict | None = None) -> dict:
     """``flockpipe bench MODEL --n N --config CONFIG [--option K=V ...]``, run in this process:
-    the measurement the issues name for their speed targets (best of at least 3 runs and 1 s
+    the measurement the speed targets are stated in (best of at least 3 runs and 1 s
     of runs, fresh seeds); its last line is parsed for the speed-up."""
     import contextlib
 
@@ -256,8 +256,8 @@ def section_mesa(scen: Scenario, stat_n: int, stat_runs: int, speed_steps: int, 
 
 def section_limit(scen: Scenario, ns: list[int], repeat: int, seed: int):
     """The limit kernel (best run) against uM-A (median run, fresh seeds), timed in alternation,
-    one run of each per round: a slow spell of the machine then costs both alike (a block of
-    limit runs of its own once read 44 ms instead of the 29 ms of every other measurement)."""
+    one run of each per round: a slow spell of the machine then costs both alike, where it would
+    skew a block of limit runs of its own by half their time."""
     rows = []
     for n in ns:
         s = scen.with_(ks=(1,) if n < 4 else scen.ks)
@@ -696,7 +696,9 @@ def write_report(
         "per step between) against the cell list (cells of side R_w, `neighbours.py`), from "
         "the random initial placement, over the steps given (N > 1000: the first steps only, "
         "when the flock is sparser and faster than later, so those rates are not those of a "
-        "whole run; `absolute.CELL_LIST_MIN_N` records whole-run timings). The two paths "
+        "whole run; whole runs of 2400 steps on the figure eight, seed 0, CPU seconds, Verlet "
+        "against cells: N = 1500 1.30 against 1.77, N = 2000 2.03 against 2.23, N = 2500 2.96 "
+        "against 2.93, N = 3000 3.76 against 3.42). The two paths "
         "give bit-identical results: same neighbours, "
         "noise drawn in the same order (neighbour indices sorted), same kNN metrics "
         "(`tests/test_neighbours.py`).",
