@@ -294,3 +294,23 @@ def test_no_progress_before_the_delay(capsys, tmp_path, monkeypatch):
     monkeypatch.setattr(cli, "PROGRESS_DELAY_S", 60.0)
     *_, err = simulate_submicro(tmp_path, "short", capsys, "--progress")
     assert "submicro N=4" not in err
+
+
+@pytest.mark.parametrize("command", ["simulate", "bench"])
+def test_a_transitions_table_reaches_the_chains_as_numbers(command, capsys, tmp_path):
+    """``--option transitions=PATH``: the table is checked and read into p, for ``simulate``
+    (which names its output) and ``bench`` (which has none)."""
+    from test_meanfield import transitions_file
+
+    path = transitions_file(tmp_path / "t.parquet", 0.2)
+    recorded = read_table(path, "transitions")  # recorded at the default scenario
+    write_table(recorded, path, "transitions", params=Scenario().flat_params())
+    out = tmp_path / "m.parquet"
+    argv = [command, "mmc-recorded", "--n", "10", "--steps", "20"]
+    argv += ["--option", f"transitions={path}"]
+    argv += ["--out", str(out)] if command == "simulate" else ["--repeat", "1"]
+    assert main(argv) == 0
+    if command == "simulate":
+        assert read_metadata(out)["p"] == [0.2, 0.1, 0.05, 0.03]
+    else:
+        assert "speed" in capsys.readouterr().out

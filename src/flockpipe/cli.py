@@ -268,9 +268,10 @@ def _model_kwargs(args: argparse.Namespace, scen: Any, sim: Any) -> dict[str, An
     for table in tables:
         if not open_ended and TABLE_KEYWORDS[table] not in takes:
             raise ValueError(f"model {args.model!r} takes no {table} table")
+    consumer = getattr(args, "out", None) or f"flockpipe {args.command}"
     for value in tables.values():
         if isinstance(value, str) and value.endswith(".parquet"):
-            check_params(read_metadata(value), value, scen.flat_params(), args.out)
+            check_params(read_metadata(value), value, scen.flat_params(), consumer)
     numbers = model_inputs(scen, args.n, **tables)
     if args.model == "mmr-lattice" and "spacing" not in {**options, **numbers}:
         numbers["spacing"] = solved_spacing(scen, args.n, 0.5 if d0 is None else float(d0))
