@@ -305,13 +305,32 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "transitions-recorded-ignores-trajectory",
         "src/flockpipe/calibration/transitions.py",
-        'sub = table[(table["n"] == n_robots) & (table["traj"] == traj)]',
-        'sub = table[table["n"] == n_robots]',
+        'sub = table[(table["n"] == n_robots) & (table["traj"] == traj)]\n    if sub.empty:',
+        'sub = table[table["n"] == n_robots]\n    if sub.empty:',
         (
             "tests/test_transitions.py::"
             "test_recorded_probabilities_are_those_of_the_trajectory_asked_for",
         ),
         "recorded_probabilities ignores the trajectory (takes whichever rows come last)",
+    ),
+    Mutant(
+        "transitions-occupancy-ignores-trajectory",
+        "src/flockpipe/calibration/transitions.py",
+        'sub = table[(table["n"] == n_robots) & (table["traj"] == traj)]\n    per_zone',
+        'sub = table[table["n"] == n_robots]\n    per_zone',
+        (
+            "tests/test_transitions.py::"
+            "test_population_occupancy_is_per_zone_of_the_trajectory_asked_for",
+        ),
+        "population_occupancy (Table 1's N_X uM-A) mixes the trajectories' rows",
+    ),
+    Mutant(
+        "inputs-unvisited-zone-outflow-zero",
+        "src/flockpipe/calibration/inputs.py",
+        "np.where(np.isnan(rec), UNVISITED_P, rec)",
+        "np.nan_to_num(rec)",
+        ("tests/test_calibration_inputs.py",),
+        "a zone uM-A never visited gets outflow 0 instead of UNVISITED_P in the chains",
     ),
     Mutant(
         "transitions-population-not-closed",
