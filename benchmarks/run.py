@@ -112,13 +112,9 @@ def model_options(name: str) -> tuple[dict | None, str]:
 def model_numbers(name: str, scen: Scenario, n: int, opts: dict) -> dict:
     """The numbers the model takes at N = n: its calibration tables read (read before any
     timing), uM-R's lattice solved when there is no lattice table."""
-    from flockpipe.calibration.inputs import model_inputs, solved_spacing, split_inputs
+    from flockpipe.calibration.inputs import simulate_kwargs, split_inputs
 
-    options, tables = split_inputs(opts)
-    numbers = {**model_inputs(scen, n, **tables), **options}
-    if name == "mmr-lattice" and "spacing" not in numbers:
-        numbers["spacing"] = solved_spacing(scen, n)
-    return numbers
+    return simulate_kwargs(name, scen, n, *split_inputs(opts))
 
 
 def bench_cli(model: str, n: int, config: str, options: dict | None = None) -> dict:

@@ -19,6 +19,9 @@ from typing import Any
 import pyarrow.parquet as pq
 import yaml
 
+# the merge of a --configfile over the config, as the CLI's --config overlay does it
+from flockpipe.configcheck import merge_config as merge
+
 ROOT = Path(__file__).resolve().parents[1]
 WORKFLOW_PARTS = ("Snakefile", "workflow", "config", "profiles", "src")
 
@@ -34,17 +37,6 @@ SMALL = {
 
 # Provenance keys that legitimately differ between two runs of the same job.
 VOLATILE_METADATA = {"wall_s", "created", "host"}
-
-
-def merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
-    """Recursive dict merge as Snakemake does for --configfile (lists and scalars replace)."""
-    out = copy.deepcopy(base)
-    for key, value in over.items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = merge(out[key], value)
-        else:
-            out[key] = copy.deepcopy(value)
-    return out
 
 
 def load_yaml(path: Path) -> dict[str, Any]:

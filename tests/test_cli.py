@@ -14,6 +14,7 @@ import flockpipe
 from flockpipe import cli
 from flockpipe.calibration.motor import KIND as MOTOR
 from flockpipe.cli import main
+from flockpipe.configcheck import merge_config
 from flockpipe.io import read_metadata, read_table, write_table
 from flockpipe.scenario import Scenario
 
@@ -195,9 +196,12 @@ def test_config_overlay_changes_exactly_the_overlaid_key(overlay, changed, capsy
 
 def test_merge_config_merges_mappings_and_replaces_the_rest():
     base = {"a": {"b": 1, "c": [1, 2]}, "d": 2}
-    merged = cli.merge_config(base, {"a": {"c": [3]}, "e": 5})
+    over = {"a": {"c": [3]}, "e": 5}
+    merged = merge_config(base, over)
     assert merged == {"a": {"b": 1, "c": [3]}, "d": 2, "e": 5}
     assert base == {"a": {"b": 1, "c": [1, 2]}, "d": 2}
+    merged["a"]["c"].append(4)  # no list is shared with the arguments
+    assert over == {"a": {"c": [3]}, "e": 5}
 
 
 # --- calibrated uM-A ------------------------------------------------------------------------

@@ -27,6 +27,7 @@ from flockpipe.configcheck import (
     check_config,
     check_value,
     load_schema,
+    merge_config,
     validate_config,
 )
 from flockpipe.models.loader import model_function
@@ -77,18 +78,6 @@ class _HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefa
         if action.default is None:
             return action.help
         return super()._get_help_string(action)
-
-
-def merge_config(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
-    """``over`` merged into a copy of ``base``: mappings merge key by key, recursively; any other
-    value (a list, a number) replaces the base's, as Snakemake merges a --configfile."""
-    out = dict(base)
-    for key, value in over.items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = merge_config(out[key], value)
-        else:
-            out[key] = value
-    return out
 
 
 def _check_keys(over: dict[str, Any], path: str) -> None:
@@ -251,31 +240,22 @@ def _model_kwargs(args: argparse.Namespace, scen: Any, sim: Any) -> dict[str, An
     ``--option d0=...`` (default 0.5 m). A table made with other parameters is refused."""
     import inspect
 
-    from flockpipe.calibration.inputs import (
-        TABLE_KEYWORDS,
-        model_inputs,
-        solved_spacing,
-        split_inputs,
-    )
-    from flockpipe.io import read_metadata
-    from flockpipe.provenance import check_params
+    from flockpipe.calibration.inputs import TABLE_KEYWORDS, simulate_kwargs, split_inputs
+    from flockpipe.io import read_checked
 
     options, tables = split_inputs(_model_options(args))
-    d0 = options.pop("d0", None) if args.model == "mmr-lattice" else None
-    _check_options(args.model, sim, options)
+    lattice_d0 = {"d0"} if args.model == "mmr-lattice" else set()
+    _check_options(args.model, sim, {k: v for k, v in options.items() if k not in lattice_d0})
     takes = inspect.signature(sim).parameters
     open_ended = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in takes.values())
     for table in tables:
         if not open_ended and TABLE_KEYWORDS[table] not in takes:
             raise ValueError(f"model {args.model!r} takes no {table} table")
     consumer = getattr(args, "out", None) or f"flockpipe {args.command}"
-    for value in tables.values():
+    for name, value in tables.items():  # read once, checked against this run's parameters
         if isinstance(value, str) and value.endswith(".parquet"):
-            check_params(read_metadata(value), value, scen.flat_params(), consumer)
-    numbers = model_inputs(scen, args.n, **tables)
-    if args.model == "mmr-lattice" and "spacing" not in {**options, **numbers}:
-        numbers["spacing"] = solved_spacing(scen, args.n, 0.5 if d0 is None else float(d0))
-    return {**numbers, **options}  # an explicit option (speed=V) wins over its table
+            tables[name], _ = read_checked(value, name, scen.flat_params(), consumer)
+    return simulate_kwargs(args.model, scen, args.n, options, tables)
 
 
 def _add_model_args(p: argparse.ArgumentParser) -> None:

@@ -12,6 +12,7 @@ Every message names the keys involved and what they must satisfy.
 
 from __future__ import annotations
 
+import copy
 import functools
 import math
 from collections import Counter
@@ -27,6 +28,19 @@ class ConfigError(ValueError):
 
 
 # --- the schema ----------------------------------------------------------------------------------
+
+
+def merge_config(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    """``over`` merged into a copy of ``base``: mappings merge key by key, recursively; any other
+    value (a list, a number) replaces the base's, as Snakemake merges a --configfile. Neither
+    argument is changed, and the result shares no mutable value with them."""
+    out = copy.deepcopy(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge_config(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
 
 
 @functools.cache

@@ -1,10 +1,9 @@
 """Run one model for one (N, trajectory) and write metrics (and trajectories) as Parquet."""
 
 from flockpipe.calibration.inputs import model_inputs
-from flockpipe.io import read_checked, read_metadata, write_table
+from flockpipe.io import read_checked, write_table
 from flockpipe.jobs import job
 from flockpipe.models.loader import model_function
-from flockpipe.provenance import check_params
 from flockpipe.registry import SPATIAL
 from flockpipe.scenario import Scenario
 
@@ -15,8 +14,10 @@ with job(sm.log[0], sm.threads) as log:
     scen = Scenario.from_config(sm.params.scenario, traj=sm.wildcards.traj, ks=tuple(sm.params.ks))
     own = scen.flat_params()
     calibration_inputs = dict(sm.params.get("calibration_inputs", {}) or {})
-    for path in calibration_inputs.values():
-        check_params(read_metadata(path), path, own, sm.output.metrics)
+    tables = {  # each read once, refused if made with other parameters
+        name: read_checked(path, name, own, sm.output.metrics)[0]
+        for name, path in calibration_inputs.items()
+    }
     meta = {}
     if sm.input.get("calibration"):
         from flockpipe.calibration.motor import apply_motor_calibration
@@ -25,7 +26,7 @@ with job(sm.log[0], sm.threads) as log:
         scen = apply_motor_calibration(scen, motor)
         meta["motor_calibration"] = str(sm.input.calibration)
     options = dict(sm.params.get("options", {}) or {})
-    numbers = model_inputs(scen, n, **calibration_inputs)  # the model reads no file
+    numbers = model_inputs(scen, n, **tables)  # the model reads no file
     sim = model_function(model)
     record = "traj" in sm.output.keys() and model in SPATIAL
     log.info("simulate %s N=%d traj=%s runs=%d", model, n, sm.wildcards.traj, sm.params.runs)

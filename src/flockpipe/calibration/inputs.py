@@ -97,3 +97,19 @@ def split_inputs(options: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any
 
     tables = {k: v for k, v in options.items() if is_table(k, v)}
     return {k: v for k, v in options.items() if k not in tables}, tables
+
+
+def simulate_kwargs(
+    model: str, scenario: Scenario, n_robots: int, options: dict[str, Any], tables: dict[str, Any]
+) -> dict[str, Any]:
+    """Keyword arguments of ``model``'s ``simulate`` at N = n_robots: the calibration ``tables``
+    read into numbers (:func:`model_inputs`), and the model ``options``, which win over a
+    table's number (``speed=V`` over the gamma table's V). ``mmr-lattice`` without a lattice
+    table or a spacing gets d(N) solved from ``options["d0"]`` (default 0.5 m; d0 is no option
+    of the model and is not passed on)."""
+    options = dict(options)
+    d0 = options.pop("d0", None) if model == "mmr-lattice" else None
+    numbers = model_inputs(scenario, n_robots, **tables)
+    if model == "mmr-lattice" and "spacing" not in {**options, **numbers}:
+        numbers["spacing"] = solved_spacing(scenario, n_robots, 0.5 if d0 is None else float(d0))
+    return {**numbers, **options}
