@@ -49,7 +49,7 @@ import limit  # noqa: E402
 import profile_mma  # noqa: E402
 
 from flockpipe.models import absolute  # noqa: E402
-from flockpipe.models.loader import model_function  # noqa: E402
+from flockpipe.models.loader import model_stages  # noqa: E402
 from flockpipe.registry import MODELS  # noqa: E402
 from flockpipe.scenario import Scenario, initial_poses  # noqa: E402
 from flockpipe.speedups import paper_speedup, speedup, timed  # noqa: E402
@@ -145,23 +145,29 @@ MAX_REPEAT = 2000
 
 
 def time_model(
-    sim, scen: Scenario, n: int, seed: int, repeat: int, budget_s: float, **opts
+    stages, scen: Scenario, n: int, seed: int, repeat: int, budget_s: float, **opts
 ) -> dict:
-    """Median wall / CPU seconds of one full run (fresh seed each run); extrapolated from a
-    shorter run if slow; millisecond models are repeated until MIN_TIMED_S of runs."""
-    sim(scen.with_(n_steps=3), n, 1, seed, record_traj=False, **opts)  # compile
+    """Median wall / CPU seconds of one full run (fresh seed each run) of the model's ``run``,
+    its setup made before the clock starts (``stages``: :func:`model_stages`); extrapolated
+    from a shorter run if slow; millisecond models are repeated until MIN_TIMED_S of runs."""
+    setup, run = stages
+
+    def prepared(s: Scenario):
+        return setup(s, n, record_traj=False, **opts)
+
+    run(prepared(scen.with_(n_steps=3)), 1, seed)  # compile
     probe = min(scen.n_steps, 50)
-    w, _ = timed(sim, scen.with_(n_steps=probe), n, 1, seed, record_traj=False, **opts)
+    w, _ = timed(run, prepared(scen.with_(n_steps=probe)), 1, seed)
     steps = scen.n_steps
     if w * scen.n_steps / probe > budget_s:
         steps = max(probe, int(budget_s / max(w, 1e-9) * probe / max(repeat, 1)))
         steps = min(steps, scen.n_steps)
     walls, cpus = [], []
     rep = 0
-    timed_scen = scen.with_(n_steps=steps)  # one scenario for all runs, as a workflow job has
+    timed_setup = prepared(scen.with_(n_steps=steps))  # one setup for all runs, as Table 3's
     # at least ``repeat`` runs, and for short runs as many as fill MIN_TIMED_S (median kept)
     while rep < repeat or (sum(walls) < MIN_TIMED_S and rep < MAX_REPEAT):
-        w, c = timed(sim, timed_scen, n, 1, seed + 1 + rep, record_traj=False, **opts)
+        w, c = timed(run, timed_setup, 1, seed + 1 + rep)
         walls.append(w * scen.n_steps / steps)
         cpus.append(c * scen.n_steps / steps)
         rep += 1
@@ -177,7 +183,7 @@ def section_models(cfg: dict, ns: list[int], repeat: int, budget_s: float, seed:
     rows = []
     for name in MODELS:
         try:
-            sim = model_function(name)
+            stages = model_stages(name)
         except NotImplementedError as exc:
             rows.append({"model": name, "note": f"skipped: {exc}"})
             continue
@@ -192,7 +198,7 @@ def section_models(cfg: dict, ns: list[int], repeat: int, budget_s: float, seed:
             print(f"  {name} N={n}", flush=True)
             try:
                 numbers = model_numbers(name, scen, n, opts)
-                t = time_model(sim, scen, n, seed, repeat, budget_s, **numbers)
+                t = time_model(stages, scen, n, seed, repeat, budget_s, **numbers)
             except (ValueError, TypeError, FileNotFoundError, KeyError) as exc:
                 rows.append({"model": name, "n": n, "note": f"failed: {exc}"})
                 break
@@ -258,10 +264,11 @@ def section_limit(scen: Scenario, ns: list[int], repeat: int, seed: int):
     for n in ns:
         s = scen.with_(ks=(1,) if n < 4 else scen.ks)
         absolute.simulate(s.with_(n_steps=3), n, 1, seed, record_traj=False)  # compile
+        prepared = absolute.setup(s, n, record_traj=False)
         lims, walls = [], []
         for rep in range(max(repeat, 5) if n >= 40 else 40):
             lims.append(limit.time_limit(scen, n, seed, 1))
-            walls.append(timed(absolute.simulate, s, n, 1, seed + 1 + rep, record_traj=False)[0])
+            walls.append(timed(absolute.run, prepared, 1, seed + 1 + rep)[0])
         lim, mma = min(lims), float(np.median(walls))
         rows.append(
             {
@@ -304,10 +311,8 @@ def section_scaling(scen: Scenario, ns: list[int], steps: int, full_n: int, seed
     scal = pd.DataFrame(rows)
     print(f"  full runs N={full_n} (as `flockpipe bench mma --n {full_n} --repeat 2`)", flush=True)
     absolute.simulate(scen.with_(n_steps=2), full_n, 1, seed, record_traj=False)
-    runs = [
-        timed(absolute.simulate, scen, full_n, 1, seed + 1 + rep, record_traj=False)
-        for rep in range(FULL_RUNS)
-    ]
+    prepared = absolute.setup(scen, full_n, record_traj=False)
+    runs = [timed(absolute.run, prepared, 1, seed + 1 + rep) for rep in range(FULL_RUNS)]
     w, c = min(runs)  # the best run, as flockpipe bench reports it
     full = {
         "n": full_n,
@@ -364,7 +369,7 @@ def section_profiles(cfg: dict, profile_n: int, big_n: int, steps: int, seed: in
         if name in ("mma", "mma-nokin"):
             continue
         try:
-            sim = model_function(name)
+            setup, run = model_stages(name)
         except NotImplementedError:
             continue
         opts, _ = model_options(name)
@@ -376,10 +381,11 @@ def section_profiles(cfg: dict, profile_n: int, big_n: int, steps: int, seed: in
             continue
         try:
             numbers = model_numbers(name, s, 20, opts)
-            sim(s.with_(n_steps=3), 20, 1, seed, record_traj=False, **numbers)
+            run(setup(s.with_(n_steps=3), 20, record_traj=False, **numbers), 1, seed)
+            prepared = setup(s, 20, record_traj=False, **numbers)
             pr = cProfile.Profile()
             pr.enable()
-            sim(s, 20, 1, seed, record_traj=False, **numbers)
+            run(prepared, 1, seed)
             pr.disable()
         except (ValueError, TypeError, FileNotFoundError, KeyError) as exc:
             prof[name] = f"failed: {exc}"

@@ -149,27 +149,18 @@ def transitions_file(path, p_rf):
     return str(path)
 
 
-def test_setup_memo_follows_the_probabilities(tmp_path):
-    """A run's setup is memoised per argument set: the same p finds it, new p (a rewritten
-    calibration file, read again) builds a new one, and a caller's edit does not reach it."""
+def test_a_rewritten_calibration_gives_new_probabilities(tmp_path):
+    """The probabilities come from the table as it is when read: a rewritten table, read
+    again, changes the run; an unknown M_d mode is refused."""
     scen = Scenario().with_(n_steps=50)
     path = transitions_file(tmp_path / "t.parquet", 0.2)
     p = model_inputs(scen, 10, transitions=path)["p"]
     first = meanfield.simulate(scen, 10, 1, 0, p=p)
-    again = meanfield.simulate(scen, 10, 1, 0, p=p)
     direct = meanfield.simulate(scen, 10, 1, 0, p=[0.2, 0.1, 0.05, 0.03])
-    np.testing.assert_array_equal(first.metrics["md"], again.metrics["md"])
     np.testing.assert_array_equal(first.metrics["md"], direct.metrics["md"])
-    assert again.metadata["p"] == [0.2, 0.1, 0.05, 0.03]
-    again.metadata["p"][0] = -1.0  # a caller's edit does not reach the memo
-    assert meanfield.simulate(scen, 10, 1, 0, p=p).metadata["p"][0] == 0.2
     transitions_file(path, 0.3)
     changed = meanfield.simulate(scen, 10, 1, 0, **model_inputs(scen, 10, transitions=path))
     assert changed.metadata["p"][0] == 0.3
     assert not np.array_equal(changed.metrics["md"], first.metrics["md"])
-    equal_copy = Scenario().with_(n_steps=50)
-    assert equal_copy == scen and equal_copy is not scen
-    same = meanfield.simulate(equal_copy, 10, 1, 0, p=[0.3, 0.1, 0.05, 0.03])
-    np.testing.assert_array_equal(same.metrics["md"], changed.metrics["md"])
     with pytest.raises(ValueError, match="md mode"):
         meanfield.simulate(scen, 10, 1, 0, p=p, md="other")

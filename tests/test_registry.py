@@ -6,7 +6,7 @@ import pytest
 
 from flockpipe import plots, registry, speedups, stats
 from flockpipe.models import absolute, canonical, relative, submicro
-from flockpipe.models.loader import model_function
+from flockpipe.models.loader import model_function, model_stages
 from flockpipe.registry import MODELS, STAGES
 
 
@@ -53,14 +53,19 @@ def test_each_module_names_its_variants_from_the_registry():
     assert relative.MODEL_NAMES == {"gmm": "mmr-gmm", "lattice": "mmr-lattice"}
 
 
-def test_model_function_binds_the_options_of_the_record():
+def test_model_function_and_stages_bind_the_options_of_the_record():
     for name, m in MODELS.items():
         fn = model_function(name)
         assert fn.keywords == dict(m.options)
         assert f"{fn.func.__module__}:{fn.func.__name__}" == m.target
-        assert set(m.options) <= set(inspect.signature(fn.func).parameters)
+        stages = model_stages(name)
+        assert stages.setup.keywords == dict(m.options)
+        assert stages.setup.func.__module__ == stages.run.__module__ == m.module
+        assert set(m.options) <= set(inspect.signature(stages.setup.func).parameters)
     with pytest.raises(KeyError, match="unknown model 'mmx'"):
         model_function("mmx")
+    with pytest.raises(KeyError, match="unknown model 'mmx'"):
+        model_stages("mmx")
 
 
 def test_labels_including_the_uncalibrated_run():

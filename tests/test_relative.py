@@ -116,7 +116,9 @@ def test_first_step_metric_is_eq_14_of_the_placed_neighbours():
 
 def test_simulate_lattice_is_seeded_and_shaped():
     spacing = solved_spacing(SHORT, 10)
-    a = relative.simulate(SHORT, 10, 3, 7, "lattice", spacing=spacing, record_traj=True)
+    a = relative.simulate(
+        SHORT, 10, 3, 7, neighbourhood="lattice", spacing=spacing, record_traj=True
+    )
     b = relative.simulate(SHORT, 10, 3, 7, neighbourhood="lattice", spacing=spacing)
     assert a.metadata["model"] == "mmr-lattice" and a.metadata["n_ngb"] == 9
     assert len(a.metrics) == 3 * (SHORT.n_steps + 1)
@@ -150,4 +152,6 @@ def test_simulate_gmm_from_a_parquet_table(tmp_path):
     with pytest.raises(ValueError, match=r"^mmr-gmm needs its mixture=\(weights, means, cov"):
         relative.simulate(SHORT, 4, 1, 1, neighbourhood="gmm")
     with pytest.raises(ValueError, match="1 <= k <= N - 1"):
-        relative.simulate(SHORT, 4, 1, 1, "gmm", **model_inputs(SHORT, 4, gmm=tab), ks=[5])
+        relative.simulate(
+            SHORT, 4, 1, 1, neighbourhood="gmm", **model_inputs(SHORT, 4, gmm=tab), ks=[5]
+        )

@@ -30,7 +30,7 @@ from flockpipe.configcheck import (
     merge_config,
     validate_config,
 )
-from flockpipe.models.loader import model_function
+from flockpipe.models.loader import model_function, model_stages
 from flockpipe.registry import MODELS
 from flockpipe.scenario import TRAJECTORIES, Controller, Robot, Scenario
 
@@ -179,20 +179,28 @@ def _seed(text: str) -> int:
     return _integer(text, 0)
 
 
-def _check_options(model: str, sim: Any, options: dict[str, Any]) -> None:
-    """Refuse a --option the model's simulate does not take (before any work is done)."""
+# leading positional parameters of a model's stages, which no --option sets
+_STAGE_ARGS = {"setup": 2, "run": 3}  # (scenario, n_robots); (setup, n_runs, seed)
+
+
+def _check_options(model: str, stages: list[Any], options: dict[str, Any]) -> None:
+    """Refuse a --option that none of the model's ``stages`` (its setup, and for simulate its
+    run) takes (before any work is done). The run's progress callback is the CLI's own."""
     import inspect
 
-    params = inspect.signature(sim).parameters
-    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
-        return
-    fixed = set(getattr(sim, "keywords", {}) or {})
+    known: list[str] = []
     named = (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
-    known = [
-        n
-        for n, p in list(params.items())[4:]
-        if n not in fixed and n != "progress" and p.kind in named
-    ]
+    for stage in stages:
+        params = inspect.signature(stage).parameters
+        if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
+            return
+        fixed = set(getattr(stage, "keywords", {}) or {})
+        lead = _STAGE_ARGS[getattr(stage, "func", stage).__name__]
+        known += [
+            n
+            for n, p in list(params.items())[lead:]
+            if n not in fixed and n != "progress" and p.kind in named
+        ]
     unknown = sorted(set(options) - set(known))
     if unknown:
         raise ValueError(
@@ -233,11 +241,12 @@ def _model_options(args: argparse.Namespace) -> dict[str, Any]:
     return dict(_parse_assignment(a) for a in args.option or [])
 
 
-def _model_kwargs(args: argparse.Namespace, scen: Any, sim: Any) -> dict[str, Any]:
+def _model_kwargs(args: argparse.Namespace, scen: Any, *stages: Any) -> dict[str, Any]:
     """Keyword arguments of the model: the --option values, with calibration tables
     (``transitions``, ``gamma``, ``gmm``, ``lattice`` = PATH) read into the numbers the model
     takes (:mod:`flockpipe.calibration.inputs`). uM-R's lattice without a table is solved from
-    ``--option d0=...`` (default 0.5 m). A table made with other parameters is refused."""
+    ``--option d0=...`` (default 0.5 m). A table made with other parameters is refused.
+    ``stages``: the model's setup, then the stages whose keywords an option may also be."""
     import inspect
 
     from flockpipe.calibration.inputs import TABLE_KEYWORDS, simulate_kwargs, split_inputs
@@ -245,8 +254,8 @@ def _model_kwargs(args: argparse.Namespace, scen: Any, sim: Any) -> dict[str, An
 
     options, tables = split_inputs(_model_options(args))
     lattice_d0 = {"d0"} if args.model == "mmr-lattice" else set()
-    _check_options(args.model, sim, {k: v for k, v in options.items() if k not in lattice_d0})
-    takes = inspect.signature(sim).parameters
+    _check_options(args.model, stages, {k: v for k, v in options.items() if k not in lattice_d0})
+    takes = inspect.signature(stages[0]).parameters
     open_ended = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in takes.values())
     for table in tables:
         if not open_ended and TABLE_KEYWORDS[table] not in takes:
@@ -416,12 +425,12 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from flockpipe.io import write_table
 
     scen = _load_scenario(args)
-    sim = model_function(args.model)
+    sim, stages = model_function(args.model), model_stages(args.model)
     scen, calibration = _motor_calibration(args, scen, args.out)
-    options = _model_kwargs(args, scen, sim)
+    options = _model_kwargs(args, scen, *stages)
     # models that run their runs one by one report each finished run (sub-uM); the others
     # (one batched kernel, or fast) get no bar
-    reports = "progress" in inspect.signature(sim).parameters
+    reports = "progress" in inspect.signature(stages.run).parameters
     enabled = reports and _show_progress(args)
     t0 = time.perf_counter()
     with _run_progress(args.runs, f"{args.model} N={args.n}", enabled) as progress:
@@ -517,12 +526,12 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
     numba.set_num_threads(1)
     scen = _load_scenario(args)
-    sim = model_function(args.model)
+    stages = model_stages(args.model)
     scen, _ = _motor_calibration(args, scen, "flockpipe bench")
-    opts = _model_kwargs(args, scen, sim)
+    opts = _model_kwargs(args, scen, stages.setup)
     # at least --repeat runs and at least one second of runs (microsecond models: thousands)
     warm, best, _ = time_one_run(
-        sim,
+        stages,
         scen,
         args.n,
         args.seed,

@@ -34,7 +34,8 @@ class Model(NamedTuple):
     label: str
     """Label in figures and tables, e.g. ``"µM-A (no kin)"``."""
     target: str
-    """``"module:function"`` that simulates it."""
+    """``"module:function"`` that simulates it; the module also defines the model's two stages,
+    ``setup`` and ``run`` (:func:`flockpipe.models.loader.model_stages`)."""
     options: Mapping[str, Any]
     """Keyword options of ``target`` that select this variant, e.g. ``{"kinematics": False}``."""
     stage: str

@@ -46,7 +46,7 @@ def timed(fn: Callable, *args, **kwargs) -> tuple[float, float]:
 
 
 def time_one_run(
-    sim: Callable,
+    stages: tuple[Callable, Callable],
     scenario: Scenario,
     n_robots: int,
     seed: int,
@@ -56,21 +56,26 @@ def time_one_run(
     max_repeat: int = 100,
     **options,
 ) -> tuple[float, float, float]:
-    """(warm-up s, best wall s, best process-CPU s) of one run of ``sim``, fresh seed each run.
+    """(warm-up s, best wall s, best process-CPU s) of one run of a model, fresh seed each run.
 
-    The warm-up run has ``warmup_steps`` steps and compiles every numba kernel the timed runs
-    need (same argument types). Runs are repeated at least ``repeat`` times and until they took
-    ``min_time`` seconds together (at most ``max_repeat``), so that millisecond runs are timed
-    reliably; the fastest, least disturbed run is reported. The CPU time of the (one-threaded)
-    process is what Table 3 uses: a job that Snakemake runs on the other core does not inflate
-    it, while it can inflate wall time on an oversubscribed machine.
+    ``stages`` are the model's (setup, run) (:func:`flockpipe.models.loader.model_stages`).
+    Only ``run`` is timed: the setup (``options`` checked, tables built) is made once before
+    the clock starts, and no table is built from the run's arrays. The warm-up run has
+    ``warmup_steps`` steps and compiles every numba kernel the timed runs need (same argument
+    types). Runs are repeated at least ``repeat`` times and until they took ``min_time``
+    seconds together (at most ``max_repeat``), so that millisecond runs are timed reliably;
+    the fastest, least disturbed run is reported. The CPU time of the (one-threaded) process
+    is what Table 3 uses: a job that Snakemake runs on the other core does not inflate it,
+    while it can inflate wall time on an oversubscribed machine.
     """
     t0 = time.perf_counter()
-    sim(scenario.with_(n_steps=warmup_steps), n_robots, 1, seed, **options)
+    setup, run = stages
+    run(setup(scenario.with_(n_steps=warmup_steps), n_robots, **options), 1, seed)
     warm = time.perf_counter() - t0
+    prepared = setup(scenario, n_robots, **options)
     best, best_cpu, total, rep = float("inf"), float("inf"), 0.0, 0
     while rep < max(1, repeat) or (total < min_time and rep < max_repeat):
-        wall, cpu = timed(sim, scenario, n_robots, 1, seed + 1 + rep, **options)
+        wall, cpu = timed(run, prepared, 1, seed + 1 + rep)
         best, best_cpu = min(best, wall), min(best_cpu, cpu)
         total, rep = total + wall, rep + 1
     return warm, best, best_cpu

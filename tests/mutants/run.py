@@ -104,14 +104,13 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "mma-simulate-always-kinematics",
         "src/flockpipe/models/absolute.py",
-        "mc, md, poses = run_arrays(scenario, poses0, states, kinematics, record_traj, karr, "
-        "neighbours)",
-        "mc, md, poses = run_arrays(scenario, poses0, states, True, record_traj, karr, neighbours)",
+        "s.scenario, poses0, states, s.kinematics, s.record_traj, s.ks, s.neighbours",
+        "s.scenario, poses0, states, True, s.record_traj, s.ks, s.neighbours",
         (
             f"{T_ABS}::test_simulate_without_kinematics_moves_a_lone_robot_holonomically",
             f"{T_ABS}::test_simulated_flock_moves_the_way_its_mode_says",
         ),
-        "absolute.simulate passes kinematics=True to the kernel whatever it is asked",
+        "absolute.run passes kinematics=True to the kernel whatever its setup asks",
     ),
     Mutant(
         "mma-flocking-vector-sum-not-mean",

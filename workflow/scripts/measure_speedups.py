@@ -5,7 +5,7 @@ import pandas as pd
 from flockpipe.calibration.inputs import model_inputs
 from flockpipe.io import write_table
 from flockpipe.jobs import job
-from flockpipe.models.loader import model_function
+from flockpipe.models.loader import model_stages
 from flockpipe.scenario import Scenario
 from flockpipe.speedups import SPEEDUP_COLUMNS, paper_speedup, speedup, time_one_run
 
@@ -14,11 +14,11 @@ with job(sm.log[0], threads=1) as log:
     model = sm.wildcards.model
     scen = Scenario.from_config(sm.params.scenario, traj="eight")
     scen = scen.with_(n_steps=min(scen.n_steps, sm.params.max_steps))
-    sim = model_function(model)
+    stages = model_stages(model)
     rows = []
     for n, call in sm.params.calls.items():
         warm, wall, cpu = time_one_run(
-            sim,
+            stages,
             scen,
             int(n),
             sm.params.seed,

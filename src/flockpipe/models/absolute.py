@@ -16,7 +16,7 @@ order, same arithmetic), whatever the block size.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numba as nb
 import numpy as np
@@ -33,7 +33,7 @@ from flockpipe.control import (
 from flockpipe.indexing import ix
 from flockpipe.kinematics import arc_turned, diff_drive_arc, turn
 from flockpipe.metrics import accumulate_knn, check_ks
-from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
+from flockpipe.models.base import Result, Runs, provenance, result, with_run_fields
 from flockpipe.neighbours import (
     KNN_IN_REGISTERS,
     VERLET_SKIN,
@@ -525,31 +525,50 @@ def run_arrays(
     return mc, md, (poses if record_traj else None)
 
 
-def simulate(
+class Setup(NamedTuple):
+    """What the runs of a uM-A run set share (:func:`setup`)."""
+
+    scenario: Scenario
+    n_robots: int
+    kinematics: bool
+    record_traj: bool
+    ks: np.ndarray  # (K,) checked k; empty for a single robot
+    neighbours: str
+    metadata: dict[str, Any]  # provenance, seed and runs still None
+
+
+def setup(
     scenario: Scenario,
     n_robots: int,
-    n_runs: int,
-    seed: int,
     kinematics: bool = True,
     record_traj: bool = True,
     ks=None,
     neighbours: str = "auto",
-) -> Result:
-    """uM-A: ``n_runs`` independent runs of ``n_robots`` robots from random initial placement.
+) -> Setup:
+    """The checked k and neighbour mode and the provenance of a uM-A run set (:func:`run`)."""
+    karr = scenario.ks if ks is None else ks
+    karr = check_ks(karr, n_robots) if n_robots > 1 else np.zeros(0, np.int64)
+    use_cell_list(n_robots, neighbours)  # refuse an unknown mode before any run
+    model = MODEL_NAMES[kinematics]
+    meta = provenance(model, scenario, n_robots, None, None, motor_gain=scenario.motor_gain)
+    return Setup(scenario, n_robots, kinematics, record_traj, karr, neighbours, meta)
+
+
+def run(s: Setup, n_runs: int, seed: int) -> Runs:
+    """uM-A: ``n_runs`` independent runs from random initial placement.
 
     Run r draws its placement and its noise from the streams (model, N, traj, r) of ``seed``.
     """
-    model = MODEL_NAMES[kinematics]
-    traj = scenario.trajectory.kind
-    poses0 = initial_poses(seed, traj, n_robots, n_runs, scenario.robot.diameter)
-    states = kernel_states(seed, model, n_robots, traj, n_runs=n_runs)
-    karr = scenario.ks if ks is None else ks
-    mc, md, poses = run_arrays(scenario, poses0, states, kinematics, record_traj, karr, neighbours)
-    meta = provenance(model, scenario, n_robots, seed, n_runs, motor_gain=scenario.motor_gain)
-    return Result(
-        metrics=metrics_frame(
-            mc, md, check_ks(karr, n_robots) if n_robots > 1 else [], scenario.dt
-        ),
-        traj=traj_frame(poses) if record_traj else None,
-        metadata=meta,
+    model, traj = s.metadata["model"], s.scenario.trajectory.kind
+    poses0 = initial_poses(seed, traj, s.n_robots, n_runs, s.scenario.robot.diameter)
+    states = kernel_states(seed, model, s.n_robots, traj, n_runs=n_runs)
+    mc, md, poses = run_arrays(
+        s.scenario, poses0, states, s.kinematics, s.record_traj, s.ks, s.neighbours
     )
+    meta = with_run_fields(s.metadata, seed=seed, runs=n_runs)
+    return Runs(mc, md, s.ks, s.scenario.dt, meta, poses)
+
+
+def simulate(scenario: Scenario, n_robots: int, n_runs: int, seed: int, **options: Any) -> Result:
+    """uM-A's run set as tables: :func:`run` of :func:`setup` (whose keywords ``options`` are)."""
+    return result(run(setup(scenario, n_robots, **options), n_runs, seed))

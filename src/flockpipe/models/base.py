@@ -3,37 +3,52 @@
 from __future__ import annotations
 
 import functools
-from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import pandas as pd
 
 from flockpipe.scenario import Scenario
 
-LAZY_FIELDS = ("metrics", "traj")
-
 
 @dataclass
 class Result:
-    """Per-step metrics (run, step, t, k, mc, md), trajectories of spatial models, metadata.
+    """A run set as artifact tables: per-step metrics (run, step, t, k, mc, md), trajectories
+    of spatial models (run, step, robot, x, y, theta), provenance metadata, and sub-uM's
+    per-period calibration log (None for the other models)."""
 
-    ``metrics`` and ``traj`` may be given as zero-argument callables (e.g.
-    ``functools.partial(metrics_frame, mc, md, ks, dt)``): the table is built on first access, so
-    a caller that only times the simulation (``flockpipe bench``) does not time the DataFrame.
+    metrics: pd.DataFrame
+    traj: pd.DataFrame | None = None
+    metadata: dict[str, Any] = field(default_factory=dict)
+    log: pd.DataFrame | None = None
+
+
+class Runs(NamedTuple):
+    """What every model's ``run(setup, n_runs, seed)`` returns: the run set as arrays.
+
+    R runs of S steps, K values of k; ``mc`` is None for the models without positions
+    (uM-C, mean field), ``poses`` is None when trajectories are not recorded, ``log`` is
+    sub-uM's calibration log (R, S, columns) and None elsewhere.
     """
 
-    metrics: pd.DataFrame | Callable[[], pd.DataFrame]
-    traj: pd.DataFrame | Callable[[], pd.DataFrame] | None = None
-    metadata: dict[str, Any] = field(default_factory=dict)
+    mc: np.ndarray | None  # (R, S + 1, K) M_c,k per step (eq. 3)
+    md: np.ndarray  # (R, S + 1, K) M_d,k per step (eq. 4)
+    ks: np.ndarray  # (K,) the k of the metrics
+    dt: float  # control period T [s]
+    metadata: dict[str, Any]  # provenance (:func:`provenance`)
+    poses: np.ndarray | None = None  # (R, S + 1, N, 3) of (x [m], y [m], theta [rad])
+    log: np.ndarray | None = None  # sub-uM only
 
-    def __getattribute__(self, name: str) -> Any:
-        value = object.__getattribute__(self, name)
-        if name in LAZY_FIELDS and callable(value):
-            value = value()
-            object.__setattr__(self, name, value)
-        return value
+
+def result(runs: Runs) -> Result:
+    """The metrics and trajectory tables of a run set (the log is the caller's: its columns are
+    sub-uM's)."""
+    return Result(
+        metrics=metrics_frame(runs.mc, runs.md, runs.ks, runs.dt),
+        traj=None if runs.poses is None else traj_frame(runs.poses),
+        metadata=runs.metadata,
+    )
 
 
 def metrics_frame(mc: np.ndarray, md: np.ndarray, ks, dt: float) -> pd.DataFrame:
@@ -97,3 +112,14 @@ def provenance(
         "params": dict(_flat_params(scenario)),
         **extra,
     }
+
+
+def with_run_fields(metadata: dict[str, Any], **fields: Any) -> dict[str, Any]:
+    """A run set's provenance: its setup's (seed and runs None) with this run set's ``fields``.
+
+    The lists and dicts of ``metadata`` are copied, so a caller's edit of one run set's
+    metadata reaches neither the setup nor another run set of it.
+    """
+    out = {k: v.copy() if isinstance(v, (list, dict)) else v for k, v in metadata.items()}
+    out.update(fields)
+    return out

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import functools
 import math
-from functools import partial
 from typing import Any, NamedTuple
 
 import numba as nb
@@ -29,9 +28,8 @@ import numpy as np
 
 from flockpipe.geometry import chain_start, geometric_probabilities
 from flockpipe.indexing import ix
-from flockpipe.memo import SetupMemo
 from flockpipe.metrics import check_ks
-from flockpipe.models.base import Result, metrics_frame, provenance
+from flockpipe.models.base import Result, Runs, provenance, result, with_run_fields
 from flockpipe.registry import names_by_option
 from flockpipe.rng import kernel_states, uniform, xoshiro_step
 from flockpipe.scenario import Scenario
@@ -476,68 +474,65 @@ def run_metadata(
     )
 
 
-def with_run_fields(memoised: dict[str, Any], **fields: Any) -> dict[str, Any]:
-    """A run set's provenance from the memoised one (seed None) and this run set's ``fields``;
-    ``p`` is copied, so a caller's edit of the metadata does not reach the memo."""
-    return {**memoised, **fields, "p": list(memoised["p"])}
+class Setup(NamedTuple):
+    """What the runs of a uM-C run set share (:func:`setup`)."""
+
+    scenario: Scenario
+    n_robots: int
+    ks: np.ndarray  # (K,) checked k
+    fractions: np.ndarray  # (3,) initial zone fractions of each chain
+    table: tuple  # the alias table of the one-step law (:func:`shared_table`)
+    md_rows: np.ndarray  # (states, K) M_d,k of each count vector
+    record_counts: bool
+    metadata: dict[str, Any]  # provenance, seed and runs still None
 
 
-def simulate(
+def setup(
     scenario: Scenario,
     n_robots: int,
-    n_runs: int,
-    seed: int,
     source: str = "recorded",
     record_traj: bool = False,
     ks=None,
     init: str = "paper",
     record_counts: bool = False,
     **options: Any,
-) -> Result:
-    """uM-C: ``n_runs`` runs of ``n_robots`` chains (one per robot), metrics M_d,k per step.
+) -> Setup:
+    """Checked k, probabilities, alias table, M_d of its states and provenance of a uM-C run set.
 
     ``record_traj`` is accepted and ignored (the model is not spatial). ``options`` are those of
-    :func:`chain_probabilities` (p, or gamma and speed, R_p). With ``record_counts`` the
-    metadata holds ``counts``, an int array (runs, steps + 1, chains, 3) of the zone counts.
-    The setup of a run set is memoised per argument set (:data:`setup`).
+    :func:`chain_probabilities` (p, or gamma and speed, R_p).
     """
-    s = setup(scenario, n_robots, source, init, scenario.ks if ks is None else ks, **options)
-    states = kernel_states(seed, s.model, n_robots, scenario.trajectory.kind, n_runs=n_runs)
-    steps = scenario.n_steps
-    md = np.empty((n_runs, steps + 1, s.ks.size))
-    rec = np.empty((n_runs, steps + 1, n_robots) if record_counts else (n_runs, 1, 1), np.int64)
-    for run in range(n_runs):
-        run_chains(
-            n_robots, steps, s.fractions, s.table, s.md_rows, states[run], md[run], rec[run],
-            record_counts,
-        )  # fmt: skip
-    meta = with_run_fields(s.metadata, seed=seed, runs=n_runs)
-    if record_counts:
-        meta["counts"] = s.table[2][rec]
-    return Result(metrics=partial(metrics_frame, None, md, s.ks, scenario.dt), metadata=meta)
-
-
-class Setup(NamedTuple):
-    """What the runs of a uM-C run set share (:func:`simulate`)."""
-
-    model: str
-    ks: np.ndarray
-    fractions: np.ndarray
-    table: tuple
-    md_rows: np.ndarray
-    metadata: dict[str, Any]
-
-
-def new_setup(scenario: Scenario, n_robots: int, source: str, init: str, ks, **options) -> Setup:
-    """Checked k, probabilities, alias table, M_d of its states and provenance (seed None)."""
-    karr = check_ks(ks, n_robots)
+    karr = check_ks(scenario.ks if ks is None else ks, n_robots)
     p = chain_probabilities(scenario, n_robots, source, **options)
     n_ngb, fractions = chain_start(scenario, n_robots, init)
     table = shared_table(tuple(p.tolist()), n_ngb)
     model = MODEL_NAMES.get(source, "mmc")
     meta = run_metadata(model, scenario, n_robots, None, None, p, n_ngb, init)
-    return Setup(model, karr, fractions, table, md_table(table[2], karr), meta)
+    md_rows = md_table(table[2], karr)
+    return Setup(scenario, n_robots, karr, fractions, table, md_rows, record_counts, meta)
 
 
-# :func:`new_setup`, memoised per argument set; as many as :func:`shared_table` keeps tables
-setup = SetupMemo(new_setup, kept=8)
+def run(s: Setup, n_runs: int, seed: int) -> Runs:
+    """uM-C: ``n_runs`` runs of one chain per robot, metrics M_d,k per step (mc None).
+
+    With ``record_counts`` the metadata holds ``counts``, an int array (runs, steps + 1,
+    chains, 3) of the zone counts.
+    """
+    scen, n = s.scenario, s.n_robots
+    states = kernel_states(seed, s.metadata["model"], n, scen.trajectory.kind, n_runs=n_runs)
+    steps = scen.n_steps
+    md = np.empty((n_runs, steps + 1, s.ks.size))
+    rec = np.empty((n_runs, steps + 1, n) if s.record_counts else (n_runs, 1, 1), np.int64)
+    for r in range(n_runs):
+        run_chains(
+            n, steps, s.fractions, s.table, s.md_rows, states[r], md[r], rec[r], s.record_counts
+        )
+    meta = with_run_fields(s.metadata, seed=seed, runs=n_runs)
+    if s.record_counts:
+        meta["counts"] = s.table[2][rec]
+    return Runs(None, md, s.ks, scen.dt, meta)
+
+
+def simulate(scenario: Scenario, n_robots: int, n_runs: int, seed: int, **options: Any) -> Result:
+    """uM-C's run set as tables: :func:`run` of :func:`setup` (whose keywords ``options`` are)."""
+    return result(run(setup(scenario, n_robots, **options), n_runs, seed))

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import functools
 import math
-from functools import partial
 from typing import Any, NamedTuple
 
 import numba as nb
@@ -25,15 +24,13 @@ import numpy as np
 
 from flockpipe.geometry import chain_start
 from flockpipe.indexing import ix
-from flockpipe.memo import SetupMemo
 from flockpipe.metrics import check_ks
-from flockpipe.models.base import Result, metrics_frame
+from flockpipe.models.base import Result, Runs, result, with_run_fields
 from flockpipe.models.canonical import (
     chain_probabilities,
     check_probabilities,
     md_from_counts,
     run_metadata,
-    with_run_fields,
 )
 from flockpipe.scenario import Scenario
 
@@ -259,53 +256,55 @@ def stationary_md(p, n_ngb: int, ks, md: str = "exact") -> np.ndarray:
 
 
 class Setup(NamedTuple):
-    """What a mean-field run needs besides the number of steps (:func:`simulate`)."""
+    """What a mean-field run needs (:func:`setup`)."""
 
-    p: np.ndarray
+    scenario: Scenario
+    p: np.ndarray  # (4,) p_R-F, p_F-R, p_F-A, p_A-F
     n_ngb: int
-    fractions: np.ndarray
-    ks: np.ndarray
-    terms: list[tuple]
-    metadata: dict[str, Any]
+    fractions: np.ndarray  # (3,) initial zone fractions
+    ks: np.ndarray  # (K,) checked k
+    terms: list[tuple]  # per k, the kernel's M_d terms (:func:`_kernel_terms`)
+    metadata: dict[str, Any]  # provenance, seed still None
 
 
-def simulate(
+def setup(
     scenario: Scenario,
     n_robots: int,
-    n_runs: int,
-    seed: int,
     source: str = "recorded",
     record_traj: bool = False,
     ks=None,
     init: str = "paper",
     md: str = "exact",
     **options: Any,
-) -> Result:
-    """Mean-field uM-C: one deterministic run (run 0) of expected M_d,k per step, mc NaN.
+) -> Setup:
+    """The checked probabilities, N_ngb, fractions, k and provenance of a mean-field run.
 
-    ``n_runs``, ``seed`` and ``record_traj`` are accepted and ignored (nothing is random); the
-    probabilities come from :func:`flockpipe.models.canonical.chain_probabilities` (``options``).
-    The expected counts of every step are in ``metadata["counts"]`` (steps + 1, 3).
-    The run's setup is memoised per argument set (:data:`setup`): a run takes microseconds, and
-    without the memo the setup's Python work took as long as the run.
+    ``record_traj`` is accepted and ignored (nothing is spatial); the probabilities come from
+    :func:`flockpipe.models.canonical.chain_probabilities` (``options``).
     """
-    s = setup(scenario, n_robots, source, init, md, scenario.ks if ks is None else ks, **options)
-    counts, out = _curves(s.p, s.n_ngb, s.fractions, scenario.n_steps, s.terms)
-    meta = with_run_fields(s.metadata, seed=seed, counts=counts)
-    return Result(metrics=partial(metrics_frame, None, out[None], s.ks, scenario.dt), metadata=meta)
-
-
-def new_setup(scenario: Scenario, n_robots: int, source: str, init: str, md: str, ks, **options):
-    """The checked probabilities, N_ngb, fractions, k and provenance (seed None) of a run."""
     _check_md(md)  # before the calibration is read
-    karr = check_ks(ks, n_robots)
+    karr = check_ks(scenario.ks if ks is None else ks, n_robots)
     p = chain_probabilities(scenario, n_robots, source, **options)
     n_ngb, fractions = chain_start(scenario, n_robots, init)
     terms = _kernel_terms(n_ngb, karr, md)
     meta = run_metadata(
         "meanfield", scenario, n_robots, None, 1, p, n_ngb, init, md=md, source=source
     )
-    return Setup(p, n_ngb, fractions, karr, terms, meta)
+    return Setup(scenario, p, n_ngb, fractions, karr, terms, meta)
 
 
-setup = SetupMemo(new_setup)  # :func:`new_setup`, memoised per argument set
+def run(s: Setup, n_runs: int, seed: int) -> Runs:
+    """Mean-field uM-C: one deterministic run (run 0) of expected M_d,k per step, mc None.
+
+    ``n_runs`` and ``seed`` are accepted and ignored (nothing is random); the expected counts
+    of every step are in ``metadata["counts"]`` (steps + 1, 3).
+    """
+    counts, out = _curves(s.p, s.n_ngb, s.fractions, s.scenario.n_steps, s.terms)
+    meta = with_run_fields(s.metadata, seed=seed, counts=counts)
+    return Runs(None, out[None], s.ks, s.scenario.dt, meta)
+
+
+def simulate(scenario: Scenario, n_robots: int, n_runs: int, seed: int, **options: Any) -> Result:
+    """The mean-field run as a table: :func:`run` of :func:`setup` (whose keywords ``options``
+    are)."""
+    return result(run(setup(scenario, n_robots, **options), n_runs, seed))

@@ -11,8 +11,9 @@ lattice of edge d(N) plus Gaussian noise (Section 5.2.2). Runs are batched in on
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from functools import partial
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numba as nb
 import numpy as np
@@ -21,7 +22,7 @@ from flockpipe.control import controller_step, to_body_frame
 from flockpipe.geometry import n_neighbours
 from flockpipe.kinematics import diff_drive_step
 from flockpipe.metrics import accumulate_knn, check_ks, nearest_distances
-from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
+from flockpipe.models.base import Result, Runs, provenance, result, with_run_fields
 from flockpipe.registry import names_by_option
 from flockpipe.rng import generator, kernel_states
 from flockpipe.scenario import Scenario
@@ -220,42 +221,42 @@ def draw_lattice_neighbours(
 # --- the model -----------------------------------------------------------------------------------
 
 
-def simulate(
+class Setup(NamedTuple):
+    """What the runs of a uM-R run set share (:func:`setup`)."""
+
+    scenario: Scenario
+    n_robots: int
+    draw: Callable[[np.random.Generator], np.ndarray]  # one run's neighbours (N_ngb, 2) [m]
+    record_traj: bool
+    ks: np.ndarray  # (K,) checked k, at most N_ngb + 1
+    metadata: dict[str, Any]  # provenance, seed and runs still None
+
+
+def setup(
     scenario: Scenario,
     n_robots: int,
-    n_runs: int,
-    seed: int,
     neighbourhood: str = "gmm",
     mixture: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
     spacing: tuple[float, int] | None = None,
     lattice_noise: float = 0.2,
     record_traj: bool = False,
     ks=None,
-) -> Result:
-    """uM-R: ``n_runs`` runs of the central robot among an averaged neighbourhood of a flock of N.
+) -> Setup:
+    """The averaged neighbourhood of a flock of N, its checked k and provenance (:func:`run`).
 
     ``mixture``: the GMM of the neighbours' body-frame positions at N, (weights (K,), means
     (K, 2) [m], covariances (K, 2, 2) [m^2]), needed for ``neighbourhood="gmm"``. ``spacing``:
     (d [m], N_ngb) of the lattice (eqs. 18-21), needed for ``"lattice"``; its sites are displaced
     by N(0, ``lattice_noise``^2) [m]. :func:`flockpipe.calibration.inputs.model_inputs` reads
-    both from their calibration tables. Run r draws its neighbours and its noise from the streams
-    (model, N, traj, r).
+    both from their calibration tables.
     """
     if neighbourhood not in MODEL_NAMES:
         raise ValueError(
             f"unknown neighbourhood {neighbourhood!r}; choose from {sorted(MODEL_NAMES)}"
         )
     model = MODEL_NAMES[neighbourhood]
-    traj = scenario.trajectory.kind
     min_distance = scenario.robot.diameter
-    meta = provenance(
-        model,
-        scenario,
-        n_robots,
-        seed,
-        n_runs,
-        motor_gain=scenario.motor_gain,
-    )
+    meta = provenance(model, scenario, n_robots, None, None, motor_gain=scenario.motor_gain)
     if neighbourhood == "gmm":
         if mixture is None:
             raise ValueError(
@@ -263,12 +264,16 @@ def simulate(
                 "(or --option gmm=PATH.parquet on the command line)"
             )
         weights, means, covs = (np.asarray(a, dtype=np.float64) for a in mixture)
-        chols = np.linalg.cholesky(covs)
         n_ngb = n_neighbours(n_robots, scenario.controller.D, scenario.sensing.range)
-
-        def draw(rng):
-            return draw_gmm_neighbours(rng, weights, means, chols, n_ngb, min_distance)
-
+        chols = np.linalg.cholesky(covs)
+        draw = partial(
+            draw_gmm_neighbours,
+            weights=weights,
+            means=means,
+            chols=chols,
+            n_ngb=n_ngb,
+            min_distance=min_distance,
+        )
         meta["n_components"] = int(weights.size)
     else:
         if spacing is None:
@@ -277,20 +282,34 @@ def simulate(
                 "(or --option lattice=PATH.parquet on the command line)"
             )
         d, n_ngb = float(spacing[0]), int(spacing[1])
-
-        def draw(rng):
-            return draw_lattice_neighbours(rng, d, n_ngb, lattice_noise, min_distance)
-
+        draw = partial(
+            draw_lattice_neighbours,
+            d=d,
+            n_ngb=n_ngb,
+            noise=lattice_noise,
+            min_distance=min_distance,
+        )
         meta.update(d=d, lattice_noise=lattice_noise)
     meta["n_ngb"] = n_ngb
-    neighbours = np.stack(
-        [draw(generator(seed, "place", model, n_robots, traj, run)) for run in range(n_runs)]
-    )
-    states = kernel_states(seed, model, n_robots, traj, n_runs=n_runs)
     karr = check_ks(scenario.ks if ks is None else ks, n_ngb + 1)
-    mc, md, poses = run_arrays(scenario, neighbours, states, record_traj, karr)
-    return Result(
-        metrics=partial(metrics_frame, mc, md, karr, scenario.dt),
-        traj=partial(traj_frame, poses) if record_traj else None,
-        metadata=meta,
+    return Setup(scenario, n_robots, draw, record_traj, karr, meta)
+
+
+def run(s: Setup, n_runs: int, seed: int) -> Runs:
+    """uM-R: ``n_runs`` runs of the central robot among its averaged neighbourhood.
+
+    Run r draws its neighbours and its noise from the streams (model, N, traj, r) of ``seed``.
+    """
+    model, n, traj = s.metadata["model"], s.n_robots, s.scenario.trajectory.kind
+    neighbours = np.stack(
+        [s.draw(generator(seed, "place", model, n, traj, r)) for r in range(n_runs)]
     )
+    states = kernel_states(seed, model, n, traj, n_runs=n_runs)
+    mc, md, poses = run_arrays(s.scenario, neighbours, states, s.record_traj, s.ks)
+    meta = with_run_fields(s.metadata, seed=seed, runs=n_runs)
+    return Runs(mc, md, s.ks, s.scenario.dt, meta, poses)
+
+
+def simulate(scenario: Scenario, n_robots: int, n_runs: int, seed: int, **options: Any) -> Result:
+    """uM-R's run set as tables: :func:`run` of :func:`setup` (whose keywords ``options`` are)."""
+    return result(run(setup(scenario, n_robots, **options), n_runs, seed))

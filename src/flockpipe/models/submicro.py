@@ -26,8 +26,7 @@ import multiprocessing
 from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, replace
-from functools import partial
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numba as nb
 import numpy as np
@@ -38,7 +37,7 @@ from flockpipe.control import controller_step, migration_vector
 from flockpipe.io import register_schema
 from flockpipe.kinematics import diff_drive_step, wrap_angle
 from flockpipe.metrics import check_ks, flock_metrics, pairwise_d2
-from flockpipe.models.base import Result, metrics_frame, provenance, traj_frame
+from flockpipe.models.base import Result, Runs, provenance, result, with_run_fields
 from flockpipe.registry import names_by_option
 from flockpipe.rng import kernel_states
 from flockpipe.scenario import Robot, Scenario, initial_poses, reference_state
@@ -368,13 +367,6 @@ def _kin_advance(x, y, th, setpoint, cmd, p):
 # --- runs ----------------------------------------------------------------------------------------
 
 
-@dataclass
-class SubmicroResult(Result):
-    """A sub-uM result: metrics, trajectories, metadata and the per-period calibration log."""
-
-    log: pd.DataFrame | None = None
-
-
 @dataclass(frozen=True)
 class _Job:
     """Everything one run needs (picklable, so runs can go to worker processes)."""
@@ -586,11 +578,22 @@ def _each_run(outs: Iterable[tuple], progress: Callable[[], object] | None) -> l
     return done
 
 
-def simulate(
+class Setup(NamedTuple):
+    """What the runs of a sub-uM run set share (:func:`setup`)."""
+
+    scenario: Scenario
+    n_robots: int
+    mode: str
+    ks: np.ndarray  # (K,) checked k; empty for a single robot
+    record_traj: bool
+    physics: Physics
+    native_step: bool
+    metadata: dict[str, Any]  # provenance, seed and runs still None
+
+
+def setup(
     scenario: Scenario,
     n_robots: int,
-    n_runs: int,
-    seed: int,
     mode: str = "full",
     record_traj: bool = True,
     ks=None,
@@ -599,30 +602,17 @@ def simulate(
     wheel_kv: float = Physics.wheel_kv,
     wheel_torque: float = Physics.wheel_torque,
     contact_timeconst: float = Physics.contact_timeconst,
-    processes: int = 1,
     native_step: bool = True,
-    progress: Callable[[], object] | None = None,
-) -> SubmicroResult:
-    """sub-uM: ``n_runs`` independent runs of ``n_robots`` Khepera IV robots (``mode`` full or kin).
+) -> Setup:
+    """The checked mode, k and :class:`Physics` settings and the provenance of a sub-uM run set.
 
-    Run r draws its placement and its sensor noise from the streams (model, N, traj, r) of
-    ``seed``; ``processes > 1`` spreads runs over worker processes with identical results.
     The keyword arguments after ``ks`` are the :class:`Physics` settings (config ``submicro``).
     ``native_step=False`` steps MuJoCo from Python instead of the jitted loop (same numbers).
-    ``progress``, when given, is called once per finished run, in run order (a progress bar:
-    it sees no state and changes no number).
     """
     if mode not in MODES:
         raise ValueError(f"unknown sub-uM mode {mode!r}; choose from {sorted(MODES)}")
-    model = MODES[mode]
-    traj = scenario.trajectory.kind
-    karr = (
-        check_ks(scenario.ks if ks is None else ks, n_robots)
-        if n_robots > 1
-        else np.zeros(0, np.int64)
-    )
-    poses0 = initial_poses(seed, traj, n_robots, n_runs, scenario.robot.diameter)
-    states = kernel_states(seed, model, n_robots, traj, n_runs=n_runs)
+    karr = scenario.ks if ks is None else ks
+    karr = check_ks(karr, n_robots) if n_robots > 1 else np.zeros(0, np.int64)
     physics = Physics(
         float(physics_timestep),
         float(floor_friction),
@@ -630,8 +620,30 @@ def simulate(
         float(wheel_torque),
         float(contact_timeconst),
     )
+    meta = provenance(MODES[mode], scenario, n_robots, None, None, mode=mode, **asdict(physics))
+    return Setup(scenario, n_robots, mode, karr, record_traj, physics, native_step, meta)
+
+
+def run(
+    s: Setup,
+    n_runs: int,
+    seed: int,
+    processes: int = 1,
+    progress: Callable[[], object] | None = None,
+) -> Runs:
+    """sub-uM: ``n_runs`` independent runs of ``n_robots`` Khepera IV robots.
+
+    Run r draws its placement and its sensor noise from the streams (model, N, traj, r) of
+    ``seed``; ``processes > 1`` spreads runs over worker processes with identical results.
+    ``progress``, when given, is called once per finished run, in run order (a progress bar:
+    it sees no state and changes no number). The log is (R, S, len(LOG_COLUMNS)).
+    """
+    scen, n, model = s.scenario, s.n_robots, s.metadata["model"]
+    traj = scen.trajectory.kind
+    poses0 = initial_poses(seed, traj, n, n_runs, scen.robot.diameter)
+    states = kernel_states(seed, model, n, traj, n_runs=n_runs)
     jobs = [
-        _Job(mode, scenario, poses0[r], states[r], karr, record_traj, physics, native_step)
+        _Job(s.mode, scen, poses0[r], states[r], s.ks, s.record_traj, s.physics, s.native_step)
         for r in range(n_runs)
     ]
     if processes > 1 and n_runs > 1:
@@ -642,11 +654,21 @@ def simulate(
         outs = _each_run(map(_run_one, jobs), progress)
     mc = np.stack([o[0] for o in outs])
     md = np.stack([o[1] for o in outs])
-    logs = np.stack([o[3] for o in outs])
-    meta = provenance(model, scenario, n_robots, seed, n_runs, mode=mode, **asdict(physics))
-    return SubmicroResult(
-        metrics=partial(metrics_frame, mc, md, karr, scenario.dt),
-        traj=partial(traj_frame, np.stack([o[2] for o in outs])) if record_traj else None,
-        metadata=meta,
-        log=log_frame(logs),
-    )
+    poses = np.stack([o[2] for o in outs]) if s.record_traj else None
+    meta = with_run_fields(s.metadata, seed=seed, runs=n_runs)
+    return Runs(mc, md, s.ks, scen.dt, meta, poses, np.stack([o[3] for o in outs]))
+
+
+def simulate(
+    scenario: Scenario,
+    n_robots: int,
+    n_runs: int,
+    seed: int,
+    processes: int = 1,
+    progress: Callable[[], object] | None = None,
+    **options: Any,
+) -> Result:
+    """sub-uM's run set as tables, its calibration log included: :func:`run` of :func:`setup`
+    (whose keywords ``options`` are; ``processes`` and ``progress`` are :func:`run`'s)."""
+    runs = run(setup(scenario, n_robots, **options), n_runs, seed, processes, progress)
+    return replace(result(runs), log=log_frame(runs.log))
