@@ -1,4 +1,5 @@
-"""What every model returns, and the conversion of its arrays into the artifact tables."""
+"""What every model returns: its runs as arrays (:class:`Runs`), the artifact tables they become
+(:class:`Result`), and the provenance both carry."""
 
 from __future__ import annotations
 
