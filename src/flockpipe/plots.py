@@ -540,3 +540,84 @@ def figure_gmm(
     ax.set_title(f"{title}: N = {n}, {label}, K = {k} (silhouette {score:.2f})", fontsize=9)
     fig.tight_layout()
     return fig
+
+
+# One marker per registry model (its colour is the registry's), for figures that show every model.
+_MARKERS = ("o", "s", "^", "v", "D", "P", "X", "*", "h", "<", ">", "p")
+
+
+def model_style(name: str) -> dict:
+    """Colour (``tab10`` index of the registry record) and marker (by registry position) of
+    model ``name``: one distinct pair per model."""
+    names = list(registry.MODELS)
+    palette = plt.get_cmap("tab10").colors
+    return {
+        "color": palette[registry.MODELS[name].colour],
+        "marker": _MARKERS[names.index(name) % len(_MARKERS)],
+    }
+
+
+def figure_cost_accuracy(points: pd.DataFrame) -> plt.Figure:
+    """The cost-accuracy map (Section 6): each model's speed-up (log x) against its error.
+
+    ``points`` is the table of :func:`flockpipe.costmap.cost_accuracy_points` (model, n, metric,
+    reference, speedup, error, on_front). One row of panels per metric and reference (errors
+    against sub-µM, then against µM-A), one column per N; the y axis is shared along a row.
+    Points on the Pareto front are ringed in black and joined by a dashed line, from the slowest
+    to the fastest. Points without a measured speed-up are left out.
+    """
+    points = points.dropna(subset=["speedup", "error"])
+    refs = list(dict.fromkeys(points["reference"]))
+    panels = [
+        (metric, ref)
+        for metric in ("mc", "md")
+        for ref in refs
+        if ((points["metric"] == metric) & (points["reference"] == ref)).any()
+    ]
+    ns = sorted(points["n"].unique())
+    fig, axes = plt.subplots(
+        max(1, len(panels)),
+        max(1, len(ns)),
+        figsize=(2.9 * max(1, len(ns)) + 0.4, 2.5 * max(1, len(panels)) + 0.9),
+        sharex=True,
+        sharey="row",
+        squeeze=False,
+    )
+    seen: dict[str, plt.Artist] = {}
+    for row, (metric, ref) in enumerate(panels):
+        for col, n in enumerate(ns):
+            ax = axes[row, col]
+            sub = points[(points["metric"] == metric) & (points["reference"] == ref)]
+            sub = sub[sub["n"] == n]
+            front = sub[sub["on_front"]].sort_values("speedup")
+            ax.plot(front["speedup"], front["error"], "--", color="0.35", lw=1, zorder=1)
+            for r in sub.itertuples():
+                style = model_style(r.model)
+                art = ax.scatter(r.speedup, r.error, s=36, zorder=3, **style)
+                seen.setdefault(r.model, art)
+            ax.scatter(
+                front["speedup"], front["error"], s=110, facecolors="none", edgecolors="k",
+                linewidths=1.0, zorder=2,
+            )  # fmt: skip
+            ax.set_xscale("log")
+            if row == 0:
+                ax.set_title(f"N = {n}")
+            if row == len(panels) - 1:
+                ax.set_xlabel("speed-up (Table 3)")
+            if col == 0:
+                name = METRIC_LABELS[metric].split(" [")[0]
+                unit = " [m]" if metric == "mc" else ""
+                ax.set_ylabel(f"|error| of {name}{unit}\nagainst {registry.label(ref)}")
+        top = points.loc[(points["metric"] == metric) & (points["reference"] == ref), "error"].max()
+        top = top if top > 0 else 1.0
+        axes[row, 0].set_ylim(-0.04 * top, 1.08 * top)  # the row shares it; anchors at 0 show
+    by_level = sorted(registry.MODELS.values(), key=lambda m: m.level)
+    handles = [seen[m.name] for m in by_level if m.name in seen]
+    labels = [m.label for m in by_level if m.name in seen]
+    ring = plt.Line2D([], [], ls="--", color="0.35", marker="o", mfc="none", mec="k", ms=9)
+    fig.legend(
+        [*handles, ring], [*labels, "Pareto front"], loc="lower center",
+        ncol=min(len(labels) + 1, 5), fontsize=8, frameon=False,
+    )  # fmt: skip
+    fig.tight_layout(rect=(0, 0.6 / fig.get_figheight(), 1, 1))
+    return fig
