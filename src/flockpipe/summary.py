@@ -79,6 +79,9 @@ class Inputs:
     traj: str = "eight"
     k: int = 3
     extra_tables: Mapping[str, pd.DataFrame] | None = None
+    cost_accuracy: str | None = None
+    """The cost-accuracy map's section (Markdown, flockpipe.costmap.summary_section), printed
+    after Table 3; None leaves it out."""
 
     @property
     def tolerance(self) -> Mapping[str, float]:
@@ -1140,6 +1143,8 @@ def build_summary(inp: Inputs) -> str:
     )
     out.append("## Table 3: speed-ups (one run, one thread, JIT excluded)\n")
     out.append(table3_markdown(inp.speedups))
+    if inp.cost_accuracy:
+        out.append(inp.cost_accuracy)
     for name, table in (inp.extra_tables or {}).items():
         out.append(f"## {name}\n")
         out.append(markdown_table(tidy_table(table)))

@@ -126,3 +126,35 @@ rule cohesion:
         link=config["sensing"]["range"],
     script:
         "../scripts/cohesion.py"
+
+
+rule cost_accuracy:
+    """The cost-accuracy map (Section 6): every model at its Table 3 speed-up against its error
+    (stats.compare's abs_error at the main trajectory and k) against sub-uM and, for the models
+    calibrated on uM-A, against uM-A, per N and metric, with the Pareto front marked."""
+    input:
+        runs=run_summaries(),
+        speedups="results/speedups.parquet",
+    output:
+        table="results/stats/cost_accuracy.parquet",
+        csv=report(
+            "results/tables/cost_accuracy.csv",
+            caption="../report/cost_accuracy_table.rst",
+            category="Tables",
+        ),
+        png=report(
+            f"{FIGDIR}/cost_accuracy.png",
+            caption="../report/cost_accuracy.rst",
+            category="Figures",
+            subcategory="Comparisons",
+        ),
+        svg=f"{FIGDIR}/cost_accuracy.svg",
+    log:
+        "logs/cost_accuracy/cost_accuracy.log",
+    conda:
+        CONDA_ENV
+    params:
+        traj=MAIN_TRAJ,
+        k=MAIN_K,
+    script:
+        "../scripts/cost_accuracy.py"

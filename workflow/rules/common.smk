@@ -200,6 +200,10 @@ def final_outputs():
         # statistics, cohesion, sensitivity, Table 3 (Sections 3.2, 6)
         "results/stats/model_errors.parquet",
         "results/stats/cohesion.parquet",
+        # the cost-accuracy map (Section 6)
+        "results/stats/cost_accuracy.parquet",
+        "results/tables/cost_accuracy.csv",
+        *figure_paths("cost_accuracy"),
         "results/tables/mann_whitney_kinematics.csv",
         "results/tables/sensitivity.csv",
         "results/tables/table3_speedups.md",

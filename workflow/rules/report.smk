@@ -27,6 +27,7 @@ rule summary:
         kinematics="results/stats/kinematics_test.parquet",
         sensitivity="results/stats/sensitivity.parquet",
         speedups="results/speedups.parquet",
+        cost_accuracy="results/stats/cost_accuracy.parquet",
         tables=list(SUMMARY_TABLES.values()),
     output:
         report(

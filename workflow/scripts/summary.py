@@ -6,6 +6,7 @@ import pandas as pd
 
 import flockpipe.speedups  # noqa: F401  (registers the speedups table kind)
 import flockpipe.stats  # noqa: F401  (registers the comparison table kind)
+from flockpipe.costmap import summary_section
 from flockpipe.io import read_table
 from flockpipe.jobs import job
 from flockpipe.summary import Inputs, build_summary
@@ -29,6 +30,9 @@ with job(sm.log[0]):
         tol=dict(p.tol),
         traj=p.traj,
         k=p.k,
+        cost_accuracy=summary_section(
+            read_table(sm.input.cost_accuracy, "cost_accuracy"), traj=p.traj, k=p.k
+        ),
         extra_tables={
             name: any_table(path) for name, path in zip(p.table_names, sm.input.tables, strict=True)
         },
