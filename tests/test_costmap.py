@@ -5,8 +5,9 @@ import numpy as np
 import pandas as pd
 import pytest
 from synthetic_runs import per_run_table
+from test_summary import every_model_inputs
 
-from flockpipe import costmap, plots, stats
+from flockpipe import costmap, plots, stats, summary
 
 # Hand-computed: (speed-up, error) and whether each is on the front.
 HAND = [
@@ -151,3 +152,12 @@ def test_no_points_without_runs():
     points = costmap.cost_accuracy_points(empty, speed, traj="eight", k=3)
     assert points.empty and list(points.columns) == list(costmap.COST_ACCURACY_COLUMNS)
     assert "_not available_" in costmap.summary_section(points, "eight", 3)
+
+
+def test_summary_prints_the_section_after_table3_and_only_when_given(points):
+    section = costmap.summary_section(points, traj="eight", k=3)
+    text = summary.build_summary(every_model_inputs(cost_accuracy=section))
+    assert (
+        text.index("## Table 3") < text.index("## Cost-accuracy map") < text.index("## Section 6")
+    )
+    assert "## Cost-accuracy map" not in summary.build_summary(every_model_inputs())

@@ -133,7 +133,7 @@ EXPECTED: dict[str, tuple | str] = {
         [2],
         SCENARIO_READERS
         | {"calibration_effect", "figure_kinematics", "figure_mmc", "figure_mmr"}
-        | {"figure_models", "model_statistics", "summary"},
+        | {"figure_models", "model_statistics", "summary", "cost_accuracy"},
     ),
     "metrics.sensitivity.n_robots": "must be one of experiment.n_robots [4, 10] and exceed "
     "max(metrics.sensitivity.k) = 5",

@@ -9,7 +9,9 @@ import pandas as pd
 import pytest
 import yaml
 
+from flockpipe.costmap import pareto_front
 from flockpipe.io import read_metadata, read_table
+from flockpipe.registry import MODELS
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -42,16 +44,66 @@ def test_snakefmt_check():
     run(["snakefmt", "--check", "."])
 
 
-def test_dry_run_of_the_full_paper_dag(tmp_path):
-    out = run(
-        [*SNAKEMAKE, "-n", "all", "--directory", str(tmp_path), "-s", str(ROOT / "Snakefile")]
-    )
-    text = out.stdout + out.stderr
+@pytest.fixture(scope="module")
+def paper_dry_run(tmp_path_factory) -> str:
+    """What `snakemake -n all` prints for the paper config in an empty directory."""
+    work = tmp_path_factory.mktemp("dry")
+    out = run([*SNAKEMAKE, "-n", "all", "--directory", str(work), "-s", str(ROOT / "Snakefile")])
+    return out.stdout + out.stderr
+
+
+def test_dry_run_of_the_full_paper_dag(paper_dry_run):
+    text = paper_dry_run
     assert "simulate_mma" in text
     # every N and trajectory of the paper config is in the DAG
     cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     for n in cfg["experiment"]["n_robots"]:
         assert f"N{n}.metrics.parquet" in text
+
+
+def test_cost_accuracy_map_is_in_the_dag_of_all(paper_dry_run):
+    """`all` makes the cost-accuracy map, after Table 3 and the per-run summaries, and the
+    summary reads its table."""
+    jobs = paper_dry_run.split("\n\n")
+    (job,) = [j for j in jobs if "rule cost_accuracy:" in j]
+    (target,) = [j for j in jobs if "rule all:" in j]
+    for path in (
+        "results/stats/cost_accuracy.parquet",
+        "results/tables/cost_accuracy.csv",
+        "results/figures/cost_accuracy.png",
+        "results/figures/cost_accuracy.svg",
+    ):
+        assert path in job and path in target
+    assert "results/speedups.parquet" in job and "results/summary/mmc-recorded.runs" in job
+    (summary,) = [j for j in jobs if "rule summary:" in j]
+    assert "results/stats/cost_accuracy.parquet" in summary
+
+
+def test_small_run_writes_the_cost_accuracy_map(small_run):
+    """The map's table holds every model against sub-uM and the uM-A-calibrated ones through
+    uM-A, with the model_errors rows' abs_error and a front recomputed as stored."""
+    table = read_table(small_run / "results/stats/cost_accuracy.parquet", "cost_accuracy")
+    csv = pd.read_csv(small_run / "results/tables/cost_accuracy.csv")
+    pd.testing.assert_frame_equal(table, csv, check_dtype=False)
+    for ext in ("png", "svg"):
+        assert (small_run / f"results/figures/cost_accuracy.{ext}").stat().st_size > 10_000
+    cfg = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())
+    assert set(table["n"]) == set(cfg["experiment"]["n_robots"])
+    assert set(table.loc[table["reference"] == "submicro", "model"]) == set(MODELS)
+    through = {"mma", "mmr-gmm", "mmr-lattice", "mmc-recorded", "mmc-geometric", "meanfield"}
+    assert set(table.loc[table["reference"] == "mma", "model"]) == through
+    assert table["speedup"].gt(0).all() and table["error"].ge(0).all()
+    errors = read_table(small_run / "results/stats/model_errors.parquet", "comparison")
+    meta = read_metadata(small_run / "results/stats/cost_accuracy.parquet")
+    errors = errors[(errors["traj"] == meta["traj"]) & (errors["k"] == meta["k"])]
+    keys = ["model", "reference", "n", "metric"]
+    both = table.merge(errors[[*keys, "abs_error"]], on=keys)
+    assert len(both) == len(errors) and (both["error"] == both["abs_error"]).all()
+    for _, group in table.groupby(["n", "metric", "reference"]):
+        assert group["on_front"].tolist() == pareto_front(group["speedup"], group["error"]).tolist()
+    report = (small_run / "results/summary.md").read_text()
+    assert "## Cost-accuracy map (Section 6)" in report
+    assert report.index("## Cost-accuracy map") > report.index("## Table 3")
 
 
 def test_small_real_run_writes_valid_artifacts(small_run):
