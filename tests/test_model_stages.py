@@ -55,16 +55,17 @@ def test_simulate_is_the_run_of_its_setup(name):
 
 
 @pytest.mark.parametrize("name", ["mma", "mmc-recorded", "meanfield", "mmr-gmm"])
-def test_a_run_sets_metadata_is_its_own(name):
-    """Editing one run set's metadata (its parameters, its probabilities) reaches neither the
+def test_a_results_metadata_is_its_own(name):
+    """Editing one result's metadata (its parameters, its probabilities) reaches neither the
     setup nor the next run set of it."""
     setup, run = model_stages(name)
     prepared = setup(SCEN, N, **WARM_OPTIONS.get(name, {}))
-    meta = run(prepared, 1, SEED).metadata
+    meta = result(run(prepared, 1, SEED)).metadata
     meta["params"]["robot.axle_length"] = -1.0
     if "p" in meta:
         meta["p"][0] = -1.0
-    again = run(prepared, 1, SEED).metadata
+    assert prepared.metadata["params"]["robot.axle_length"] == SCEN.robot.axle_length
+    again = result(run(prepared, 1, SEED)).metadata
     assert again["params"]["robot.axle_length"] == SCEN.robot.axle_length
     assert "p" not in again or again["p"][0] == WARM_OPTIONS[name]["p"][0]
 

@@ -37,7 +37,7 @@ class Runs(NamedTuple):
     md: np.ndarray  # (R, S + 1, K) M_d,k per step (eq. 4)
     ks: np.ndarray  # (K,) the k of the metrics
     dt: float  # control period T [s]
-    metadata: dict[str, Any]  # provenance (:func:`provenance`)
+    metadata: dict[str, Any]  # provenance (:func:`provenance`); nested values the setup's
     poses: np.ndarray | None = None  # (R, S + 1, N, 3) of (x [m], y [m], theta [rad])
     log: np.ndarray | None = None  # sub-uM only
 
@@ -48,7 +48,7 @@ def result(runs: Runs) -> Result:
     return Result(
         metrics=metrics_frame(runs.mc, runs.md, runs.ks, runs.dt),
         traj=None if runs.poses is None else traj_frame(runs.poses),
-        metadata=runs.metadata,
+        metadata=detached(runs.metadata),
     )
 
 
@@ -118,9 +118,14 @@ def provenance(
 def with_run_fields(metadata: dict[str, Any], **fields: Any) -> dict[str, Any]:
     """A run set's provenance: its setup's (seed and runs None) with this run set's ``fields``.
 
-    The lists and dicts of ``metadata`` are copied, so a caller's edit of one run set's
-    metadata reaches neither the setup nor another run set of it.
+    A shallow copy: its lists and dicts (the parameters, the probabilities) are still the
+    setup's, so that a microsecond run does not copy them; :func:`result` copies them before
+    the metadata leaves the model.
     """
-    out = {k: v.copy() if isinstance(v, (list, dict)) else v for k, v in metadata.items()}
-    out.update(fields)
-    return out
+    return {**metadata, **fields}
+
+
+def detached(metadata: dict[str, Any]) -> dict[str, Any]:
+    """A copy of ``metadata`` whose lists and dicts are copies too, so a caller's edit of one
+    run set's metadata reaches neither the setup nor another run set of it."""
+    return {k: v.copy() if isinstance(v, (list, dict)) else v for k, v in metadata.items()}
