@@ -99,6 +99,148 @@ def test_section6_claims_concern_the_gmm_and_recorded_variants():
             assert not {"mmr-lattice", "mmc-geometric", "meanfield"} & set(c.models), c.name
 
 
+# The text cells of each claim's row in results/summary.md: the section its sentence stands in,
+# the sentence as the paper prints it (its math as text, µM-A for $\mu M-A$), the models by
+# their labels and the two criteria. docs/conclusions.md gives the same sections and sentences.
+CLAIM_TEXT = {
+    "kinematics-significant": (
+        "3.2",
+        "“the impact of accurately simulating kinematics for this case study is statistically "
+        "significant, [...] even though the discrepancy between the submicroscopic model and µM-A "
+        "is larger than this difference”",
+        "µM-A, µM-A (no kin), sub-µM",
+        "µM-A with vs without kinematics: Mann-Whitney p < alpha on M_c at one N at least",
+        "|µM-A (no kin) - µM-A| < |µM-A - sub-µM| on M_c for most N",
+    ),
+    "kinematics-cost": (
+        "3.2",
+        "“the kinematics could be omitted, resulting in a ~25% reduction of the computational "
+        "cost in our implementation”",
+        "µM-A, µM-A (no kin)",
+        "mean over N of 1 - t(no kin)/t(kin) > 0",
+        "that mean within 15-35 %",
+    ),
+    "mma-matches": (
+        "6",
+        "“the µM-A matches well with the submicroscopic simulator for both metrics”",
+        "µM-A, sub-µM",
+        "on M_c and M_d, µM-A's mean moves from the smallest to the largest N as sub-µM's",
+        "|µM-A - sub-µM| within the tolerance at every N, on M_c and M_d",
+    ),
+    "calibrated-match": (
+        "6",
+        "“both calibrated models, µM-R and µM-C, closely match the calibration baseline”",
+        "µM-R (GMM), µM-C (recorded), µM-A",
+        "µM-R (GMM) on M_c and M_d, µM-C (recorded) on M_d: mean moves from the smallest to the "
+        "largest N as µM-A's",
+        "|model - µM-A| within the tolerance at every N",
+    ),
+    "geometric-similar": (
+        "4.2.1, 5.2.2, 6",
+        "“using geometrical reasoning results in similar performances”",
+        "µM-R (lattice), µM-C (geometric), µM-A",
+        "µM-R (lattice) on M_c (Figure 13), µM-C (geometric) on M_d (Figure 8): mean moves from "
+        "the smallest to the largest N as µM-A's",
+        "|model - µM-A| within the tolerance at every N",
+    ),
+    "mmr-precision": (
+        "6",
+        "“µM-R includes a significant standard deviation” … "
+        "“µM-R has the highest standard deviation”",
+        "µM-R (GMM), sub-µM, µM-A, µM-C (recorded)",
+        "µM-R (GMM)'s std over runs above each other Figure 14 model's in most (N, metric) cases",
+        "its variance above the widest rival's, one-sided F-test p < alpha, in most cases",
+    ),
+    "submicro-scales-badly": (
+        "6",
+        "“as soon as robot numbers increase, a submicroscopic simulation cannot provide a high "
+        "amount of speedup”",
+        "sub-µM",
+        "sub-µM's speed-up at the largest N below that at the smallest",
+        "below x 10 (one order of magnitude) for most N above the smallest",
+    ),
+    "kinematic-mode-gain": (
+        "6",
+        "“When using kinematic mode instead of full physics, a slight computational gain can be "
+        "observed.”",
+        "sub-µM (kin), sub-µM",
+        "sub-µM (kin) faster than sub-µM for most N",
+        "less than 1.5x faster for most N",
+    ),
+    "mma-one-order": (
+        "6",
+        "“Using a custom µM-A results in an increased speedup by one order of magnitude”",
+        "µM-A, sub-µM",
+        "µM-A faster than sub-µM for most N",
+        "µM-A / sub-µM speed-up in 10^0.5-10^1.5 for most N",
+    ),
+    "mmr-further": (
+        "6",
+        "“with µM-R increasing it further with an even more significant impact for larger "
+        "numbers of robots”",
+        "µM-R (GMM), µM-A",
+        "µM-R (GMM) faster than µM-A for most N",
+        "µM-R (GMM) / µM-A speed-up larger at the largest N than at the smallest",
+    ),
+    "mmc-four-orders": (
+        "6",
+        "“The most extreme speedups of four orders of magnitude are achieved by the µM-C.”",
+        "µM-C (recorded), sub-µM, sub-µM (kin), µM-A, µM-R (GMM)",
+        "µM-C (recorded) has the largest speed-up of Table 3's models for most N",
+        "its speed-up in 10^3.5-10^4.5 for most N",
+    ),
+    "k-sensitivity": (
+        "6",
+        "“No significant impact on the accuracy of the modeling can be observed, with the "
+        "exception of µM-R.”",
+        "µM-R (GMM), µM-A, µM-C (recorded)",
+        "at the sensitivity N, µM-R (GMM)'s |error| grows from the smallest to the largest k "
+        "more than µM-A's and µM-C (recorded)'s, in most (N, metric) cases",
+        "µM-A's and µM-C (recorded)'s growth within the tolerance, µM-R (GMM)'s beyond it, in "
+        "most cases",
+    ),
+    "meanfield": (
+        "6 (not derived there)",
+        "“Given the linearity of the µM-C model in our scenario, a macroscopic version of it can "
+        "be derived easily.”",
+        "mean field, µM-C (recorded)",
+        "on M_d, the mean field's mean moves from the smallest to the largest N as µM-C "
+        "(recorded)'s",
+        "|mean field - µM-C (recorded)| within the M_d tolerance at every N",
+    ),
+    "lattice-md": (
+        "5.2.2 (M_c only there)",
+        "“Figure 13 shows the resulting performance for µM-R using a Gaussian noise with σ = 0.2 "
+        "in comparison to µM-A”",
+        "µM-R (lattice), µM-A",
+        "on M_d, µM-R (lattice)'s mean moves from the smallest to the largest N as µM-A's",
+        "|µM-R (lattice) - µM-A| within the M_d tolerance at every N",
+    ),
+}
+
+
+@pytest.mark.parametrize("name", CLAIM_NAMES + BEYOND_NAMES)
+def test_a_claims_row_states_its_section_sentence_models_and_criteria(name):
+    """The section, the quoted sentence, the models and both criteria of a claim's row (in
+    results/summary.md, whatever its verdict) are the ones of CLAIM_TEXT."""
+    claim_list = summary.claims() if name in CLAIM_NAMES else summary.beyond_the_paper()
+    rows = summary.judged(claim_inputs(), claim_list)
+    row = rows.iloc[[c.name for c in claim_list].index(name)]
+    assert tuple(row[list(summary.CLAIM_COLUMNS[:5])]) == CLAIM_TEXT[name]
+
+
+def test_the_criteria_state_the_thresholds_their_tests_use():
+    """The numbers in the criteria text are the constants the measures compare with."""
+    text = {c.name: f"{c.direction} / {c.magnitude}" for c in summary.claims()}
+    low, high = summary.SAVING_WITHOUT_KINEMATICS
+    assert f"within {100 * low:.0f}-{100 * high:.0f} %" in text["kinematics-cost"]
+    assert f"less than {summary.SLIGHT_GAIN}x faster" in text["kinematic-mode-gain"]
+    assert f"below x {summary.HIGH_SPEEDUP:.0f} " in text["submicro-scales-badly"]
+    for name, orders in (("mma-one-order", 1), ("mmc-four-orders", 4)):
+        lo, hi = (f"10^{np.log10(b):g}" for b in summary.orders_of_magnitude(orders))
+        assert f"in {lo}-{hi} for most N" in text[name]
+
+
 # --- the paper's own evidence passes each criterion it reports -------------------------------
 
 SPEED_CLAIMS = [
