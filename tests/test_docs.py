@@ -1,6 +1,7 @@
 """The documentation holds: the small-study overlay of the README is a valid config whose DAG
 builds with the documented command, every relative link of README.md and docs/*.md leads to a
-file (and heading) that exists, and the repository points at nothing outside itself."""
+file (and heading) that exists, the repository points at nothing outside itself, and
+docs/conclusions.md quotes the sentences and sections that results/summary.md judges."""
 
 import re
 import subprocess
@@ -110,3 +111,38 @@ def test_no_tracked_file_points_outside_the_repository():
             continue
         found += [f"{name}: {word}" for word in FOREIGN if word in text]
     assert not found, found
+
+
+def doc_table_rows(path: Path, first_cell: str) -> dict[str, list[str]]:
+    """The rows of the Markdown tables of ``path`` whose header starts with ``first_cell``,
+    keyed by their first cell (a cell boundary is a '|' not escaped by a backslash)."""
+    rows, inside = {}, False
+    for line in path.read_text().splitlines():
+        if not line.startswith("|"):
+            inside = False
+            continue
+        cells = [c.strip() for c in re.split(r"(?<!\\)\|", line)[1:-1]]
+        if cells[0] == first_cell:
+            inside = True
+        elif inside and set(cells[0]) != {"-"}:
+            rows[cells[0]] = cells
+    return rows
+
+
+def test_docs_conclusions_quote_the_claims_the_summary_judges():
+    """docs/conclusions.md lists every claim of summary.claims() (and every result beyond the
+    paper) with the section and the sentences that summary.py quotes."""
+    from flockpipe import summary
+
+    def quoted(claim) -> str:
+        return " … ".join(f'"{q}"' for q in claim.quote)
+
+    doc = ROOT / "docs" / "conclusions.md"
+    claims = doc_table_rows(doc, "claim")
+    assert list(claims) == [c.name for c in summary.claims()]
+    for c in summary.claims():
+        assert claims[c.name][1:3] == [c.section, quoted(c)], c.name
+    beyond = doc_table_rows(doc, "result")
+    assert list(beyond) == [c.name for c in summary.beyond_the_paper()]
+    for c in summary.beyond_the_paper():
+        assert beyond[c.name][1].startswith(quoted(c)), c.name
