@@ -14,7 +14,7 @@ from flockpipe.calibration.inputs import (
 )
 from flockpipe.calibration.neighbourhood import lattice_spacing
 from flockpipe.calibration.sysid import GAMMA_NAMES
-from flockpipe.io import write_table
+from flockpipe.io import SCHEMAS, ArtifactError, write_table
 from flockpipe.scenario import Scenario
 
 SCEN = Scenario()
@@ -38,6 +38,19 @@ def test_lattice_row_of_n_and_a_missing_n():
     assert model_inputs(SCEN, 4, lattice=lat) == {"spacing": (0.55, 3)}
     with pytest.raises(ValueError, match="^the lattice table has no row for N = 20$"):
         lattice_row(lat, 20)
+
+
+def test_lattice_row_reads_a_lattice_artifact_and_refuses_another_kind(tmp_path):
+    """A path is read as a ``lattice`` table: its row of N, and a file written as another kind
+    (with lattice columns) is refused by its recorded kind."""
+    lat = pd.DataFrame({"n": [4, 10], "n_ngb": [3, 9], "d": [0.55, 0.61], "residual": [0.0, 0.0]})
+    path = write_table(lat, tmp_path / "lattice.parquet", "lattice")
+    assert lattice_row(path, 10) == (0.61, 9)
+    assert model_inputs(SCEN, 4, lattice=str(path)) == {"spacing": (0.55, 3)}
+    gmm_columns = {c: 0 for c in SCHEMAS["gmm"] if c not in lat} | {"traj": "eight"}
+    other = write_table(lat.assign(**gmm_columns), tmp_path / "gmm.parquet", "gmm")
+    with pytest.raises(ArtifactError, match="is a 'gmm' table, expected 'lattice'"):
+        lattice_row(other, 4)
 
 
 def test_solved_spacing_is_the_fixed_point_of_eqs_18_to_21():
