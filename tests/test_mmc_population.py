@@ -85,8 +85,21 @@ def test_chains_on_the_recorded_probabilities_hold_the_populations_mean_counts(s
 def test_stationary_counts_by_hand():
     # pi_R : pi_F : pi_A = p_FR / p_RF : 1 : p_FA / p_AF = 0.5 : 1 : 0.5
     np.testing.assert_allclose(stationary_counts(LAW, 8), [2.0, 4.0, 2.0])
-    assert np.isnan(stationary_counts([0.0, 0.1, 0.1, 0.1], 8)).all()
-    assert np.isnan(stationary_counts([np.nan, 0.1, 0.1, 0.1], 8)).all()
+    # no law where zone R or zone A is never left: three NaN counts, one per zone
+    for p in ([0.0, 0.1, 0.1, 0.1], [np.nan, 0.1, 0.1, 0.1], [0.1, 0.1, 0.1, 0.0]):
+        got = stationary_counts(p, 8)
+        assert got.shape == (3,) and np.isnan(got).all(), p
+
+
+def test_mean_occupancy_by_hand():
+    """Zone counts / robot-steps, times N_ngb: the mean zone counts of a robot's N_ngb nearest,
+    in float64 whatever the dtype of the counts; NaN per zone without a counted step."""
+    np.testing.assert_array_equal(mean_occupancy(np.array([2, 6, 8]), 1), [0.125, 0.375, 0.5])
+    np.testing.assert_array_equal(mean_occupancy(np.array([0, 1, 0]), 4), [0.0, 4.0, 0.0])
+    thirds = mean_occupancy(np.ones(3, dtype=np.float32), 1)
+    assert thirds.dtype == np.float64 and (thirds == 1 / 3).all()
+    none = mean_occupancy(np.zeros(3, dtype=np.int64), 5)
+    assert none.shape == (3,) and none.dtype == np.float64 and np.isnan(none).all()
 
 
 def test_only_neighbours_nearest_at_both_steps_are_counted():

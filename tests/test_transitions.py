@@ -461,3 +461,16 @@ def test_table1_rows_and_default_trajectory():
     assert static["count_R-F"] == "2/2" and static["count_F-A"] == "4/6"
     assert static["count_R-A+A-R"] == 2  # HAND ends with A (1.0) -> R (0.4)
     assert static["V [m/s]"] == mean_speed(two_robots(HAND), 0.05, 0)
+    # the population's mean counts are those of the trajectory asked for: HAND's 2, 6, 8 of 16
+    occupancy = [static[f"N_{z} uM-A"] for z in "RFA"]
+    assert occupancy == [2 / 16, 6 / 16, 8 / 16]
+    assert occupancy != [table1(table)["N=2"][f"N_{z} uM-A"] for z in "RFA"]
+
+
+def test_population_occupancy_is_float64_from_whole_number_counts():
+    """A Table 1 whose mean counts are whole numbers stored as integers still yields float64."""
+    table = fit_transitions(two_robots(HAND), 2, D, EPS, R_S, 0, 0.05)
+    table["occupancy"] = [1, 1, 1, 0, 0, 0, 0, 0, 0]
+    got = population_occupancy(table, 2)
+    assert got.dtype == np.float64
+    np.testing.assert_array_equal(got, [1.0, 0.0, 0.0])
