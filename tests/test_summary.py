@@ -605,13 +605,19 @@ def test_kinematics_saving_within_15_to_35_percent(inside, outside, cause):
     [
         # 1 - kin / 1000 averages to exactly 0.15 (the float nearest 15 %) over these N = 4, 10, 20
         (849.9999999999993, 850.0000000000001, 850.0000000000007),
-        (650.0, 650.0, 650.0),  # exactly 0.35
+        # 1 - 650 / 1000 is the float nearest 35 %, and so is its mean over N = 4, 10 (over
+        # three N the mean of it is one float below)
+        (650.0, 650.0),
     ],
     ids=["exactly-15%", "exactly-35%"],
 )
 def test_kinematics_saving_bounds_are_inclusive(kin):
     """A mean saving of exactly 15 % or exactly 35 % is within the 15-35 % criterion."""
-    assert verdict(saving_inputs(kin, ns=(4, 10, 20)), "kinematics-cost") == (REPRODUCED, "–")
+    inp = saving_inputs(kin, ns=(4, 10, 20)[: len(kin)])
+    speed = inp.speedups.set_index(["model", "n"])["speedup"]
+    saving = (1 - speed["mma"] / speed["mma-nokin"]).mean()
+    assert saving in summary.SAVING_WITHOUT_KINEMATICS
+    assert verdict(inp, "kinematics-cost") == (REPRODUCED, "–")
 
 
 # --- Section 6: accuracy ---------------------------------------------------------------------
