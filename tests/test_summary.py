@@ -376,6 +376,10 @@ def test_a_table_indexed_by_its_row_labels_keeps_them():
     assert summary.markdown_table(summary.tidy_table(unnamed)).splitlines()[0] == (
         "| quantity | N=4 |"
     )
+    blank = pd.DataFrame({"N=4": [1.0]}, index=pd.Index(["p_F-R"], name=""))
+    assert summary.markdown_table(summary.tidy_table(blank)).splitlines()[0] == (
+        "| quantity | N=4 |"
+    )
 
 
 # --- Markdown tables: every row has as many cells as its header ------------------------------

@@ -182,11 +182,31 @@ def test_kinematics_evidence():
             claim_inputs(kinematics=[comparison_row("mma-nokin", 4, "mc", reference="mma")]),
             "no µM-A comparison on M_c (eight, k = 3)",
         ),
+        (
+            claim_inputs(
+                errors=[match_row("mma", 20, "mc", 0.5, 0.25)],
+                kinematics=[comparison_row("mma-nokin", 4, "mc", reference="mma")],
+            ),
+            "needs µM-A with and without kinematics and sub-µM at a common N",
+        ),
     ],
-    ids=["no-kinematics-test", "no-sub-uM"],
+    ids=["no-kinematics-test", "no-sub-uM", "no-common-n"],
 )
 def test_kinematics_not_available(inp, cause):
     assert evidence(inp, "kinematics-significant") == (NOT_AVAILABLE, cause, "–")
+
+
+def test_kinematics_are_weighed_against_the_distance_between_the_two_means():
+    """The miss of uM-A is |mean(uM-A) - mean(sub-uM)|: 0.5 against 0.49 misses by 0.01, which
+    the kinematics' 0.02 exceeds at every N."""
+    kin = [comparison_row("mma-nokin", n, "mc", 0.02, reference="mma", p=0.001) for n in (4, 10)]
+    misses = [match_row("mma", n, "mc", 0.5, 0.49) for n in (4, 10)]
+    inp = claim_inputs(errors=misses, kinematics=kin)
+    assert evidence(inp, "kinematics-significant")[:2] == (
+        DIFFERS,
+        "the kinematics change M_c by more than µM-A misses sub-µM at 2 of 2 N: "
+        "N = 4: 0.02 vs 0.01 (2x), N = 10: 0.02 vs 0.01 (2x)",
+    )
 
 
 def test_kinematics_saving_evidence():
@@ -294,7 +314,7 @@ def test_speedup_evidence(inp, name, status, cause, shown):
 def test_speedups_at_the_common_n_only():
     """A speed claim reads the N that all its models were timed at, sorted whatever the row
     order: N = 20 lacks sub-uM, N = 40 uM-A."""
-    speed = {("submicro", 10): 1.0, ("mma", 10): 20.0, ("mma", 20): 30.0}
+    speed = {("submicro", 10): 2.0, ("mma", 10): 40.0, ("mma", 20): 30.0}
     speed |= {("submicro", 4): 1.0, ("mma", 4): 10.0, ("submicro", 40): 5.0}
     assert evidence(claim_inputs(speed=speed), "mma-one-order")[2] == (
         "direction: µM-A / sub-µM speed-up: N = 4: 10x, N = 10: 20x; "
@@ -342,6 +362,36 @@ def test_sensitivity_shrinking_error_is_said_so():
     rows += [comparison_row("mmr-gmm", 20, "mc", e, k=k) for k, e in ((3, 0.3), (19, -0.05))]
     assert judge(claim_inputs(sensitivity=rows), "k-sensitivity").cause == (
         "N = 20 M_c: µM-R (GMM)'s |error| shrinks by 0.25, not more than µM-A's 0.01"
+    )
+
+
+def error_at_k(model, n, metric, at_3, at_19):
+    """Two sensitivity rows: ``model``'s |error| ``at_3`` at k = 3 and ``at_19`` at k = 19."""
+    return [comparison_row(model, n, metric, e, k=k) for k, e in ((3, at_3), (19, at_19))]
+
+
+def test_sensitivity_causes_name_every_case_in_order_of_n():
+    """Each failing (N, metric) case in order of N (N = 4 before N = 20), each with every model
+    that grows at least as much as uM-R (GMM); the magnitude's cause names each model off its
+    side of the tolerance, a shrinking |error| as shrinking."""
+    degrading = []
+    for n in (4, 20):
+        degrading += error_at_k("mma", n, "md", 0.0, 0.25) + error_at_k(
+            "mmr-gmm", n, "md", 0.3, 0.2
+        )
+        degrading += error_at_k("mmc-recorded", n, "md", 0.0, 0.25)
+    case = "µM-R (GMM)'s |error| shrinks by 0.1, not more than µM-A's 0.25, µM-C (recorded)'s 0.25"
+    assert evidence(claim_inputs(sensitivity=degrading), "k-sensitivity")[:2] == (
+        NOT_REPRODUCED,
+        f"N = 4 M_d: {case}; N = 20 M_d: {case}",
+    )
+    shrinking = []
+    for n in (4, 20):
+        shrinking += error_at_k("mma", n, "md", 0.3, 0.1) + error_at_k("mmr-gmm", n, "md", 0.3, 0.2)
+    case = "µM-R (GMM)'s |error| shrinks by 0.1 from k = 3 to 19, within the tolerance 0.125"
+    assert evidence(claim_inputs(sensitivity=shrinking), "k-sensitivity")[:2] == (
+        DIFFERS,
+        f"N = 4 M_d: {case}; N = 20 M_d: {case}",
     )
 
 
@@ -428,6 +478,10 @@ def test_document_opening_and_headings_in_order():
         "## Model errors against their references (every N, metric, trajectory, k)",
     ]
     assert "| model | label | status |" in lines
+    assert (
+        "Results the paper does not claim, judged the same way; they are not among the "
+        "conclusions counted above."
+    ) in lines
     assert "| mmr-gmm | µM-R (GMM) | not available |" in lines
     counts = next(line for line in lines if "Verdicts:" in line)
     assert counts.endswith(
