@@ -9,6 +9,7 @@ from flockpipe.calibration.inputs import (
     lattice_row,
     model_inputs,
     recorded_chain_probabilities,
+    simulate_kwargs,
     solved_spacing,
     split_inputs,
 )
@@ -25,11 +26,15 @@ def gamma_table():
     return pd.DataFrame([{**row, "speed": 0.12}])
 
 
-def test_gamma_table_gives_gamma_and_speed():
-    got = model_inputs(SCEN, 10, gamma=gamma_table())
-    assert set(got) == {"gamma", "speed"}
-    np.testing.assert_array_equal(got["gamma"], [0.9, 0.8, 0.7, 0.6])
-    assert got["speed"] == 0.12
+def test_gamma_table_gives_gamma_and_speed(tmp_path):
+    """From a DataFrame, and from a Parquet path read as a gamma table."""
+    fit = {"loss": 0.0, "calls": 1, "converged": True, "init": "paper", "md_mode": "mean"}
+    path = write_table(gamma_table().assign(**fit, message=""), tmp_path / "g.parquet", "gamma")
+    for table in (gamma_table(), path):
+        got = model_inputs(SCEN, 10, gamma=table)
+        assert set(got) == {"gamma", "speed"}
+        np.testing.assert_array_equal(got["gamma"], [0.9, 0.8, 0.7, 0.6])
+        assert got["speed"] == 0.12
 
 
 def test_lattice_row_of_n_and_a_missing_n():
@@ -56,6 +61,9 @@ def test_lattice_row_reads_a_lattice_artifact_and_refuses_another_kind(tmp_path)
 def test_solved_spacing_is_the_fixed_point_of_eqs_18_to_21():
     d, n_ngb, _ = lattice_spacing(10, SCEN.controller.D, SCEN.sensing.range, 0.4)
     assert solved_spacing(SCEN, 10, d0=0.4) == (d, n_ngb)
+    # the default start is d0 = 0.5 m (Nelder-Mead's last digits depend on where it starts)
+    assert solved_spacing(SCEN, 10) == solved_spacing(SCEN, 10, d0=0.5)
+    assert solved_spacing(SCEN, 10, d0=0.5) != solved_spacing(SCEN, 10, d0=1.5)
 
 
 def test_recorded_probabilities_fill_an_unvisited_zone(tmp_path):
@@ -78,6 +86,8 @@ def test_unknown_table_and_none_left_out():
     assert model_inputs(SCEN, 4, gmm=None, lattice=None) == {}
     with pytest.raises(ValueError, match=r"^unknown calibration table motor; choose from \("):
         model_inputs(SCEN, 4, motor="m.parquet")
+    with pytest.raises(ValueError, match=r"^unknown calibration table motor, pdf; choose from"):
+        model_inputs(SCEN, 4, pdf="p.parquet", motor="m.parquet")
 
 
 def test_split_keeps_numbers_as_options():
@@ -87,3 +97,27 @@ def test_split_keeps_numbers_as_options():
     assert tables == {"transitions": "t.parquet"}
     assert options == {"gamma": [0.5] * 4, "speed": 0.2, "init": "area"}
     assert TABLES == ("transitions", "gamma", "gmm", "lattice")
+
+
+def test_simulate_kwargs_solve_the_lattice_spacing_only_where_none_is_given():
+    """uM-R (lattice) without a lattice table or a spacing gets d(N) solved from d0 (default
+    0.5 m, not passed on); a table's row or a spacing option is used as given. d0 is no option
+    that another model's keywords lose."""
+    lat = pd.DataFrame({"n": [10], "n_ngb": [9], "d": [0.61], "residual": [0.0]})
+    assert simulate_kwargs("mmr-lattice", SCEN, 10, {}, {}) == {
+        "spacing": solved_spacing(SCEN, 10, 0.5)
+    }
+    assert simulate_kwargs("mmr-lattice", SCEN, 10, {"d0": 0.4, "init": "area"}, {}) == {
+        "spacing": solved_spacing(SCEN, 10, 0.4),
+        "init": "area",
+    }
+    assert simulate_kwargs("mmr-lattice", SCEN, 10, {}, {"lattice": lat}) == {"spacing": (0.61, 9)}
+    given = {"spacing": (0.7, 5)}
+    assert simulate_kwargs("mmr-lattice", SCEN, 10, given, {}) == given
+    assert simulate_kwargs("mmc-recorded", SCEN, 10, {"d0": 0.4}, {}) == {"d0": 0.4}
+
+
+def test_simulate_kwargs_options_win_over_a_tables_number():
+    got = simulate_kwargs("mmc-geometric", SCEN, 10, {"speed": 0.3}, {"gamma": gamma_table()})
+    assert got["speed"] == 0.3
+    np.testing.assert_array_equal(got["gamma"], [0.9, 0.8, 0.7, 0.6])
