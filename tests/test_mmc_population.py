@@ -6,6 +6,8 @@ uM-C, run on them, holds the population's mean zone counts; hand-built cases che
 to the population and that zone A is not bounded by R_S.
 """
 
+import re
+
 import numpy as np
 import pytest
 
@@ -144,6 +146,21 @@ def test_table_records_n_ngb_and_the_population_counts_beside_the_stationary_one
     assert [t1[f"N_{z} uM-A"] for z in "RFA"] == pytest.approx(occ[list("RFA")].tolist())
     p = [t1[f"p_{t}"] for t in TRANSITIONS]
     assert [t1[f"N_{z} chains"] for z in "RFA"] == pytest.approx(stationary_counts(p, 23).tolist())
+
+
+def test_population_counts_are_int64():
+    counts, occupancy = population_counts(synthetic_population(4, 5), 3, D, EPS, k_start=0)
+    assert counts.dtype == occupancy.dtype == np.int64
+    assert counts.sum() == occupancy.sum() == 5 * 4 * 3
+
+
+@pytest.mark.parametrize("shape", [(4, 4), (3, 4, 5), (2, 3, 3, 3)])
+def test_distances_must_be_square_matrices_per_step(shape):
+    with pytest.raises(
+        ValueError,
+        match=rf"^distances must have shape \(steps, N, N\), got {re.escape(str(shape))}$",
+    ):
+        population_counts(np.ones(shape), 1, D, EPS, k_start=0)
 
 
 @pytest.mark.parametrize("n_ngb", [0, 6])
