@@ -23,12 +23,15 @@ from flockpipe.calibration.transitions import (
     zone_code,
 )
 from flockpipe.geometry import (
+    geometric_probabilities,
     initial_fractions,
     n_neighbours,
     n_neighbours_max,
+    scenario_radii,
     transition_zone_probabilities,
     zone_radii,
 )
+from flockpipe.scenario import Scenario
 
 D, EPS, R_S = 0.6, 0.15, 1.5
 
@@ -318,6 +321,20 @@ def test_initial_fractions_default_mode_and_message():
         ValueError, match=r"^unknown init mode 'other'; choose from \('paper', 'area'\)$"
     ):
         initial_fractions(0.45, 0.75, 1.5, "other")
+
+
+def test_eq9_is_eq8_at_the_scenarios_radii_times_gamma_clipped_to_0_1():
+    """P_T(X-Y)|X of eq. 8 at the scenario's radii (R_p the robot's diameter unless given)
+    times Gamma_X-Y, each Gamma clipped to [0, 1] first."""
+    scen = Scenario()
+    r_r, r_a, r_s = scenario_radii(scen)
+    assert (r_r, r_a, r_s) == zone_radii(scen.controller.D, scen.eps, scen.sensing.range)
+    gamma = [0.5, 2.0, -0.5, 1.0]
+    for r_p, default in ((scen.robot.diameter, None), (0.05, 0.05)):
+        pt = transition_zone_probabilities(0.12, scen.dt, r_r, r_a, r_s, r_p)
+        got = geometric_probabilities(scen, 0.12, gamma, default)
+        np.testing.assert_array_equal(got, pt * [0.5, 1.0, 0.0, 1.0])
+        assert got.dtype == np.float64
 
 
 # --- transitions: dtypes, precision, the empty zone, Table 1 rows --------------------------------
