@@ -555,6 +555,21 @@ def test_read_checked_returns_table_and_metadata_or_refuses_other_parameters(tmp
         io.read_checked(path, "traj", {"controller.D": 0.6}, "out.parquet")
 
 
+def test_traj_array_inverts_traj_frame_in_double_precision(tmp_path):
+    """traj_array of a trajectory table, read back from Parquet and with its rows shuffled, is
+    the (runs, steps + 1, N, 3) array it was made from, as float64 (the stored float32 values
+    exactly), so that distances are taken in double precision."""
+    from flockpipe.models.base import traj_frame
+
+    rng = np.random.default_rng(3)
+    poses = rng.uniform(-2, 2, size=(2, 4, 3, 3)).astype(np.float32)
+    path = io.write_table(traj_frame(poses), tmp_path / "t.parquet", "traj")
+    table = io.read_table(path, "traj").sample(frac=1.0, random_state=1)
+    got = io.traj_array(table)
+    assert got.dtype == np.float64 and got.shape == (2, 4, 3, 3)
+    np.testing.assert_array_equal(got, poses)
+
+
 # --- the scenario: reference trajectory, config, changes, hashes ------------------------------
 
 
