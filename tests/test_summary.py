@@ -641,7 +641,7 @@ def match_inputs(claim, changed, model_at_10=None, ref_at_10=0.0):
     """Every pair of ``claim`` at N = 4 and 10 with means 0, but: the reference of the pair
     ``changed`` is ``ref_at_10`` at N = 10 (the models compared with it follow it) and its model
     ``model_at_10`` (None: it follows too). A reference that is itself a model of the paper gets
-    its own rows; rows of the other trajectory and another k are far off."""
+    its own rows; rows of the other trajectory and another k are far off, and come first."""
     model_c, ref_c, metric_c = changed
 
     def ref_mean(ref, metric, n):
@@ -655,13 +655,13 @@ def match_inputs(claim, changed, model_at_10=None, ref_at_10=0.0):
     rows = []
     for model, ref, metric in pairs:
         for n in (4, 10):
+            rows.append(match_row(model, n, metric, 1.0, 0.0, traj="static"))
+            rows.append(match_row(model, n, metric, 1.0, 0.0, k=5))
             rows.append(
                 match_row(
                     model, n, metric, model_mean(model, ref, metric, n), ref_mean(ref, metric, n)
                 )
             )
-            rows.append(match_row(model, n, metric, 1.0, 0.0, traj="static"))
-            rows.append(match_row(model, n, metric, 1.0, 0.0, k=5))
     for ref, metric in sorted({(r, m) for _, r, m in pairs if r != "submicro"}):
         rows += [match_row(ref, n, metric, ref_mean(ref, metric, n), 0.0) for n in (4, 10)]
     return claim_inputs(errors=rows)

@@ -143,6 +143,37 @@ def test_match_evidence():
     )
 
 
+def test_match_causes_name_every_metric_and_every_n_that_fails():
+    """Direction: each metric the model does not follow, '; '-joined, with which way each mean
+    moves (uM-A falls while sub-uM rises); magnitude: every N beyond the tolerance."""
+    rows = [match_row("mma", n, "mc", a, b) for n, a, b in ((4, 0.5, 0.3), (10, 0.3, 0.5))]
+    rows += [match_row("mma", n, "md", a, b) for n, a, b in ((4, 0.5, 0.2), (10, 0.2, 0.5))]
+    assert evidence(claim_inputs(errors=rows), "mma-matches") == (
+        NOT_REPRODUCED,
+        "µM-A's M_c falls by 0.2 from N = 4 to 10 while sub-µM's rises by 0.2; "
+        "µM-A's M_d falls by 0.3 from N = 4 to 10 while sub-µM's rises by 0.3",
+        "direction: M_c from N = 4 to 10: µM-A 0.5 -> 0.3, sub-µM 0.3 -> 0.5; "
+        "M_d from N = 4 to 10: µM-A 0.5 -> 0.2, sub-µM 0.2 -> 0.5; "
+        "magnitude: µM-A - sub-µM on M_c: N = 4: 0.2, N = 10: -0.2 (tolerance 0.0625); "
+        "µM-A - sub-µM on M_d: N = 4: 0.3, N = 10: -0.3 (tolerance 0.125)",
+    )
+    off = [match_row("mma", n, m, 0.5, 0.3) for n in (4, 10) for m in ("mc", "md")]
+    assert judge(claim_inputs(errors=off), "mma-matches").cause == (
+        "µM-A misses sub-µM on M_c beyond the tolerance 0.0625 at N = 4 by 0.2 (0.5 vs 0.3, "
+        "3.2x), N = 10 by 0.2 (0.5 vs 0.3, 3.2x); µM-A misses sub-µM on M_d beyond the "
+        "tolerance 0.125 at N = 4 by 0.2 (0.5 vs 0.3, 1.6x), N = 10 by 0.2 (0.5 vs 0.3, 1.6x)"
+    )
+
+
+def test_match_not_available_without_a_common_n():
+    rows = [match_row("mmr-lattice", 4, "md", 0.5, 0.5), match_row("mma", 10, "md", 0.5, 0.5)]
+    assert evidence(claim_inputs(errors=rows), "lattice-md") == (
+        NOT_AVAILABLE,
+        "no N with both µM-R (lattice) and µM-A",
+        "–",
+    )
+
+
 def test_match_not_available_names_every_missing_comparison():
     rows = [match_row("mmr-gmm", 4, "mc", 0.5, 0.5)]
     assert evidence(claim_inputs(errors=rows), "calibrated-match") == (
