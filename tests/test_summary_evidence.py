@@ -7,6 +7,8 @@ built by ``summary.claims()`` at each call, so these tests see the code as it st
 active mutant included) without reloading the module.
 """
 
+import warnings
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -93,9 +95,12 @@ def test_number_formats_in_evidence(fmt, value, shown):
 
 
 def test_ratio_of_zero():
+    """a / 0 is infinite with the sign of a, 0 / 0 NaN, without numpy's warning of inf * 0."""
     assert summary._ratio(1.0, 0.0) == np.inf
     assert summary._ratio(-1.0, 0.0) == -np.inf
-    assert np.isnan(summary._ratio(0.0, 0.0))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert np.isnan(summary._ratio(0.0, 0.0))
     assert summary._ratio(1.0, 4.0) == 0.25
 
 
