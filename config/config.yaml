@@ -116,3 +116,25 @@ analysis:
 scale:
   n_robots: [1000, 10000]
   runs: 2
+
+# The optional `design` target (snakemake -j2 design), not part of `all`: each parameter varied
+# alone through the models, their agreement with sub-uM, and an optimiser checked in sub-uM
+# (docs/design-study.md). To study another parameter, replace `parameters`.
+design:
+  parameters:
+    - {name: controller.k_u, values: [0.4, 0.5, 0.6, 0.7, 0.8]}
+    - {name: controller.k_nav, values: [0.05, 0.075, 0.1, 0.15, 0.2]}
+  n_robots: 20
+  trajectory: eight
+  runs: null
+  models: [submicro, submicro-kin, mma, mma-nokin, mmr-gmm]
+  min_one_group: 0.95
+  optimiser:
+    model: mma
+    bounds:
+      - {name: controller.k_u, low: 0.3, high: 1.0}
+      - {name: controller.k_nav, low: 0.0, high: 0.3}
+    popsize: 6
+    maxiter: 10
+    runs: null
+    check_runs: null

@@ -133,6 +133,15 @@ INVALID = {
         {"controller": {"D": 1.35}},
         "controller.D + metrics.eps = 1.5 must be < sensing.range = 1.5",
     ),
+    # the design study (target `design`): checked like the rest, before any job of `all`
+    "design parameter unknown": (
+        {"design": {"parameters": [{"name": "controller.gain", "values": [1, 2]}]}},
+        "['design']['parameters'][0]['name']",
+    ),
+    "design value of a key out of range": (
+        {"design": {"parameters": [{"name": "controller.k_nav", "values": [-0.1, 0.1]}]}},
+        "design.parameters[0].values (controller.k_nav) must be a number >= 0, got -0.1",
+    ),
 }
 
 

@@ -39,6 +39,11 @@ def test_scale_section_is_optional():
     check_config({k: v for k, v in PAPER.items() if k != "scale"})
 
 
+def test_design_section_is_optional():
+    """The schema does not require `design`; its rules are skipped when it is absent."""
+    check_config({k: v for k, v in PAPER.items() if k != "design"})
+
+
 def test_missing_required_key_is_named():
     config = merge(PAPER, {"experiment": {}})
     del config["experiment"]["k_start"]
@@ -124,6 +129,40 @@ BAD = {
         PAPER,
         {"controller": {"D": 1.35}},
         "controller.D + metrics.eps = 1.5 must be < sensing.range = 1.5",
+    ),
+    # the design study: values its controller keys allow, a ground truth, sound bounds
+    "design value out of its key's range": (
+        PAPER,
+        {"design": {"parameters": [{"name": "controller.k_u", "values": [0.0, 0.6]}]}},
+        "design.parameters[0].values (controller.k_u) must be a number > 0, got 0.0",
+    ),
+    "design parameter twice": (
+        PAPER,
+        {
+            "design": {
+                "parameters": [
+                    {"name": "controller.k_w", "values": [1.0, 2.0]},
+                    {"name": "controller.k_w", "values": [3.0, 4.0]},
+                ]
+            }
+        },
+        "design.parameters lists controller.k_w more than once",
+    ),
+    "design N <= k": (PAPER, {"design": {"n_robots": 3}}, "design.n_robots = 3 must be > "),
+    "design without the ground truth": (
+        PAPER,
+        {"design": {"models": ["mma", "mma-nokin"]}},
+        "must include submicro, the ground truth",
+    ),
+    "optimiser bounds without the config's value": (
+        PAPER,
+        {"design": {"optimiser": {"bounds": [{"name": "controller.k_u", "low": 0.7, "high": 1}]}}},
+        "[0.7, 1] must hold the config's controller.k_u = 0.6",
+    ),
+    "optimiser bounds reversed": (
+        PAPER,
+        {"design": {"optimiser": {"bounds": [{"name": "controller.k_u", "low": 1, "high": 0.5}]}}},
+        "low = 1 must be < high = 0.5",
     ),
 }
 

@@ -328,6 +328,53 @@ def _motor_hold_one_period(protocol: str, hold: float, period: float) -> None:
         )
 
 
+def _design_parameters(parameters: list[dict[str, Any]]) -> None:
+    """The design study varies each listed parameter once, over values its controller key
+    allows (design_run builds a Scenario at each)."""
+    repeated = _repeated(entry["name"] for entry in parameters)
+    if repeated:
+        raise ConfigError(f"design.parameters lists {', '.join(repeated)} more than once")
+    for i, entry in enumerate(parameters):
+        for value in entry["values"]:
+            check_value(entry["name"], value, f"design.parameters[{i}].values ({entry['name']})")
+
+
+def _design_n_above_k(ks: list[int], n: int) -> None:
+    """The design runs record M_c,k and M_d,k at the smallest metrics.k, which must be < N."""
+    if n <= min(ks):
+        raise ConfigError(f"design.n_robots = {n} must be > metrics.k = {min(ks)}")
+
+
+def _design_ground_truth(models: list[str]) -> None:
+    """The agreement table and the optimiser's check compare with the ground truth."""
+    from flockpipe.registry import MODELS
+
+    truth = next(m.name for m in MODELS.values() if m.reference is None)
+    if truth not in models:
+        raise ConfigError(f"design.models = {list(models)} must include {truth}, the ground truth")
+
+
+def _design_bounds(bounds: list[dict[str, Any]], controller: dict[str, Any]) -> None:
+    """The optimiser searches each gain once, over an interval its controller key allows that
+    holds the config's value (its first candidate)."""
+    repeated = _repeated(entry["name"] for entry in bounds)
+    if repeated:
+        raise ConfigError(f"design.optimiser.bounds lists {', '.join(repeated)} more than once")
+    for i, entry in enumerate(bounds):
+        name, low, high = entry["name"], entry["low"], entry["high"]
+        where = f"design.optimiser.bounds[{i}] ({name})"
+        for side in ("low", "high"):
+            check_value(name, entry[side], f"{where}.{side}")
+        own = controller[name.split(".", 1)[1]]
+        if not low < high:
+            raise ConfigError(f"{where}: low = {low} must be < high = {high}")
+        if not low <= own <= high:
+            raise ConfigError(
+                f"{where}: [{low}, {high}] must hold the config's {name} = {own}, the "
+                f"optimiser's first candidate"
+            )
+
+
 FLOCK_SIZE_KEYS = ("experiment.n_robots", "mmc.n_robots", "mmc.sysid.n_robots", "mmc.sysid.n_eval")
 
 RULES: tuple[Rule, ...] = (
@@ -348,6 +395,10 @@ RULES: tuple[Rule, ...] = (
     Rule(
         ("mma.motor_protocol", "mma.motor_hold", "sensing.control_period"), _motor_hold_one_period
     ),
+    Rule(("design.parameters",), _design_parameters, optional=True),
+    Rule(("metrics.k", "design.n_robots"), _design_n_above_k, optional=True),
+    Rule(("design.models",), _design_ground_truth, optional=True),
+    Rule(("design.optimiser.bounds", "controller"), _design_bounds, optional=True),
 )
 
 

@@ -56,6 +56,8 @@ def _rows(node: dict[str, Any], config: Any, prefix: str = "") -> list[str]:
             rows.extend(_rows(spec, value, name + "."))
             continue
         kind = spec.get("type", "")
+        if isinstance(kind, list):  # e.g. ["integer", "null"]
+            kind = " or ".join(kind)
         if kind == "array":
             kind = f"list of {spec.get('items', {}).get('type', '')}"
         bounds = []
@@ -71,7 +73,8 @@ def _rows(node: dict[str, Any], config: Any, prefix: str = "") -> list[str]:
         if enum:
             bounds.append("one of " + ", ".join(map(str, enum)))
         desc = " ".join(str(spec.get("description", "")).split())
-        rows.append(f"| `{name}` | {kind} {'; '.join(bounds)} | `{value}` | {desc} |")
+        shown = "null" if value is None else value  # as the YAML file writes it
+        rows.append(f"| `{name}` | {kind} {'; '.join(bounds)} | `{shown}` | {desc} |")
     return rows
 
 

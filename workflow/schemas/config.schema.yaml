@@ -290,3 +290,69 @@ properties:
         default: [1000, 10000]
         description: "Flock sizes N of the scale target: uM-A (kinematics, cell list) on the figure eight, metrics only."
       runs: {type: integer, minimum: 1, maximum: 100, default: 2, description: "Runs per N of the scale target (a 10,000-robot run takes about 20 s on one thread)."}
+
+  design:
+    type: object
+    additionalProperties: false
+    description: "A controller parameter study through the model hierarchy: the optional `design` target, not part of `all` (docs/design-study.md)."
+    required: [parameters, n_robots, trajectory, runs, models, min_one_group, optimiser]
+    properties:
+      parameters:
+        type: array
+        minItems: 1
+        description: "The parameters studied, each varied alone over its values while every other key keeps its config value: a list of {name: controller.KEY, values: [at least 2 distinct numbers]}. Each value must be one the schema allows for that controller key (checked)."
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, values]
+          properties:
+            name:
+              type: string
+              enum: [controller.D, controller.z_min, controller.k_u, controller.k_w, controller.k_mig, controller.k_nav]
+            values:
+              type: array
+              minItems: 2
+              uniqueItems: true
+              items: {type: number}
+        default:
+          - {name: controller.k_u, values: [0.4, 0.5, 0.6, 0.7, 0.8]}
+          - {name: controller.k_nav, values: [0.05, 0.075, 0.1, 0.15, 0.2]}
+      n_robots: {type: integer, minimum: 2, maximum: 100000, default: 20, description: "Flock size N of the study (uM-R (GMM) places its neighbours from the GMM fitted to uM-A at this N and trajectory)."}
+      trajectory: {type: string, enum: [static, eight], default: eight, description: "Reference trajectory of the study."}
+      runs: {type: ["integer", "null"], minimum: 1, default: null, description: "Runs of every model at every setting; null: each model's experiment.repetitions (sub-uM 20, uM-A 20, uM-R 80 in the paper's config)."}
+      models:
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: string, enum: [submicro, submicro-kin, mma, mma-nokin, mmr-gmm, mmr-lattice]}
+        default: [submicro, submicro-kin, mma, mma-nokin, mmr-gmm]
+        description: "Models run at each setting; must include submicro, the ground truth. uM-R runs only the parameters that reach its central robot (D, z_min, k_u, k_w: it has no migration term)."
+      min_one_group: {type: number, minimum: 0, maximum: 1, default: 0.95, description: "Cohesion constraint: a setting is cohesive in a model when at least this fraction of its runs is one connected group (robots linked within the sensing range) at the last step, the first criterion of the gain sweep (docs/gain-sweep.md)."}
+      optimiser:
+        type: object
+        additionalProperties: false
+        required: [model, bounds, popsize, maxiter, runs, check_runs]
+        description: "SciPy's differential evolution searching controller gains in a cheap model to maximise M_d (eq. 5 mean over runs, smallest metrics.k) under the cohesion constraint; its best setting and the config's are then run in sub-uM and compared by Mann-Whitney U."
+        properties:
+          model: {type: string, enum: [mma, mma-nokin], default: mma, description: "The model the optimiser runs."}
+          bounds:
+            type: array
+            minItems: 1
+            description: "The gains searched, a list of {name: controller.KEY, low, high}; the config's value of each must lie within its bounds (the config's setting is the first candidate). Gains not listed keep their config values."
+            items:
+              type: object
+              additionalProperties: false
+              required: [name, low, high]
+              properties:
+                name:
+                  type: string
+                  enum: [controller.k_u, controller.k_w, controller.k_mig, controller.k_nav]
+                low: {type: number, minimum: 0}
+                high: {type: number, minimum: 0}
+            default:
+              - {name: controller.k_u, low: 0.3, high: 1.0}
+              - {name: controller.k_nav, low: 0.0, high: 0.3}
+          popsize: {type: integer, minimum: 1, maximum: 100, default: 6, description: "Differential evolution's population: popsize x (gains searched) candidates per generation."}
+          maxiter: {type: integer, minimum: 0, maximum: 1000, default: 10, description: "Differential evolution's largest number of generations after the first."}
+          runs: {type: ["integer", "null"], minimum: 1, default: null, description: "Runs of each candidate; null: experiment.repetitions.mma."}
+          check_runs: {type: ["integer", "null"], minimum: 1, default: null, description: "Runs of sub-uM at the optimiser's best setting and at the config's, compared by Mann-Whitney U; null: experiment.repetitions.submicro (20 in the paper's config)."}
