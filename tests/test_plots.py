@@ -131,3 +131,33 @@ def test_cohesion_figure_plots_the_fraction_of_one_group_runs(tmp_path):
     assert len(solid) == 2
     np.testing.assert_allclose(solid[0].get_ydata(), [1.0, 0.5, 0.25])
     render(fig, tmp_path, "cohesion")
+
+
+def test_design_response_figure_draws_each_parameter_and_model(tmp_path):
+    """One row per parameter, three panels (M_c, M_d, cohesion); uM-R has no cohesion line."""
+    import pandas as pd
+
+    from flockpipe.design import RESPONSE_COLUMNS
+
+    rows = []
+    for param, values in [("controller.k_u", [0.4, 0.6, 0.8]), ("controller.k_nav", [0.05, 0.1])]:
+        for model in ["submicro", "mma", "mmr-gmm"]:
+            if model == "mmr-gmm" and param == "controller.k_nav":
+                continue
+            for v in values:
+                one = np.nan if model == "mmr-gmm" else 1.0 - v / 2
+                rows.append(
+                    (model, param, v, f"{param}={v}", 4, -0.1, 0.01, v, 0.02, one * 4, one)
+                    + (1.0, 0.2, 1.0)
+                )
+    table = pd.DataFrame(rows, columns=list(RESPONSE_COLUMNS))
+    fig = plots.figure_design_response(table, ["submicro", "mma", "mmr-gmm"], {}, 0.95)
+    assert len(fig.axes) == 6
+    assert [ax.get_xlabel() for ax in fig.axes[::3]] == ["controller.k_u", "controller.k_nav"]
+    md_lines = [ln for ln in fig.axes[1].get_lines() if ln.get_marker() == "o"]
+    assert len(md_lines) == 3
+    np.testing.assert_allclose(md_lines[1].get_ydata(), [0.4, 0.6, 0.8])
+    cohesion = [ln for ln in fig.axes[2].get_lines() if ln.get_marker() == "o"]
+    assert len(cohesion) == 2  # sub-uM and uM-A
+    np.testing.assert_allclose(cohesion[0].get_ydata(), [0.8, 0.7, 0.6])
+    render(fig, tmp_path, "design")

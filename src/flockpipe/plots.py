@@ -540,3 +540,52 @@ def figure_gmm(
     ax.set_title(f"{title}: N = {n}, {label}, K = {k} (silhouette {score:.2f})", fontsize=9)
     fig.tight_layout()
     return fig
+
+
+# ---- beyond the paper: the design study ---------------------------------------------------------
+
+
+def figure_design_response(
+    response: pd.DataFrame,
+    models: Sequence[str],
+    config_values: dict[str, float],
+    min_one_group: float,
+) -> plt.Figure:
+    """The design study (:func:`flockpipe.design.response`): one row of panels per parameter,
+    M_c [m], M_d [-] and the fraction of runs that are one group at the last step against the
+    parameter's value, one line per model (mean over runs, band +- one standard deviation over
+    runs; cohesion has no band, uM-R none at all: it simulates one robot). Dotted: the config's
+    value; dashed: the cohesion constraint ``min_one_group``."""
+    params = list(dict.fromkeys(response["parameter"]))
+    palette = plt.get_cmap("tab10").colors
+    fig, axes = plt.subplots(
+        len(params), 3, figsize=(11.0, 3.0 * len(params)), squeeze=False, sharex="row"
+    )
+    for row, param in zip(axes, params, strict=True):
+        rows = response[response["parameter"] == param]
+        for model in models:
+            sub = rows[rows["model"] == model].sort_values("value")
+            if sub.empty:
+                continue
+            colour = palette[registry.MODELS[model].colour] if model in registry.MODELS else "k"
+            x = sub["value"].to_numpy(float)
+            for ax, metric in zip(row[:2], ("mc", "md"), strict=True):
+                mean = sub[f"{metric}_mean"].to_numpy(float)
+                spread = sub[f"{metric}_std"].fillna(0.0).to_numpy(float)
+                ax.plot(x, mean, "o-", color=colour, label=registry.label(model), ms=3)
+                ax.fill_between(x, mean - spread, mean + spread, color=colour, alpha=0.15, lw=0)
+            if sub["one_group_fraction"].notna().any():
+                row[2].plot(x, sub["one_group_fraction"], "o-", color=colour, ms=3)
+        for ax, ylabel in zip(
+            row, [METRIC_LABELS["mc"], METRIC_LABELS["md"], "runs one group (last step)"],
+            strict=True,
+        ):  # fmt: skip
+            if param in config_values:
+                ax.axvline(config_values[param], color="grey", ls=":", lw=1)
+            ax.set_xlabel(param)
+            ax.set_ylabel(ylabel)
+        row[2].axhline(min_one_group, color="grey", ls="--", lw=1)
+        row[2].set_ylim(-0.05, 1.05)
+    axes[0, 1].legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,615 @@
+"""Design with the models: a controller parameter study through the model hierarchy, how far
+each cheaper model agrees with the ground truth, and an optimiser of the gains in a cheap model
+checked in the ground truth (docs/design-study.md).
+
+The paper gives its models a purpose, to "design individual robotic nodes so that the desired
+system behavior is produced and the resulting performance optimized", and names the next step,
+to "apply them in order to optimize the underlying robot controllers". This module asks which
+model would have picked the same controller as sub-uM, and at what cost:
+
+- a *setting* is the config's scenario with one controller parameter changed, e.g.
+  ``{"controller.k_u": 0.4}``, or the config's own (:data:`BASE`, no change);
+- :func:`run_setting` runs one model at one setting: per run, the eq. 5 means of M_c and M_d
+  and the cohesion of the flock (connected groups at the first and the last step, the
+  centroid's distance to p_ref), and the CPU seconds of the simulation;
+- :func:`response` summarises the runs per model and setting, :func:`agreement` compares each
+  cheaper model's responses with sub-uM's (Spearman rank correlation, best setting, cost);
+- :func:`search` maximises M_d under the cohesion constraint with SciPy's differential
+  evolution, and :func:`check` compares in sub-uM the best setting it found with the config's.
+
+The design score is M_d (eq. 4, the fraction of the k nearest neighbours within D +- eps,
+higher is better), the quantity the gain sweep maximised (docs/gain-sweep.md); a setting is
+*cohesive* in a model when at least ``min_one_group`` of its runs are one connected group at
+the last step (robots linked within the sensing range), the sweep's first criterion.
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+
+from flockpipe.gain_sweep import centroid_error, groups_at
+from flockpipe.io import register_schema, traj_array
+from flockpipe.metrics import time_mean
+from flockpipe.models.loader import model_function
+from flockpipe.registry import MODELS, SPATIAL, label
+from flockpipe.registry import model as model_record
+from flockpipe.scenario import Scenario
+from flockpipe.stats import mann_whitney
+
+GROUND_TRUTH: str = next(m.name for m in MODELS.values() if m.reference is None)
+"""The model every other is judged against: sub-uM (full physics)."""
+BASE = "config"
+"""Tag of the config's own setting (no parameter changed)."""
+MIGRATION_KEYS = frozenset({"controller.k_mig", "controller.k_nav"})
+"""Gains of the migration term, which uM-R's central robot does not run."""
+SCOPE_ALL = "all"
+"""Scope of an agreement row over every setting of the study."""
+
+RUN_COLUMNS = {
+    "model": pa.string(),
+    "setting": pa.string(),
+    "run": pa.int32(),
+    "k": pa.int16(),
+    "mc": pa.float64(),
+    "md": pa.float64(),
+    "groups_start": pa.float64(),
+    "groups": pa.float64(),
+    "centroid_error": pa.float64(),
+}
+"""One model's runs at one setting (:func:`run_setting`): eq. 5 means of M_c [m] and M_d [-]
+over k >= k_start; connected groups at the first and the last step; mean distance [m] of the
+flock's centroid to p_ref(t) over k >= k_start (NaN on the static trajectory). The cohesion
+columns are NaN for uM-R, which simulates one robot."""
+register_schema("design_runs", RUN_COLUMNS)
+
+STUDY_COLUMNS = {**RUN_COLUMNS, "parameter": pa.string(), "value": pa.float64()}
+"""Every run of the study: :data:`RUN_COLUMNS` and the parameter varied with its value (a run
+at the config's setting appears once under each parameter, at that parameter's config value)."""
+register_schema("design_study", STUDY_COLUMNS)
+
+RESPONSE_COLUMNS = {
+    "model": pa.string(),
+    "parameter": pa.string(),
+    "value": pa.float64(),
+    "setting": pa.string(),
+    "runs": pa.int32(),
+    "mc_mean": pa.float64(),
+    "mc_std": pa.float64(),
+    "md_mean": pa.float64(),
+    "md_std": pa.float64(),
+    "one_group_runs": pa.float64(),
+    "one_group_fraction": pa.float64(),
+    "groups_mean": pa.float64(),
+    "centroid_error_mean": pa.float64(),
+    "cpu_s": pa.float64(),
+}
+"""Per model, parameter and value: means and standard deviations over runs of the eq. 5 means,
+runs that are one group at the last step and their fraction (NaN for uM-R), mean groups and
+centroid error, and the CPU seconds of the model's simulation at that setting."""
+register_schema("design_response", RESPONSE_COLUMNS)
+
+EVALUATION_COLUMNS = {
+    "evaluation": pa.int32(),
+    "mc": pa.float64(),
+    "md": pa.float64(),
+    "one_group_fraction": pa.float64(),
+    "centroid_error": pa.float64(),
+    "feasible": pa.bool_(),
+    "chosen": pa.bool_(),
+    "default": pa.bool_(),
+}
+"""One row per candidate the optimiser ran (in order, the config's setting first), with one
+more float64 column per gain searched, named as its config key (``controller.k_u``)."""
+register_schema("design_optimiser", EVALUATION_COLUMNS)
+
+AGREEMENT_COLUMNS = (
+    "model", "scope", "settings", "spearman_md", "spearman_mc", "best", "best_ref",
+    "same_best", "cpu_s", "cpu_s_ref", "speedup", "ref_range_se",
+)  # fmt: skip
+"""Columns of :func:`agreement`'s table (results/design/agreement.csv)."""
+
+
+# --- settings ------------------------------------------------------------------------------------
+
+
+def reaches(model: str, parameter: str) -> bool:
+    """Whether changing the controller parameter ``parameter`` (``controller.k_u``) changes what
+    ``model`` simulates. Every one reaches the spatial models (sub-uM, uM-A); uM-R's central
+    robot runs the controller without the migration term (its neighbourhood follows no
+    reference), so k_mig and k_nav do not reach it; uM-C and the mean field have no controller.
+    """
+    record = model_record(model)
+    if record.spatial:
+        return True
+    return record.stage == "mmr" and parameter not in MIGRATION_KEYS
+
+
+def setting_tag(name: str, value: float) -> str:
+    """The name of a setting, ``"controller.k_u=0.4"``: a file name and a label (the value as
+    Python writes the float, so that two different values never share a name)."""
+    return f"{name}={float(value)!r}"
+
+
+def study_rows(
+    parameters: Sequence[Mapping[str, Any]], controller: Mapping[str, float]
+) -> list[tuple[str, float, str]]:
+    """(parameter, value, setting tag) of every value of the study, parameter by parameter; a
+    value equal to the config's (``controller``, the config section) is the setting
+    :data:`BASE`."""
+    rows = []
+    for entry in parameters:
+        name = entry["name"]
+        own = float(controller[name.split(".", 1)[1]])
+        for value in entry["values"]:
+            value = float(value)
+            rows.append((name, value, BASE if value == own else setting_tag(name, value)))
+    return rows
+
+
+def study_settings(
+    parameters: Sequence[Mapping[str, Any]], controller: Mapping[str, float]
+) -> dict[str, dict[str, float]]:
+    """{setting tag: the change it makes} of every distinct setting of the study, the config's
+    own (:data:`BASE`, ``{}``) once however many parameters list their config value."""
+    out: dict[str, dict[str, float]] = {}
+    for name, value, tag in study_rows(parameters, controller):
+        out.setdefault(tag, {} if tag == BASE else {name: value})
+    return out
+
+
+def model_settings(
+    parameters: Sequence[Mapping[str, Any]], controller: Mapping[str, float], models: Sequence[str]
+) -> list[tuple[str, str]]:
+    """(model, setting tag) of every run set of the study: each model at the settings of the
+    parameters that reach it (:func:`reaches`), each setting once."""
+    out = []
+    for model in models:
+        tags = {tag for name, _, tag in study_rows(parameters, controller) if reaches(model, name)}
+        out.extend((model, tag) for tag in study_settings(parameters, controller) if tag in tags)
+    return out
+
+
+def with_change(scenario: Scenario, change: Mapping[str, float]) -> Scenario:
+    """``scenario`` with the controller parameters of ``change`` (``{"controller.k_u": 0.4}``)."""
+    return scenario.with_(**{name.split(".", 1)[1]: value for name, value in change.items()})
+
+
+# --- runs ----------------------------------------------------------------------------------------
+
+
+def cohesion_of_runs(poses: np.ndarray, scenario: Scenario) -> pd.DataFrame:
+    """Per run: connected groups at the first and the last step (robots linked within the
+    sensing range) and the centroid's mean distance [m] to p_ref(t) over k >= k_start (NaN on the
+    static trajectory). ``poses``: (runs, steps + 1, N, 3)."""
+    link = scenario.sensing.range
+    if scenario.trajectory.kind == "eight":
+        steps = np.arange(poses.shape[1])
+        reference = scenario.trajectory.position(steps * scenario.dt)
+        error = centroid_error(poses, reference, scenario.k_start)
+    else:
+        error = np.full(poses.shape[0], np.nan)
+    return pd.DataFrame(
+        {
+            "run": np.arange(poses.shape[0], dtype=np.int32),
+            "groups_start": groups_at(poses, 0, link).astype(float),
+            "groups": groups_at(poses, -1, link).astype(float),
+            "centroid_error": error,
+        }
+    )
+
+
+def run_setting(
+    model: str, scenario: Scenario, n_robots: int, runs: int, seed: int, **options: Any
+) -> tuple[pd.DataFrame, float]:
+    """Runs of ``model`` at ``scenario`` (a setting already applied): one row per run and k of
+    :data:`RUN_COLUMNS` (without ``model`` and ``setting``), and the CPU seconds of the
+    simulation.
+
+    The model is called through its registry name with its usual arguments (``options``: its
+    calibration numbers, sub-uM's physics); spatial models record trajectories, from which the
+    cohesion columns come. An untimed call of two steps first loads the model's compiled
+    kernels, so that the CPU seconds are those of the runs (trajectory recording included).
+    """
+    sim = model_function(model)
+    extra = {"record_traj": True} if model in SPATIAL else {}
+    sim(scenario.with_(n_steps=2), n_robots, 1, seed, **options, **extra)
+    start = time.process_time()
+    result = sim(scenario, n_robots, runs, seed, **options, **extra)
+    cpu_s = time.process_time() - start
+    table = time_mean(result.metrics, scenario.k_start)
+    if model in SPATIAL:
+        table = table.merge(cohesion_of_runs(traj_array(result.traj), scenario), on="run")
+    else:
+        table = table.assign(groups_start=np.nan, groups=np.nan, centroid_error=np.nan)
+    table["run"] = table["run"].astype(np.int32)
+    table["k"] = table["k"].astype(np.int16)
+    return table, float(cpu_s)
+
+
+def study_table(
+    parts: Sequence[tuple[pd.DataFrame, float]], rows: Sequence[tuple[str, float, str]]
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(every run of the study, the CPU seconds per model and setting) from the run sets'
+    tables (:data:`RUN_COLUMNS`) with their CPU seconds, and the study's (parameter, value,
+    tag) rows (:func:`study_rows`): each run set under every parameter value whose setting it
+    is, where the parameter reaches the model (:func:`reaches`; uM-R's run at the config's
+    setting belongs to its K_u curve, not to a k_nav curve it does not have). Parameters come in
+    the order of ``rows``, models in the order of ``parts``.
+    """
+    index = pd.DataFrame(rows, columns=["parameter", "value", "setting"])
+    runs = pd.concat([table for table, _ in parts], ignore_index=True)
+    cost = pd.DataFrame(
+        [(t["model"].iloc[0], t["setting"].iloc[0], cpu) for t, cpu in parts],
+        columns=["model", "setting", "cpu_s"],
+    )
+    study = runs.merge(index, on="setting", how="inner")
+    keep = [reaches(m, p) for m, p in zip(study["model"], study["parameter"], strict=True)]
+    study = study[keep]
+    order = {
+        "parameter": {p: i for i, p in enumerate(dict.fromkeys(index["parameter"]))},
+        "model": {m: i for i, m in enumerate(dict.fromkeys(runs["model"]))},
+    }
+    study = study.sort_values(
+        ["parameter", "model", "value", "run"],
+        key=lambda col: col.map(order[col.name]) if col.name in order else col,
+        kind="stable",
+    )
+    return study[list(STUDY_COLUMNS)].reset_index(drop=True), cost
+
+
+def response(study: pd.DataFrame, cost: pd.DataFrame) -> pd.DataFrame:
+    """Per model, parameter and value of :func:`study_table`'s runs: :data:`RESPONSE_COLUMNS`."""
+    g = study.groupby(["model", "parameter", "value", "setting"], sort=False)
+    spatial = g["groups"].apply(lambda s: s.notna().all())
+    out = pd.DataFrame(
+        {
+            "runs": g["run"].nunique(),
+            "mc_mean": g["mc"].mean(),
+            "mc_std": g["mc"].std(ddof=1),
+            "md_mean": g["md"].mean(),
+            "md_std": g["md"].std(ddof=1),
+            "one_group_runs": g["groups"].apply(lambda s: float((s == 1).sum())),
+            "groups_mean": g["groups"].mean(),
+            "centroid_error_mean": g["centroid_error"].mean(),
+        }
+    )
+    out.loc[~spatial, "one_group_runs"] = np.nan
+    out["one_group_fraction"] = out["one_group_runs"] / out["runs"]
+    out = out.reset_index().merge(cost, on=["model", "setting"], how="left")
+    out["runs"] = out["runs"].astype(np.int32)
+    return out[list(RESPONSE_COLUMNS)]
+
+
+# --- agreement with the ground truth -------------------------------------------------------------
+
+
+def spearman(a: Sequence[float], b: Sequence[float]) -> float:
+    """Spearman's rank correlation of ``a`` and ``b``; NaN with fewer than two pairs or when
+    either is constant (no ranking to compare)."""
+    from scipy.stats import spearmanr
+
+    x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if x.size < 2 or np.all(x == x[0]) or np.all(y == y[0]):
+        return float("nan")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return float(spearmanr(x, y).statistic)
+
+
+def cohesive(rows: pd.DataFrame, min_one_group: float) -> pd.Series:
+    """Per row of a response table: whether the setting is cohesive in that model (at least
+    ``min_one_group`` of its runs one group at the last step); True where cohesion is not
+    defined (uM-R, one robot)."""
+    fraction = rows["one_group_fraction"]
+    return fraction.isna() | (fraction >= min_one_group - 1e-12)
+
+
+def best_setting(rows: pd.DataFrame, min_one_group: float) -> str | None:
+    """The tag of the setting with the largest mean M_d among the cohesive ones (the first of
+    equals, in the rows' order); None when none is cohesive."""
+    eligible = rows[cohesive(rows, min_one_group)]
+    if eligible.empty:
+        return None
+    return str(eligible.loc[eligible["md_mean"].idxmax(), "setting"])
+
+
+def agreement(
+    response_table: pd.DataFrame, min_one_group: float, reference: str = GROUND_TRUTH
+) -> pd.DataFrame:
+    """Each cheaper model against ``reference`` on the settings both ran, per parameter and
+    over every setting (scope :data:`SCOPE_ALL`), wherever that is two settings or more (a
+    parameter that does not reach a model, :func:`reaches`, gives it none but the config's),
+    in the order of the hierarchy, :data:`AGREEMENT_COLUMNS`:
+
+    - ``spearman_md``, ``spearman_mc``: Spearman's rank correlation of the model's mean M_d
+      (M_c) per setting with the reference's, in [-1, 1]: 1 ranks the settings as the ground
+      truth does, NaN when either is constant;
+    - ``best``, ``best_ref``: the setting each would choose, the largest M_d among its cohesive
+      settings (:func:`best_setting`; empty when none is), and ``same_best``;
+    - ``cpu_s``, ``cpu_s_ref``: CPU seconds of the model's and the reference's simulations of
+      those settings, ``speedup`` their ratio;
+    - ``ref_range_se``: the range of the reference's mean M_d over the settings in units of its
+      mean standard error (std / sqrt(runs)): below about 2, sub-uM itself hardly tells the
+      settings apart, and a ranking of them is mostly noise.
+    """
+    scopes = [*dict.fromkeys(response_table["parameter"]), SCOPE_ALL]
+    order = {name: (record.level, i) for i, (name, record) in enumerate(MODELS.items())}
+    models = sorted(set(response_table["model"]) - {reference}, key=lambda m: order[m])
+    rows = []
+    for model in models:
+        for scope in scopes:
+            in_scope = response_table[
+                response_table["parameter"] == scope if scope != SCOPE_ALL else slice(None)
+            ]
+            own = in_scope[in_scope["model"] == model].drop_duplicates("setting")
+            ref = in_scope[in_scope["model"] == reference].drop_duplicates("setting")
+            pair = own.merge(ref, on="setting", suffixes=("", "_ref"))
+            if len(pair) < 2:  # the parameter does not reach the model: one setting at most
+                continue
+            ref_rows = ref[ref["setting"].isin(pair["setting"])]
+            best = best_setting(own[own["setting"].isin(pair["setting"])], min_one_group)
+            best_ref = best_setting(ref_rows, min_one_group)
+            se = (ref_rows["md_std"] / np.sqrt(ref_rows["runs"])).mean()
+            md_range = ref_rows["md_mean"].max() - ref_rows["md_mean"].min()
+            cpu, cpu_ref = pair["cpu_s"].sum(), pair["cpu_s_ref"].sum()
+            rows.append(
+                {
+                    "model": model,
+                    "scope": scope,
+                    "settings": len(pair),
+                    "spearman_md": spearman(pair["md_mean"], pair["md_mean_ref"]),
+                    "spearman_mc": spearman(pair["mc_mean"], pair["mc_mean_ref"]),
+                    "best": best or "",
+                    "best_ref": best_ref or "",
+                    "same_best": best is not None and best == best_ref,
+                    "cpu_s": float(cpu),
+                    "cpu_s_ref": float(cpu_ref),
+                    "speedup": float(cpu_ref / cpu) if cpu > 0 else float("nan"),
+                    "ref_range_se": float(md_range / se) if se > 0 else float("nan"),
+                }
+            )
+    return pd.DataFrame(rows, columns=list(AGREEMENT_COLUMNS))
+
+
+# --- the optimiser and its check in the ground truth ---------------------------------------------
+
+Evaluate = Callable[[dict[str, float]], dict[str, float]]
+
+
+def evaluator(
+    model: str, scenario: Scenario, n_robots: int, runs: int, seed: int, **options: Any
+) -> Evaluate:
+    """The function the optimiser calls: {gain: value} -> the means over ``runs`` runs of
+    ``model`` at that setting of M_c, M_d, the fraction of runs one group at the last step and
+    the centroid error."""
+
+    def evaluate(gains: dict[str, float]) -> dict[str, float]:
+        table, _ = run_setting(model, with_change(scenario, gains), n_robots, runs, seed, **options)
+        return {
+            "mc": float(table["mc"].mean()),
+            "md": float(table["md"].mean()),
+            "one_group_fraction": float((table["groups"] == 1).mean()),
+            "centroid_error": float(table["centroid_error"].mean()),
+        }
+
+    return evaluate
+
+
+def search(
+    evaluate: Evaluate,
+    bounds: Sequence[Mapping[str, Any]],
+    default: Mapping[str, float],
+    min_one_group: float,
+    popsize: int,
+    maxiter: int,
+    seed: int,
+) -> pd.DataFrame:
+    """Maximise M_d over the gains of ``bounds`` (``[{name, low, high}]``) subject to the
+    cohesion constraint (one-group fraction >= ``min_one_group``), by SciPy's differential
+    evolution from ``seed``: :data:`EVALUATION_COLUMNS` with one column per gain.
+
+    The config's setting (``default``, {name: value}) is the first candidate (``x0``), so the
+    chosen setting is never worse in the optimised model than the config's when that is
+    feasible. Each distinct candidate is simulated once (the objective and the constraint share
+    it). ``chosen`` marks the feasible candidate of largest M_d (the first of equals); when none
+    is feasible, the one closest to feasibility (largest one-group fraction, then M_d). No
+    polishing step: the objective, a mean over runs from common start poses, is piecewise
+    constant in the cohesion count and has no useful gradient.
+    """
+    from scipy.optimize import NonlinearConstraint, differential_evolution
+
+    names = [b["name"] for b in bounds]
+    limits = [(float(b["low"]), float(b["high"])) for b in bounds]
+    seen: dict[tuple[float, ...], dict[str, float]] = {}
+
+    def point(x: Sequence[float]) -> dict[str, float]:
+        key = tuple(float(v) for v in x)
+        if key not in seen:
+            seen[key] = evaluate(dict(zip(names, key, strict=True)))
+        return seen[key]
+
+    x0 = [float(default[name]) for name in names]
+    point(x0)
+    differential_evolution(
+        lambda x: -point(x)["md"],
+        limits,
+        constraints=NonlinearConstraint(lambda x: point(x)["one_group_fraction"], min_one_group, 1),
+        x0=x0,
+        popsize=popsize,
+        maxiter=maxiter,
+        polish=False,
+        seed=seed,
+    )
+    table = pd.DataFrame(
+        [{**dict(zip(names, key, strict=True)), **value} for key, value in seen.items()]
+    )
+    table.insert(0, "evaluation", np.arange(len(table), dtype=np.int32))
+    table["feasible"] = table["one_group_fraction"] >= min_one_group - 1e-12
+    table["default"] = table["evaluation"] == 0
+    if table["feasible"].any():
+        chosen = table.loc[table["feasible"], "md"].idxmax()
+    else:
+        chosen = table.sort_values(["one_group_fraction", "md"], ascending=False).index[0]
+    table["chosen"] = table.index == chosen
+    return table[[*EVALUATION_COLUMNS, *names]]
+
+
+def chosen_gains(evaluations: pd.DataFrame, which: str) -> dict[str, float]:
+    """{gain: value} of the optimiser's ``"optimum"`` (its chosen candidate) or ``"default"``
+    (the config's setting) from :func:`search`'s table."""
+    column = {"optimum": "chosen", "default": "default"}[which]
+    row = evaluations[evaluations[column]].iloc[0]
+    gains = [c for c in evaluations.columns if c.startswith("controller.")]
+    return {g: float(row[g]) for g in gains}
+
+
+CHECK_COLUMNS = (
+    "metric", "runs", "default_mean", "default_std", "optimum_mean", "optimum_std",
+    "difference", "predicted_difference", "u", "p",
+)  # fmt: skip
+"""Columns of :func:`check`'s table (results/design/check.csv)."""
+
+
+def check(
+    default: pd.DataFrame, optimum: pd.DataFrame, predicted: Mapping[str, float]
+) -> pd.DataFrame:
+    """The optimiser's setting against the config's in the ground truth: per metric (M_c, M_d,
+    and ``one_group``, 1 for a run that is one group at the last step), the means and standard
+    deviations over runs, ``difference`` (optimum - default), the optimised model's
+    ``predicted_difference``, and the two-sided Mann-Whitney U test of the two sets of runs
+    (:func:`flockpipe.stats.mann_whitney`). ``default`` and ``optimum``: run tables
+    (:data:`RUN_COLUMNS`)."""
+    rows = []
+    for metric in ("mc", "md", "one_group"):
+        if metric == "one_group":
+            a = (default["groups"] == 1).astype(float).to_numpy()
+            b = (optimum["groups"] == 1).astype(float).to_numpy()
+        else:
+            a, b = default[metric].to_numpy(float), optimum[metric].to_numpy(float)
+        u, p = mann_whitney(b, a)
+        rows.append(
+            {
+                "metric": metric,
+                "runs": min(a.size, b.size),
+                "default_mean": float(a.mean()),
+                "default_std": float(a.std(ddof=1)) if a.size > 1 else float("nan"),
+                "optimum_mean": float(b.mean()),
+                "optimum_std": float(b.std(ddof=1)) if b.size > 1 else float("nan"),
+                "difference": float(b.mean() - a.mean()),
+                "predicted_difference": float(predicted.get(metric, float("nan"))),
+                "u": u,
+                "p": p,
+            }
+        )
+    return pd.DataFrame(rows, columns=list(CHECK_COLUMNS))
+
+
+def predicted_differences(evaluations: pd.DataFrame) -> dict[str, float]:
+    """Optimum - default of M_c, M_d and the one-group fraction in the optimised model."""
+    best = evaluations[evaluations["chosen"]].iloc[0]
+    base = evaluations[evaluations["default"]].iloc[0]
+    return {
+        "mc": float(best["mc"] - base["mc"]),
+        "md": float(best["md"] - base["md"]),
+        "one_group": float(best["one_group_fraction"] - base["one_group_fraction"]),
+    }
+
+
+def holds(check_table: pd.DataFrame, alpha: float, min_one_group: float) -> tuple[bool, str]:
+    """Does the design found in the cheap model hold in the ground truth? True when, in
+    sub-uM, the optimum's M_d is larger than the default's with p < ``alpha`` and the optimum is
+    cohesive (one-group fraction >= ``min_one_group``); with the reason in words."""
+    md = check_table.set_index("metric").loc["md"]
+    cohesion = check_table.set_index("metric").loc["one_group", "optimum_mean"]
+    better = md["difference"] > 0 and md["p"] < alpha
+    together = cohesion >= min_one_group - 1e-12
+    reasons = []
+    if not better:
+        direction = "higher" if md["difference"] > 0 else "not higher"
+        reasons.append(
+            f"its M_d in the ground truth is {direction} than the default's "
+            f"({md['difference']:+.3g}, p = {md['p']:.3g}, alpha = {alpha:g})"
+        )
+    if not together:
+        reasons.append(
+            f"it is one group in {cohesion:.0%} of the ground truth's runs, below "
+            f"{min_one_group:.0%}"
+        )
+    if not reasons:
+        return True, (
+            f"M_d {md['difference']:+.3g} over the default in the ground truth "
+            f"(p = {md['p']:.3g}), "
+            f"one group in {cohesion:.0%} of the runs"
+        )
+    return False, "; ".join(reasons)
+
+
+# --- the summary section -------------------------------------------------------------------------
+
+
+def _describe(tag: str) -> str:
+    """A best-setting tag as printed: the empty tag (no cohesive setting) in words."""
+    return tag or "none cohesive"
+
+
+def summary_section(
+    agreement_table: pd.DataFrame,
+    check_table: pd.DataFrame,
+    evaluations: pd.DataFrame,
+    context: Mapping[str, Any],
+) -> str:
+    """The Markdown section "Design with the models" (results/design/summary.md): what was
+    studied, the agreement table, the optimiser's result and its check in sub-uM.
+
+    ``context``: n_robots, trajectory, k, alpha, min_one_group, optimiser_model, check_model,
+    runs (a text: the runs of each model)."""
+    from flockpipe.summary import markdown_table
+
+    c = context
+    out = ["## Design with the models (target `design`, not part of `all`)\n"]
+    out.append(
+        f"Each parameter varied alone at N = {c['n_robots']} on the {c['trajectory']} "
+        f"trajectory ({c['runs']}); design score: M_d (k = {c['k']}, eq. 5 mean over runs); a "
+        f"setting is cohesive when at least {c['min_one_group']:.0%} of its runs are one group "
+        "at the last step. Spearman: rank correlation of a model's mean score per setting with "
+        "sub-uM's; best: the cohesive setting of largest M_d; ref_range_se: the spread of "
+        "sub-uM's scores in units of their standard error (docs/design-study.md).\n"
+    )
+    view = agreement_table.assign(
+        model=agreement_table["model"].map(label),
+        best=agreement_table["best"].map(_describe),
+        best_ref=agreement_table["best_ref"].map(_describe),
+    )
+    out.append(markdown_table(view))
+    gains = [col for col in evaluations.columns if col.startswith("controller.")]
+    best = evaluations[evaluations["chosen"]].iloc[0]
+    base = evaluations[evaluations["default"]].iloc[0]
+    feasible = int(evaluations["feasible"].sum())
+    setting = ", ".join(f"{g} = {best[g]:.4g}" for g in gains)
+    default = ", ".join(f"{g} = {base[g]:.4g}" for g in gains)
+    out.append(f"### Optimiser ({label(c['optimiser_model'])}, differential evolution)\n")
+    out.append(
+        f"{len(evaluations)} candidates, {feasible} cohesive. Chosen: {setting} (M_d "
+        f"{best['md']:.3f}, one group in {best['one_group_fraction']:.0%} of the runs) against "
+        f"the config's {default} (M_d {base['md']:.3f}, "
+        f"{base['one_group_fraction']:.0%}).\n"
+    )
+    ok, why = holds(check_table, c["alpha"], c["min_one_group"])
+    out.append(f"### The optimum in {label(c['check_model'])} (Mann-Whitney U, two-sided)\n")
+    out.append(markdown_table(check_table))
+    verdict = "holds" if ok else "does not hold"
+    cheap, truth = label(c["optimiser_model"]), label(c["check_model"])
+    out.append(f"**The design found in {cheap} {verdict} in {truth}**: {why}.\n")
+    return "\n".join(out)
+
+
+def runs_text(runs: Mapping[str, int]) -> str:
+    """'sub-uM 20 runs, uM-A 20 runs, ...' of {model: runs}."""
+    return ", ".join(f"{label(m)} {r} runs" for m, r in runs.items())
