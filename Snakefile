@@ -34,6 +34,7 @@ include: "workflow/rules/analyse.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/scale.smk"
+include: "workflow/rules/design.smk"
 
 
 # Every script rule reruns when the library code its script imports changes (common.smk).

@@ -184,8 +184,49 @@ EXPECTED: dict[str, tuple | str] = {
     # the flocks of thousands are the target `scale`, not part of `all`
     "scale.n_robots": ([1000], {"summarise_scale"}),
     "scale.runs": (3, {"simulate_scale"}),
+    # the design study is the target `design`, not part of `all`: a new value adds its runs
+    "design.parameters": (
+        [
+            {"name": "controller.k_u", "values": [0.4, 0.6, 0.7]},
+            {"name": "controller.k_nav", "values": [0.05, 0.1]},
+        ],
+        {"design_run", "design_study"},
+    ),
+    # uM-R (GMM) needs the GMM of uM-A at the study's N and trajectory: new jobs of the DAG
+    "design.n_robots": (
+        4,
+        {"design_run", "design_optimise", "design_check", "design_agreement"}
+        | {"simulate_mma", "fit_gmm"},
+    ),
+    "design.trajectory": (
+        "static",
+        {"design_run", "design_optimise", "design_check", "design_agreement"}
+        | {"simulate_mma", "fit_gmm"},
+    ),
+    "design.runs": (3, {"design_run", "design_agreement"}),
+    "design.models": (
+        ["submicro", "mma", "mmr-gmm"],
+        {"design_study", "design_agreement", "figure_design"},
+    ),
+    "design.min_one_group": (0.9, {"design_optimise", "design_agreement", "figure_design"}),
+    "design.optimiser.model": (
+        "mma-nokin",
+        {"design_optimise", "design_check", "design_agreement"},
+    ),
+    "design.optimiser.bounds": (
+        [{"name": "controller.k_u", "low": 0.4, "high": 0.9}],
+        {"design_optimise"},
+    ),
+    "design.optimiser.popsize": (3, {"design_optimise"}),
+    "design.optimiser.maxiter": (2, {"design_optimise"}),
+    "design.optimiser.runs": (2, {"design_optimise"}),
+    "design.optimiser.check_runs": (3, {"design_check"}),
 }
-TARGETS = {"scale.n_robots": ("scale",), "scale.runs": ("scale",)}
+TARGETS = {
+    "scale.n_robots": ("scale",),
+    "scale.runs": ("scale",),
+    **{key: ("design",) for key in EXPECTED if key.startswith("design.")},
+}
 
 
 def leaf_keys(node: dict, prefix: str = "") -> dict[str, object]:

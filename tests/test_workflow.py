@@ -48,6 +48,7 @@ def test_dry_run_of_the_full_paper_dag(tmp_path):
     )
     text = out.stdout + out.stderr
     assert "simulate_mma" in text
+    assert "design_run" not in text and "results/design/" not in text  # its own target
     # every N and trajectory of the paper config is in the DAG
     cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     for n in cfg["experiment"]["n_robots"]:
@@ -74,6 +75,50 @@ def test_small_real_run_writes_valid_artifacts(small_run):
     n_cases = len(cfg["experiment"]["n_robots"]) * len(paper["trajectory"]["kinds"])
     assert len(effect) == 2 * n_cases  # M_c and M_d of every N and trajectory
     assert effect[["submicro_mean", "calibrated_mean", "uncalibrated_mean"]].notna().all().all()
+
+
+def test_design_target_runs_a_tiny_study_end_to_end(small_run):
+    """`snakemake -j2 design` after `all` at the test config: the agreement table has its
+    columns, one row per cheaper model and scope, values in their ranges; the optimiser's check
+    has p-values; the summary section and the figure exist; and `all` has nothing to redo."""
+    from conftest import snakemake_on_small_run
+
+    from flockpipe.design import AGREEMENT_COLUMNS, BASE, CHECK_COLUMNS, study_settings
+
+    snakemake_on_small_run(small_run, "-j2", "design")
+    paper = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    cfg = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())
+    study = {**paper["design"], **cfg["design"]}
+    settings = set(study_settings(study["parameters"], paper["controller"]))
+    scopes = [p["name"] for p in study["parameters"]] + ["all"]
+    table = pd.read_csv(small_run / "results/design/agreement.csv", keep_default_na=False)
+    assert list(table.columns) == list(AGREEMENT_COLUMNS)
+    expected = {(m, s) for m in ("submicro-kin", "mma", "mma-nokin") for s in scopes}
+    expected |= {("mmr-gmm", "controller.k_u"), ("mmr-gmm", "all")}  # k_nav does not reach it
+    assert set(zip(table["model"], table["scope"], strict=True)) == expected
+    spatial = table[table["model"] != "mmr-gmm"]
+    assert spatial[["spearman_md", "spearman_mc"]].apply(pd.to_numeric).abs().le(1).all().all()
+    central = pd.to_numeric(table["spearman_md"], errors="coerce")
+    assert central.dropna().abs().le(1).all()
+    assert table["settings"].between(2, len(settings)).all()
+    assert set(table["best_ref"]) <= settings and set(table["best"]) <= settings | {""}
+    assert set(table["same_best"].astype(str)) <= {"True", "False"}
+    assert (table["same_best"].astype(str) == "True").eq(table["best"] == table["best_ref"]).all()
+    assert (table[["cpu_s", "cpu_s_ref"]] > 0).all().all() and (table["ref_range_se"] >= 0).all()
+    assert (table.loc[table["model"] == "mma", "speedup"] > 1).all()  # uM-A is cheaper
+    check = pd.read_csv(small_run / "results/design/check.csv")
+    assert list(check.columns) == list(CHECK_COLUMNS)
+    assert list(check["metric"]) == ["mc", "md", "one_group"] and check["p"].between(0, 1).all()
+    assert (check["runs"] == cfg["experiment"]["repetitions"]["submicro"]).all()
+    evaluations = read_table(small_run / "results/design/optimiser/mma.parquet", "design_optimiser")
+    assert evaluations["chosen"].sum() == 1 and evaluations["default"].iloc[0]
+    runs = read_table(small_run / "results/design/runs.parquet", "design_study")
+    assert BASE in set(runs["setting"]) and runs["md"].between(0, 1).all()
+    assert "## Design with the models" in (small_run / "results/design/summary.md").read_text()
+    for suffix in ("png", "svg"):
+        assert (small_run / f"results/figures/design_response.{suffix}").stat().st_size > 1000
+    out = snakemake_on_small_run(small_run, "-n", "all")
+    assert "Nothing to be done" in out.stdout + out.stderr
 
 
 def test_second_run_has_nothing_to_do(small_run):

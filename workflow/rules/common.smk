@@ -36,6 +36,9 @@ KERNEL_RULES = {
     "simulate_mmr": None,
     "measure_speedups": None,
     "simulate_scale": "mma",
+    "design_run": None,
+    "design_optimise": None,
+    "design_check": None,
 }
 
 

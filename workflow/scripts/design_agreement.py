@@ -1,0 +1,26 @@
+"""The design study against the ground truth: the agreement table, the optimiser's check in
+sub-uM, and the summary section of both."""
+
+from pathlib import Path
+
+from flockpipe import design
+from flockpipe.io import read_table
+from flockpipe.jobs import job
+
+sm = snakemake  # noqa: F821
+with job(sm.log[0]):
+    p = sm.params
+    agreement = design.agreement(read_table(sm.input.response, "design_response"), p.min_one_group)
+    agreement.to_csv(sm.output.agreement, index=False)
+    evaluations = read_table(sm.input.optimiser, "design_optimiser")
+    check = design.check(
+        read_table(sm.input.default, "design_runs"),
+        read_table(sm.input.optimum, "design_runs"),
+        design.predicted_differences(evaluations),
+    )
+    check.to_csv(sm.output.check, index=False)
+    context = {**p.context, "runs": design.runs_text(p.context["runs"])}
+    text = design.summary_section(agreement, check, evaluations, context)
+    tmp = Path(sm.output.summary + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(sm.output.summary)
