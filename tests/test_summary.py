@@ -145,8 +145,10 @@ def test_summary_markdown_has_every_section():
         "## Table 1: test",
         "## Section 6: sensitivity to k (N = 20)",
         "## Model errors",
+        "## Design with the models",
     ):
         assert heading in text
+    assert "`snakemake -j2 design`" in text and "results/design/summary.md" in text
     assert "| meanfield | mean field | available |" in text
     assert "| mma | µM-A | available |" in text
     assert "x 200 |" in text  # uM-A at N = 4 in Table 3

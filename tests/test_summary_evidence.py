@@ -426,6 +426,7 @@ def test_document_opening_and_headings_in_order():
         "## Table 1: test",
         "## Section 6: sensitivity to k (N = 10, 20)",
         "## Model errors against their references (every N, metric, trajectory, k)",
+        "## Design with the models",
     ]
     assert "| model | label | status |" in lines
     assert "| mmr-gmm | µM-R (GMM) | not available |" in lines
@@ -448,6 +449,7 @@ def test_document_with_nothing_available():
         "Section 6: sensitivity to k\n\n_not available_\n",
         "Model errors against their references (every N, metric, trajectory, k)\n\n"
         "_not available_\n",
+        summary.DESIGN_POINTER.removeprefix("## "),
     ]
     conclusions, beyond = markdown_tables(text)[1:3]
     assert [row[5] for row in conclusions[2:]] == [NOT_AVAILABLE] * len(CLAIM_NAMES)

@@ -1100,6 +1100,18 @@ HOW_JUDGED = (
 )
 
 
+DESIGN_POINTER = (
+    "## Design with the models\n\n"
+    "The controller study through the model hierarchy (which model picks the controller the "
+    "ground truth picks, at what cost, and whether an optimum found in uM-A holds in sub-uM) is "
+    "the target `design`, not part of `all`, so that this summary never waits for it: "
+    "`snakemake -j2 design` writes its section, with the agreement table and the optimiser's "
+    "check, to results/design/summary.md (docs/design-study.md).\n"
+)
+"""The closing section of results/summary.md: where the design study's section is. A pointer
+and not the section itself, because `all` does not depend on the design study."""
+
+
 def build_summary(inp: Inputs) -> str:
     """The Markdown text of results/summary.md."""
     out = ["# flockpipe: the paper, reproduced (summary)\n"]
@@ -1158,4 +1170,5 @@ def build_summary(inp: Inputs) -> str:
     out.append(
         markdown_table(_errors_view(inp.errors)) if not inp.errors.empty else f"_{NOT_AVAILABLE}_\n"
     )
+    out.append(DESIGN_POINTER)
     return "\n".join(out)
