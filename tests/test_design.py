@@ -126,8 +126,9 @@ def test_agreement_on_responses_whose_answer_is_known():
     assert same["spearman_md"] == pytest.approx(1.0) and same["spearman_mc"] == pytest.approx(1.0)
     assert same["best"] == same["best_ref"] == "controller.k_u=0.8" and same["same_best"]
     assert same["speedup"] == pytest.approx(20.0) and same["settings"] == 3
-    # range 0.2 over a standard error of 0.02 / sqrt(4) = 0.01
+    # range 0.2 over a standard error of 0.02 / sqrt(4) = 0.01; uM-A's range is 0.35
     assert same["ref_range_se"] == pytest.approx(20.0)
+    assert same["range_se"] == pytest.approx(35.0)
     reversed_ = out.loc[("mma-nokin", "controller.k_u")]
     assert reversed_["spearman_md"] == pytest.approx(-1.0)
     assert reversed_["best"] == "controller.k_u=0.4" and not reversed_["same_best"]
@@ -164,8 +165,9 @@ def test_no_cohesive_setting_chooses_none():
 
 
 def test_search_finds_the_best_cohesive_setting_and_runs_each_candidate_once():
-    """M_d rises with x up to 0.9, but only x <= 0.5 keeps the flock together: the optimum
-    sits on the constraint, at the largest x <= 0.5 tried."""
+    """M_d rises with x up to 0.9 and peaks at K_u = 0.6, but only x <= 0.5 keeps the flock
+    together: the optimum (M_d 0.5) sits on the constraint, and the search gets within 0.005 of
+    it (a search that minimised would not, though it records as many candidates)."""
     calls = []
 
     def evaluate(gains):
@@ -173,7 +175,7 @@ def test_search_finds_the_best_cohesive_setting_and_runs_each_candidate_once():
         calls.append((x, y))
         return {
             "mc": 0.0,
-            "md": x - 0.1 * (y - 0.6) ** 2,
+            "md": x - (y - 0.6) ** 2,
             "one_group_fraction": 1.0 if x <= 0.5 else 0.5,
             "centroid_error": 0.1,
         }
@@ -190,7 +192,8 @@ def test_search_finds_the_best_cohesive_setting_and_runs_each_candidate_once():
     chosen = table[table["chosen"]]
     assert len(chosen) == 1 and chosen["feasible"].all()
     assert chosen["md"].iloc[0] == table.loc[table["feasible"], "md"].max()
-    assert 0.4 < chosen["controller.k_nav"].iloc[0] <= 0.5
+    assert 0.495 < chosen["md"].iloc[0] <= 0.5 and chosen["controller.k_nav"].iloc[0] <= 0.5
+    assert abs(chosen["controller.k_u"].iloc[0] - 0.6) < 0.05
     assert design.chosen_gains(table, "default") == default
     assert table.loc[~table["feasible"], "controller.k_nav"].gt(0.5).all()
 

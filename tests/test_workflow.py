@@ -104,7 +104,8 @@ def test_design_target_runs_a_tiny_study_end_to_end(small_run):
     assert set(table["best_ref"]) <= settings and set(table["best"]) <= settings | {""}
     assert set(table["same_best"].astype(str)) <= {"True", "False"}
     assert (table["same_best"].astype(str) == "True").eq(table["best"] == table["best_ref"]).all()
-    assert (table[["cpu_s", "cpu_s_ref"]] > 0).all().all() and (table["ref_range_se"] >= 0).all()
+    assert (table[["cpu_s", "cpu_s_ref"]] > 0).all().all()
+    assert (table.loc[table["model"] != "mmr-gmm", ["range_se", "ref_range_se"]] >= 0).all().all()
     assert (table.loc[table["model"] == "mma", "speedup"] > 1).all()  # uM-A is cheaper
     check = pd.read_csv(small_run / "results/design/check.csv")
     assert list(check.columns) == list(CHECK_COLUMNS)

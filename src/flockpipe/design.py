@@ -111,7 +111,7 @@ register_schema("design_optimiser", EVALUATION_COLUMNS)
 
 AGREEMENT_COLUMNS = (
     "model", "scope", "settings", "spearman_md", "spearman_mc", "best", "best_ref",
-    "same_best", "cpu_s", "cpu_s_ref", "speedup", "ref_range_se",
+    "same_best", "cpu_s", "cpu_s_ref", "speedup", "range_se", "ref_range_se",
 )  # fmt: skip
 """Columns of :func:`agreement`'s table (results/design/agreement.csv)."""
 
@@ -320,6 +320,15 @@ def best_setting(rows: pd.DataFrame, min_one_group: float) -> str | None:
     return str(eligible.loc[eligible["md_mean"].idxmax(), "setting"])
 
 
+def range_in_standard_errors(rows: pd.DataFrame) -> float:
+    """(largest - smallest mean M_d of ``rows``) / their mean standard error std / sqrt(runs):
+    how many standard errors apart a model's scores of those settings are; NaN without spread
+    over runs."""
+    se = float((rows["md_std"] / np.sqrt(rows["runs"])).mean())
+    spread = float(rows["md_mean"].max() - rows["md_mean"].min())
+    return spread / se if se > 0 else float("nan")
+
+
 def agreement(
     response_table: pd.DataFrame, min_one_group: float, reference: str = GROUND_TRUTH
 ) -> pd.DataFrame:
@@ -335,9 +344,10 @@ def agreement(
       settings (:func:`best_setting`; empty when none is), and ``same_best``;
     - ``cpu_s``, ``cpu_s_ref``: CPU seconds of the model's and the reference's simulations of
       those settings, ``speedup`` their ratio;
-    - ``ref_range_se``: the range of the reference's mean M_d over the settings in units of its
-      mean standard error (std / sqrt(runs)): below about 2, sub-uM itself hardly tells the
-      settings apart, and a ranking of them is mostly noise.
+    - ``range_se``, ``ref_range_se``: the range of the model's (the reference's) mean M_d
+      over the settings in units of its mean standard error (std / sqrt(runs)): below about 2,
+      that model hardly tells the settings apart, and its ranking of them, its best setting
+      included, is mostly noise.
     """
     scopes = [*dict.fromkeys(response_table["parameter"]), SCOPE_ALL]
     order = {name: (record.level, i) for i, (name, record) in enumerate(MODELS.items())}
@@ -353,11 +363,10 @@ def agreement(
             pair = own.merge(ref, on="setting", suffixes=("", "_ref"))
             if len(pair) < 2:  # the parameter does not reach the model: one setting at most
                 continue
+            own_rows = own[own["setting"].isin(pair["setting"])]
             ref_rows = ref[ref["setting"].isin(pair["setting"])]
-            best = best_setting(own[own["setting"].isin(pair["setting"])], min_one_group)
+            best = best_setting(own_rows, min_one_group)
             best_ref = best_setting(ref_rows, min_one_group)
-            se = (ref_rows["md_std"] / np.sqrt(ref_rows["runs"])).mean()
-            md_range = ref_rows["md_mean"].max() - ref_rows["md_mean"].min()
             cpu, cpu_ref = pair["cpu_s"].sum(), pair["cpu_s_ref"].sum()
             rows.append(
                 {
@@ -372,7 +381,8 @@ def agreement(
                     "cpu_s": float(cpu),
                     "cpu_s_ref": float(cpu_ref),
                     "speedup": float(cpu_ref / cpu) if cpu > 0 else float("nan"),
-                    "ref_range_se": float(md_range / se) if se > 0 else float("nan"),
+                    "range_se": range_in_standard_errors(own_rows),
+                    "ref_range_se": range_in_standard_errors(ref_rows),
                 }
             )
     return pd.DataFrame(rows, columns=list(AGREEMENT_COLUMNS))
@@ -579,8 +589,9 @@ def summary_section(
         f"trajectory ({c['runs']}); design score: M_d (k = {c['k']}, eq. 5 mean over runs); a "
         f"setting is cohesive when at least {c['min_one_group']:.0%} of its runs are one group "
         "at the last step. Spearman: rank correlation of a model's mean score per setting with "
-        "sub-uM's; best: the cohesive setting of largest M_d; ref_range_se: the spread of "
-        "sub-uM's scores in units of their standard error (docs/design-study.md).\n"
+        "sub-uM's; best: the cohesive setting of largest M_d; range_se, ref_range_se: the "
+        "spread of the model's and of sub-uM's scores in units of their standard error "
+        "(docs/design-study.md).\n"
     )
     view = agreement_table.assign(
         model=agreement_table["model"].map(label),

@@ -553,9 +553,12 @@ def figure_design_response(
 ) -> plt.Figure:
     """The design study (:func:`flockpipe.design.response`): one row of panels per parameter,
     M_c [m], M_d [-] and the fraction of runs that are one group at the last step against the
-    parameter's value, one line per model (mean over runs, band +- one standard deviation over
-    runs; cohesion has no band, uM-R none at all: it simulates one robot). Dotted: the config's
-    value; dashed: the cohesion constraint ``min_one_group``."""
+    parameter's value, one line per model: the mean over runs with a band of +- one standard
+    deviation over runs. A model without cohesion (uM-R, one robot among a drawn neighbourhood)
+    has no cohesion line, and its spread, that of one robot's metric, is drawn as dashed edges
+    that the axes may clip: the y-range covers every mean and the bands of the flock models, so
+    that uM-R's wide spread (about 0.4 on M_d) does not flatten the others. Dotted: the config's
+    value; dashed grey: the cohesion constraint ``min_one_group``."""
     params = list(dict.fromkeys(response["parameter"]))
     palette = plt.get_cmap("tab10").colors
     fig, axes = plt.subplots(
@@ -563,19 +566,32 @@ def figure_design_response(
     )
     for row, param in zip(axes, params, strict=True):
         rows = response[response["parameter"] == param]
+        spans: dict[str, list[float]] = {"mc": [], "md": []}
         for model in models:
             sub = rows[rows["model"] == model].sort_values("value")
             if sub.empty:
                 continue
             colour = palette[registry.MODELS[model].colour] if model in registry.MODELS else "k"
+            flock = sub["one_group_fraction"].notna().any()
             x = sub["value"].to_numpy(float)
             for ax, metric in zip(row[:2], ("mc", "md"), strict=True):
                 mean = sub[f"{metric}_mean"].to_numpy(float)
                 spread = sub[f"{metric}_std"].fillna(0.0).to_numpy(float)
-                ax.plot(x, mean, "o-", color=colour, label=registry.label(model), ms=3)
-                ax.fill_between(x, mean - spread, mean + spread, color=colour, alpha=0.15, lw=0)
-            if sub["one_group_fraction"].notna().any():
+                name = registry.label(model) + ("" if flock else " (dashed: +-1 std)")
+                ax.plot(x, mean, "o-", color=colour, label=name, ms=3)
+                if flock:
+                    ax.fill_between(x, mean - spread, mean + spread, color=colour, alpha=0.15, lw=0)
+                    spans[metric] += [*(mean - spread), *(mean + spread)]
+                else:
+                    ax.plot(x, mean - spread, "--", x, mean + spread, "--", color=colour, lw=0.8)
+                    spans[metric] += list(mean)
+            if flock:
                 row[2].plot(x, sub["one_group_fraction"], "o-", color=colour, ms=3)
+        for ax, metric in zip(row[:2], ("mc", "md"), strict=True):
+            if spans[metric]:
+                lo, hi = min(spans[metric]), max(spans[metric])
+                pad = 0.08 * (hi - lo) if hi > lo else 0.01
+                ax.set_ylim(lo - pad, hi + pad)
         for ax, ylabel in zip(
             row, [METRIC_LABELS["mc"], METRIC_LABELS["md"], "runs one group (last step)"],
             strict=True,
