@@ -46,13 +46,15 @@ analysis:
   speedup_min_time: 0.05
   gif_frames: 10
 
-# The design target at test size: N = 10, three settings of K_u and one more of k_nav, the test
-# repetitions, an optimiser of two generations of four candidates.
+# The design target at test size: N = 10, three settings of K_u and one more of k_nav, the
+# ground truth, uM-A and uM-R (which K_u reaches and k_nav does not), the test repetitions, an
+# optimiser of two generations of four candidates.
 design:
   parameters:
     - {name: controller.k_u, values: [0.4, 0.6, 0.8]}
     - {name: controller.k_nav, values: [0.05, 0.1]}
   n_robots: 10
+  models: [submicro, mma, mmr-gmm]
   optimiser:
     popsize: 2
     maxiter: 1

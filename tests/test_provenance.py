@@ -205,7 +205,7 @@ EXPECTED: dict[str, tuple | str] = {
     ),
     "design.runs": (3, {"design_run", "design_agreement"}),
     "design.models": (
-        ["submicro", "mma", "mmr-gmm"],
+        ["submicro", "mma"],
         {"design_study", "design_agreement", "figure_design"},
     ),
     "design.min_one_group": (0.9, {"design_optimise", "design_agreement", "figure_design"}),

@@ -93,8 +93,9 @@ def test_design_target_runs_a_tiny_study_end_to_end(small_run):
     scopes = [p["name"] for p in study["parameters"]] + ["all"]
     table = pd.read_csv(small_run / "results/design/agreement.csv", keep_default_na=False)
     assert list(table.columns) == list(AGREEMENT_COLUMNS)
-    expected = {(m, s) for m in ("submicro-kin", "mma", "mma-nokin") for s in scopes}
+    expected = {("mma", s) for s in scopes}
     expected |= {("mmr-gmm", "controller.k_u"), ("mmr-gmm", "all")}  # k_nav does not reach it
+    assert set(study["models"]) == {"submicro", "mma", "mmr-gmm"}
     assert set(zip(table["model"], table["scope"], strict=True)) == expected
     spatial = table[table["model"] != "mmr-gmm"]
     assert spatial[["spearman_md", "spearman_mc"]].apply(pd.to_numeric).abs().le(1).all().all()
