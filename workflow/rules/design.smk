@@ -2,65 +2,7 @@
 # through the models that run the controller, each cheaper model's agreement with sub-uM, and
 # an optimiser of the gains in uM-A whose best setting is checked in sub-uM.
 # Optional target `design`, not part of `all`: snakemake -j2 design
-import re
-
-from flockpipe.design import GROUND_TRUTH, model_settings, study_rows, study_settings
-
-DESIGN = config["design"]
-DESIGN_OPT = DESIGN["optimiser"]
-DESIGN_ROWS = study_rows(DESIGN["parameters"], config["controller"])
-DESIGN_SETTINGS = study_settings(DESIGN["parameters"], config["controller"])
-DESIGN_RUN_SETS = model_settings(
-    DESIGN["parameters"], config["controller"], DESIGN["models"]
-)
-DESIGN_K = min(config["metrics"]["k"])
-DESIGN_OPTIMISER = f"results/design/optimiser/{DESIGN_OPT['model']}.parquet"
-DESIGN_CHECKS = [
-    f"results/design/check/{GROUND_TRUTH}/{which}.parquet"
-    for which in ("default", "optimum")
-]
-
-
-def design_runs(model):
-    """Runs of a model at each setting: design.runs, or the repetitions of its stage."""
-    return DESIGN["runs"] or REPS[MODELS[model].stage]
-
-
-def design_options(model):
-    """The config values a model's simulate takes besides the scenario (as its `all` rule);
-    uM-R (lattice) solves d(N) from mmr.lattice.d0, as lattice_geometry does."""
-    if MODELS[model].stage == "submicro":
-        return {"physics": {k: config["submicro"][k] for k in SUBMICRO_PHYSICS}}
-    if model == "mmr-lattice":
-        return {"lattice_noise": MMR["lattice"]["noise"], "d0": MMR["lattice"]["d0"]}
-    if MODELS[model].stage == "mmr":
-        return {"lattice_noise": MMR["lattice"]["noise"]}
-    return {}
-
-
-# uM-R (GMM) places its neighbours from the GMM fitted at the study's N and trajectory (the
-# part file of fit_gmm, made for any N).
-DESIGN_TABLES = {
-    "mmr-gmm": {
-        "gmm": MMR_GMM_PART.format(traj=DESIGN["trajectory"], n=DESIGN["n_robots"])
-    }
-}
-
-
-def design_calibration(wildcards):
-    """uM-A and uM-R run with the motor calibration, as in `all` (mma.calibrate)."""
-    if MODELS[wildcards.model].stage in ("mma", "mmr"):
-        return motor_calibration(wildcards)
-    return []
-
-
-DESIGN_SCRIPT_PARAMS = dict(
-    scenario=SCENARIO,
-    seed=SEED,
-    n=DESIGN["n_robots"],
-    traj=DESIGN["trajectory"],
-    k=DESIGN_K,
-)
+include: "design_helpers.smk"
 
 
 rule design_run:
