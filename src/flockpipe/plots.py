@@ -620,6 +620,7 @@ def figure_cost_accuracy(points: pd.DataFrame) -> plt.Figure:
         ncol=min(len(labels) + 1, 5), fontsize=8, frameon=False,
     )  # fmt: skip
     fig.tight_layout(rect=(0, 0.6 / fig.get_figheight(), 1, 1))
+    return fig
 
 
 # ---- beyond the paper: the design study ---------------------------------------------------------
