@@ -101,18 +101,25 @@ class FakeScenario:
 
 
 def test_time_one_run_warms_up_then_repeats_until_min_time():
+    """A warm-up run of warmup_steps, then runs with fresh seeds of one setup of the full
+    scenario, the options going to the setup."""
     calls = []
 
-    def sim(scen, n, runs, seed, **opts):
-        calls.append((scen.n_steps, seed, opts))
+    def setup(scen, n, **opts):
+        return (scen.n_steps, n, opts)
 
-    warm, best, cpu = time_one_run(sim, FakeScenario(), 4, 7, repeat=3, warmup_steps=5, flag=1)
-    assert [c[0] for c in calls] == [5, 2400, 2400, 2400]
-    assert [c[1] for c in calls] == [7, 8, 9, 10]
-    assert all(c[2] == {"flag": 1} for c in calls)
+    def run(prepared, runs, seed):
+        calls.append((prepared, runs, seed))
+
+    warm, best, cpu = time_one_run(
+        (setup, run), FakeScenario(), 4, 7, repeat=3, warmup_steps=5, flag=1
+    )
+    assert [c[0][0] for c in calls] == [5, 2400, 2400, 2400]
+    assert [c[2] for c in calls] == [7, 8, 9, 10]
+    assert all(c[0][1:] == (4, {"flag": 1}) and c[1] == 1 for c in calls)
     assert warm >= 0 and best >= 0 and cpu >= 0
     calls.clear()
-    time_one_run(sim, FakeScenario(), 4, 7, repeat=1, min_time=10.0, max_repeat=6)
+    time_one_run((setup, run), FakeScenario(), 4, 7, repeat=1, min_time=10.0, max_repeat=6)
     assert len(calls) == 1 + 6  # fast runs repeat up to max_repeat while under min_time
 
 
