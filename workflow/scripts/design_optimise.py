@@ -3,7 +3,7 @@
 
 from flockpipe import design
 from flockpipe.calibration.inputs import simulate_kwargs
-from flockpipe.io import read_checked, write_table
+from flockpipe.io import write_table
 from flockpipe.jobs import job
 from flockpipe.rng import seed_sequence
 from flockpipe.scenario import Scenario
@@ -14,10 +14,9 @@ with job(sm.log[0], sm.threads) as log:
     model = sm.wildcards.model
     scen = Scenario.from_config(p.scenario, traj=p.traj, ks=(p.k,))
     if sm.input.get("calibration"):
-        from flockpipe.calibration.motor import apply_motor_calibration
+        from flockpipe.calibration.motor import calibrated_scenario
 
-        motor = read_checked(sm.input.calibration, "motor", scen.flat_params(), sm.output[0])[0]
-        scen = apply_motor_calibration(scen, motor)
+        scen = calibrated_scenario(scen, sm.input.calibration, sm.output[0])
     evaluate = design.evaluator(
         model, scen, p.n, p.runs, p.seed, **simulate_kwargs(model, scen, p.n, {}, {})
     )

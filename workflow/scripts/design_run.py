@@ -15,11 +15,9 @@ with job(sm.log[0], sm.threads) as log:
     base = Scenario.from_config(p.scenario, traj=p.traj, ks=(p.k,))
     own = base.flat_params()  # calibrations are made at the config's setting, not the study's
     if sm.input.get("calibration"):
-        from flockpipe.calibration.motor import apply_motor_calibration
+        from flockpipe.calibration.motor import calibrated_scenario
 
-        base = apply_motor_calibration(
-            base, read_checked(sm.input.calibration, "motor", own, out)[0]
-        )
+        base = calibrated_scenario(base, sm.input.calibration, out)
     tables = {
         name: read_checked(path, name, own, out)[0]
         for name, path in dict(p.get("calibration_inputs", {}) or {}).items()

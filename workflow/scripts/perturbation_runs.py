@@ -1,7 +1,7 @@
 """Perturbation experiments of the system identification (Section 4.2.2): uM-A, random start."""
 
 from flockpipe.calibration.sysid import PERTURBATION_MODEL, perturbation_experiments
-from flockpipe.io import read_checked, write_table
+from flockpipe.io import write_table
 from flockpipe.jobs import job
 from flockpipe.scenario import Scenario
 
@@ -10,12 +10,9 @@ with job(sm.log[0], sm.threads) as log:
     n = int(sm.wildcards.n)
     scen = Scenario.from_config(sm.params.scenario, traj=sm.params.traj, ks=tuple(sm.params.ks))
     if sm.input.get("calibration"):
-        from flockpipe.calibration.motor import apply_motor_calibration
+        from flockpipe.calibration.motor import calibrated_scenario
 
-        motor, _ = read_checked(
-            sm.input.calibration, "motor", scen.flat_params(), sm.output.metrics
-        )
-        scen = apply_motor_calibration(scen, motor)
+        scen = calibrated_scenario(scen, sm.input.calibration, sm.output.metrics)
     metrics, speed = perturbation_experiments(scen, n, sm.params.runs, sm.params.seed)
     meta = {
         "model": PERTURBATION_MODEL,

@@ -20,10 +20,9 @@ with job(sm.log[0], sm.threads) as log:
     }
     meta = {}
     if sm.input.get("calibration"):
-        from flockpipe.calibration.motor import apply_motor_calibration
+        from flockpipe.calibration.motor import calibrated_scenario
 
-        motor, _ = read_checked(sm.input.calibration, "motor", own, sm.output.metrics)
-        scen = apply_motor_calibration(scen, motor)
+        scen = calibrated_scenario(scen, sm.input.calibration, sm.output.metrics)
         meta["motor_calibration"] = str(sm.input.calibration)
     options = dict(sm.params.get("options", {}) or {})
     numbers = model_inputs(scen, n, **tables)  # the model reads no file

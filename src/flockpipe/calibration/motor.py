@@ -36,7 +36,7 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 
-from flockpipe.io import register_schema
+from flockpipe.io import read_checked, register_schema
 from flockpipe.scenario import Scenario
 
 KIND = "motor"
@@ -172,3 +172,11 @@ def apply_motor_calibration(scenario: Scenario, table: pd.DataFrame) -> Scenario
         range_noise=float(values["range_noise"]),
         bearing_noise=float(values["bearing_noise"]),
     )
+
+
+def calibrated_scenario(scenario: Scenario, path, consumer: str) -> Scenario:
+    """``scenario`` with the motor table at ``path`` applied (:func:`apply_motor_calibration`),
+    the table refused when it was made with other parameters than ``scenario``'s
+    (:func:`flockpipe.io.read_checked`, whose error names ``consumer``)."""
+    table, _ = read_checked(path, KIND, scenario.flat_params(), consumer)
+    return apply_motor_calibration(scenario, table)
