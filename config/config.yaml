@@ -103,9 +103,10 @@ mmr:
 
 analysis:
   alpha: 0.05
-  tolerance:
-    mc: 0.05
-    md: 0.1
+  tolerance: 0.2
+  bootstrap:
+    resamples: 2000
+    seed: 2023
   speedup_repeat: 1
   speedup_min_time: 2.0
   speedup_max_steps: 2400

@@ -216,3 +216,37 @@ def flock_split(traj: pd.DataFrame, sensing_range: float, k_start: int = 0) -> p
     return pd.DataFrame(
         rows, columns=["run", "components_start", "components", "split_fraction", "split"]
     )
+
+
+def one_robot_means(
+    traj: pd.DataFrame, k: int, D: float, eps: float, k_start: int = 0
+) -> pd.DataFrame:
+    """Per run, eqs. 3-5 of one robot of the flock: columns run, mc_one, md_one.
+
+    µM-R's metric (eq. 14) scores one central robot, so its per-run values vary as one robot's
+    do; these are the same score for one robot of a spatial model with N robots, so that the
+    spread over runs of µM-R can be compared with a like one (Section 6, "µM-R has the highest
+    standard deviation"). Run r scores robot r mod N (a different robot each run, seed-free):
+    per step, its ``k`` nearest robots' distances z give mean(z) - D (M_c, m) and the fraction
+    within [D - eps, D + eps] (M_d), as :func:`accumulate_knn` scores one robot, then the mean
+    over steps >= ``k_start`` (eq. 5).
+    """
+    poses = traj_array(traj)[..., :2]  # (runs, steps + 1, N, 2)
+    steps = np.sort(traj["step"].unique())
+    keep = steps >= k_start
+    n = poses.shape[2]
+    check_ks([k], n)
+    rows = []
+    for r, run in enumerate(np.sort(traj["run"].unique())):
+        me = r % n
+        others = np.delete(poses[r], me, axis=1)  # (steps + 1, N - 1, 2)
+        z = np.sqrt(((others - poses[r, :, me : me + 1]) ** 2).sum(-1))
+        nearest = np.partition(z, k - 1, axis=1)[:, :k][keep]
+        rows.append(
+            (
+                int(run),
+                float((nearest - D).mean()),
+                float(((nearest >= D - eps) & (nearest <= D + eps)).mean()),
+            )
+        )
+    return pd.DataFrame(rows, columns=["run", "mc_one", "md_one"])

@@ -32,19 +32,23 @@ docs/conclusions.md gives the reasons for each criterion.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pandas as pd
 from scipy.stats import f as f_distribution
 
+from flockpipe import uncertainty as unc
 from flockpipe.registry import MODELS, label
+from flockpipe.uncertainty import Decision, Interval
 
 REPRODUCED = "reproduced"
 DIFFERS = "reproduced in direction, magnitude differs"
 NOT_REPRODUCED = "not reproduced"
+UNDECIDED = "undecided at these runs"
+NOT_COMPARABLE = "not comparable"
 NOT_AVAILABLE = "not available"
-VERDICTS = (REPRODUCED, DIFFERS, NOT_REPRODUCED, NOT_AVAILABLE)
+VERDICTS = (REPRODUCED, DIFFERS, NOT_REPRODUCED, UNDECIDED, NOT_COMPARABLE, NOT_AVAILABLE)
 
 METRICS = {"mc": "M_c", "md": "M_d"}
 # Section 6's models (Figure 14): uM-R and uM-C "calibrated with prior experiments using uM-A".
@@ -55,8 +59,9 @@ TABLE3_RIVALS_OF_MMC = ("submicro", "submicro-kin", "mma", "mmr-gmm")
 FIGURE15_UNAFFECTED = ("mma", "mmc-recorded")
 
 SAVING_WITHOUT_KINEMATICS = (0.15, 0.35)  # "~25%": 25 % give or take 10 points
-SLIGHT_GAIN = 1.5  # "a slight computational gain": less than 50 % faster
 HIGH_SPEEDUP = 10.0  # "a high amount of speedup": one order of magnitude over real time
+MMR_GAIN_GROWTH = 10**0.5  # "an even more significant impact for larger numbers": half an order
+TOLERANCE_SCALES = (0.5, 2.0)  # each verdict is also given at half and at twice the tolerance
 
 
 def orders_of_magnitude(orders: int) -> tuple[float, float]:
@@ -67,25 +72,42 @@ def orders_of_magnitude(orders: int) -> tuple[float, float]:
 
 @dataclass(frozen=True)
 class Inputs:
-    """Everything the summary reads; absent parts are empty tables (their models did not run)."""
+    """Everything the summary reads; absent parts are empty tables (their models did not run).
+
+    ``runs`` holds the per-run eq. 5 means of every model (columns model, traj, n, run, k, mc,
+    md: the ``summary`` artifacts): every interval over runs is a bootstrap of these.
+    ``speedups`` holds Table 3 with the median speed-up of repeated timings and their spread
+    (columns speedup, speedup_lo, speedup_hi; without the spread no interval, so a speed claim
+    is undecided). ``tolerance`` is the relative error a match allows (|model - reference| /
+    |reference|, every match claim alike); ``seed`` and ``resamples`` fix every bootstrap.
+    """
 
     errors: pd.DataFrame
     kinematics: pd.DataFrame
     speedups: pd.DataFrame
     sensitivity: pd.DataFrame
     models: Sequence[str]
+    runs: pd.DataFrame = field(default_factory=pd.DataFrame)
     alpha: float = 0.05
-    tol: Mapping[str, float] | None = None
+    tolerance: float = 0.2
+    seed: int = 2023
+    resamples: int = 2000
     traj: str = "eight"
     k: int = 3
     extra_tables: Mapping[str, pd.DataFrame] | None = None
     cost_accuracy: str | None = None
     """The cost-accuracy map's section (Markdown, flockpipe.costmap.summary_section), printed
     after Table 3; None leaves it out."""
+    sections: Mapping[str, str] | None = None
+    """Further Markdown sections by title (the paper's numbers beside ours, split time),
+    printed after the claims' evidence."""
+    causes: Mapping[str, str] | None = None
+    """Per claim name, the one-line conclusion of the ablation that explains its miss
+    (docs/why-models-miss.md), quoted in the cause column."""
 
-    @property
-    def tolerance(self) -> Mapping[str, float]:
-        return self.tol or {"mc": 0.05, "md": 0.1}
+    def scaled(self, factor: float) -> Inputs:
+        """The same inputs judged at ``factor`` times the tolerance."""
+        return replace(self, tolerance=self.tolerance * factor)
 
 
 # --- numbers and tables ----------------------------------------------------------------------
@@ -107,8 +129,8 @@ def _fmt(v) -> str:
 
 
 def _pct(fraction: float) -> str:
-    """A fraction as a percentage to 3 significant digits: 0.2512 -> '25.1 %'."""
-    return f"{100 * fraction:.3g} %"
+    """A fraction as a percentage to 3 significant digits: 0.2512 -> '25.1 %'; NaN -> '–'."""
+    return f"{100 * fraction:.3g} %" if np.isfinite(fraction) else "–"
 
 
 def _times(ratio: float) -> str:
@@ -122,16 +144,6 @@ def _ratio(a: float, b: float) -> float:
     if b == 0:
         return float("nan") if a == 0 else float("inf") * np.sign(a)
     return a / b
-
-
-def _signed(v: float) -> str:
-    """A change with its sign: '+0.02', '-0.01', '0'."""
-    return f"+{_fmt(v)}" if v > 0 else _fmt(v)
-
-
-def _orders(log10: float) -> str:
-    """Orders of magnitude to 2 significant digits: 2.2631 -> '2.3'."""
-    return f"{log10:.2g}"
 
 
 def _x(speedup: float) -> str:
@@ -218,29 +230,39 @@ class Missing(Exception):
 
 @dataclass(frozen=True)
 class Finding:
-    """One test of a claim on our numbers: whether it holds, the numbers it read, and the
-    measured cause for when it does not hold (numbers from the inputs; a mechanism may follow)."""
+    """One test of a claim on our numbers: whether it holds (True), fails (False) or is
+    undecided at these runs (None: an interval straddles its threshold), the numbers it read,
+    the deciding interval(s) in short, and the measured cause for when it does not hold."""
 
-    holds: bool
+    holds: Decision
     evidence: str
     cause: str = ""
+    interval: str = ""
 
 
 def _all_of(findings: Iterable[Finding]) -> Finding:
-    """Several findings as one: it holds when each does; the causes are the failing ones'."""
+    """Several findings as one: it holds when each does, fails when one fails, else is
+    undecided; the causes are those of the findings that do not hold."""
     fs = list(findings)
     return Finding(
-        all(f.holds for f in fs),
+        unc.all_of(f.holds for f in fs),
         "; ".join(f.evidence for f in fs),
-        "; ".join(f.cause for f in fs if not f.holds),
+        "; ".join(f.cause for f in fs if f.holds is not True),
+        "; ".join(f.interval for f in fs if f.interval),
     )
 
 
-def _most(flags: Iterable[bool]) -> bool:
-    """More than half of ``flags`` hold ("for most N"): the paper does not find every effect at
-    every N."""
-    flags = [bool(f) for f in flags]
-    return 2 * sum(flags) > len(flags)
+def _most(flags: Iterable[Decision]) -> Decision:
+    """More than half hold ("for most N"), counting undecided ones both ways
+    (:func:`flockpipe.uncertainty.most`): the paper does not find every effect at every N."""
+    return unc.most(flags)
+
+
+def _count(flags: Sequence[Decision]) -> str:
+    """'3 hold, 1 fails, 1 undecided of 5'."""
+    held = sum(f is True for f in flags)
+    failed = sum(f is False for f in flags)
+    return f"{held} hold, {failed} fail, {len(flags) - held - failed} undecided of {len(flags)}"
 
 
 Measure = Callable[["Inputs"], tuple[Finding, Finding]]
@@ -248,18 +270,21 @@ Measure = Callable[["Inputs"], tuple[Finding, Finding]]
 
 @dataclass(frozen=True)
 class Verdict:
-    """A claim judged: its status, the measured cause (a dash when reproduced), the numbers."""
+    """A claim judged: its status, the measured cause (a dash when reproduced), the numbers,
+    and the deciding interval(s) in short."""
 
     status: str
     cause: str
     evidence: str
+    interval: str = ""
 
 
 @dataclass(frozen=True)
 class Claim:
     """A conclusion of the paper: where it stands, the sentence(s) it tests, the models that
     sentence is about, the criteria of its direction and magnitude tests, and ``measure``, which
-    runs both tests on the inputs (raising :class:`Missing` when it cannot)."""
+    runs both tests on the inputs (raising :class:`Missing` when it cannot). A claim our
+    implementation cannot judge fairly has ``not_comparable``, the reason, and no measure."""
 
     name: str
     section: str
@@ -267,20 +292,32 @@ class Claim:
     models: tuple[str, ...]
     direction: str
     magnitude: str
-    measure: Measure
+    measure: Measure | None
+    not_comparable: str = ""
 
     def judge(self, inp: Inputs) -> Verdict:
-        """The direction decides reproduced or not; the magnitude, whether it differs."""
+        """The direction decides reproduced or not; the magnitude, whether it differs; an
+        undecided test makes the verdict undecided at these runs."""
+        if self.not_comparable:
+            return Verdict(NOT_COMPARABLE, self.not_comparable, "–")
         try:
             direction, magnitude = self.measure(inp)
         except Missing as missing:
             return Verdict(NOT_AVAILABLE, str(missing), "–")
         evidence = f"direction: {direction.evidence}; magnitude: {magnitude.evidence}"
-        if not direction.holds:
-            return Verdict(NOT_REPRODUCED, direction.cause, evidence)
-        if not magnitude.holds:
-            return Verdict(DIFFERS, magnitude.cause, evidence)
-        return Verdict(REPRODUCED, "–", evidence)
+        if direction.holds is False:
+            return Verdict(NOT_REPRODUCED, direction.cause, evidence, direction.interval)
+        if direction.holds is None:
+            return Verdict(
+                UNDECIDED, f"direction undecided: {direction.cause}", evidence, direction.interval
+            )
+        if magnitude.holds is False:
+            return Verdict(DIFFERS, magnitude.cause, evidence, magnitude.interval)
+        if magnitude.holds is None:
+            return Verdict(
+                UNDECIDED, f"magnitude undecided: {magnitude.cause}", evidence, magnitude.interval
+            )
+        return Verdict(REPRODUCED, "–", evidence, magnitude.interval or direction.interval)
 
 
 # --- reading the inputs ----------------------------------------------------------------------
@@ -295,46 +332,54 @@ def _by_n(rows: pd.DataFrame, column: str) -> pd.Series:
     return rows.drop_duplicates("n").set_index("n")[column].astype(float).sort_index()
 
 
-def _of_model(inp: Inputs, model: str, metric: str, stat: str = "mean") -> pd.Series:
-    """``stat`` (mean, std or n) over runs of ``model`` on ``metric`` per N, main trajectory and
-    k: from the comparisons of ``model`` with its reference or, where it is only a reference
-    (sub-µM), from those it is the reference of."""
-    e = _main(inp, inp.errors)
-    e = e[e["metric"] == metric]
-    own = e[e["model"] == model]
-    if not own.empty:
-        return _by_n(own, f"{stat}_model")
-    as_reference = e[e["reference"] == model]
-    if not as_reference.empty:
-        return _by_n(as_reference, f"{stat}_ref")
-    raise Missing(f"no {label(model)} comparison on {METRICS[metric]} ({inp.traj}, k = {inp.k})")
-
-
-def _optional(model_stat: Callable[[], pd.Series]) -> pd.Series | None:
-    """``model_stat()``, or None where that model did not run."""
-    try:
-        return model_stat()
-    except Missing:
-        return None
+def _run_values(
+    inp: Inputs, model: str, metric: str, k: int | None = None
+) -> dict[int, np.ndarray]:
+    """Per N, the per-run eq. 5 means of ``model`` on ``metric`` (main trajectory, at ``k`` or
+    the main k), NaN dropped; raises :class:`Missing` where the model has none."""
+    r = inp.runs
+    if r.empty or model not in set(r["model"]):
+        raise Missing(f"no per-run {label(model)} results on {METRICS[metric]}")
+    rows = r[(r["model"] == model) & (r["traj"] == inp.traj) & (r["k"] == (k or inp.k))]
+    out = {}
+    for n, g in rows.groupby("n"):
+        v = g[metric].to_numpy(dtype=float)
+        v = v[np.isfinite(v)]
+        if v.size:
+            out[int(n)] = v
+    if not out:
+        raise Missing(
+            f"no per-run {label(model)} results on {METRICS[metric]} ({inp.traj}, k = {k or inp.k})"
+        )
+    return dict(sorted(out.items()))
 
 
 @dataclass(frozen=True)
 class Pair:
-    """The means over runs of ``model`` and ``reference`` on ``metric`` at their common N."""
+    """``model`` and ``reference`` on ``metric`` at their common N: the means over runs (``a``,
+    ``b``, Series indexed by N) and the per-run values behind them (``runs_a``, ``runs_b``)."""
 
     model: str
     reference: str
     metric: str
     a: pd.Series
     b: pd.Series
+    runs_a: Mapping[int, np.ndarray]
+    runs_b: Mapping[int, np.ndarray]
 
 
-def _pair(inp: Inputs, model: str, reference: str, metric: str) -> Pair:
-    a, b = _of_model(inp, model, metric), _of_model(inp, reference, metric)
-    common = a.index.intersection(b.index).sort_values()
-    if common.empty:
+def _pair(inp: Inputs, model: str, reference: str, metric: str, k: int | None = None) -> Pair:
+    ra, rb = _run_values(inp, model, metric, k), _run_values(inp, reference, metric, k)
+    common = sorted(set(ra) & set(rb))
+    if not common:
         raise Missing(f"no N with both {label(model)} and {label(reference)}")
-    return Pair(model, reference, metric, a[common], b[common])
+    ra = {n: ra[n] for n in common}
+    rb = {n: rb[n] for n in common}
+
+    def means(r):
+        return pd.Series({n: float(v.mean()) for n, v in r.items()}, dtype=float)
+
+    return Pair(model, reference, metric, means(ra), means(rb), ra, rb)
 
 
 def _every(get: Callable, items: Iterable) -> list:
@@ -348,22 +393,6 @@ def _every(get: Callable, items: Iterable) -> list:
     if missing:
         raise Missing("; ".join(missing))
     return got
-
-
-def _speeds(inp: Inputs, models: Sequence[str]) -> pd.DataFrame:
-    """Speed-ups (one column per model) at the N every one of ``models`` was timed at."""
-    s = inp.speedups
-    needs = ", ".join(label(m) for m in models)
-    columns = {}
-    for m in models:
-        rows = s[s["model"] == m]
-        if rows.empty:
-            raise Missing(f"needs the speed-ups of {needs}")
-        columns[m] = _by_n(rows, "speedup")
-    table = pd.DataFrame(columns).dropna().sort_index()
-    if table.empty:
-        raise Missing(f"needs the speed-ups of {needs} at a common N")
-    return table
 
 
 def _two_n(values: pd.Series, what: str) -> tuple[int, int]:
@@ -394,49 +423,71 @@ def _with_paper(cause: str, *comparisons: str) -> str:
 # --- accuracy: a model against its reference over N ------------------------------------------
 
 
-def _moves(change: float, up: str = "rises", down: str = "falls") -> str:
-    """'rises by 0.02', 'falls by 0.01' or 'stays put'."""
-    if change == 0:
-        return "stays put"
-    return f"{up if change > 0 else down} by {_fmt(abs(change))}"
+def _flat(inp: Inputs, reference: pd.Series) -> bool:
+    """The reference moves over N by no more than the tolerance of its mean: no direction to
+    follow."""
+    scale = float(np.abs(reference).mean())
+    return float(reference.max() - reference.min()) <= inp.tolerance * scale
 
 
 def _follows(inp: Inputs, p: Pair) -> Finding:
-    """Direction of a match: from the smallest to the largest N the model's mean moves the way
-    its reference's does (a reference that moves by the tolerance or less gives no direction)."""
-    n0, n1 = _two_n(p.a, f"{label(p.model)} and {label(p.reference)}")
-    dm, dr = p.a[n1] - p.a[n0], p.b[n1] - p.b[n0]
-    holds = abs(dr) <= inp.tolerance[p.metric] or np.sign(dm) == np.sign(dr)
+    """Direction of a match: over every N, the model's means rank as its reference's do,
+    Spearman's rho > 0 with its bootstrap interval over runs above 0 (a reference that moves
+    over N by no more than the tolerance of its mean gives no direction to follow)."""
+    _two_n(p.a, f"{label(p.model)} and {label(p.reference)}")
     m = METRICS[p.metric]
-    evidence = (
-        f"{m} from N = {n0} to {n1}: {label(p.model)} {_fmt(p.a[n0])} -> {_fmt(p.a[n1])}, "
-        f"{label(p.reference)} {_fmt(p.b[n0])} -> {_fmt(p.b[n1])}"
+    ns = list(p.a.index)
+    series = (
+        f"{m} over N = {', '.join(map(str, ns))}: {label(p.model)} "
+        f"{' -> '.join(_fmt(v) for v in p.a)}, {label(p.reference)} "
+        f"{' -> '.join(_fmt(v) for v in p.b)}"
     )
+    if _flat(inp, p.b):
+        return Finding(True, f"{series}; {label(p.reference)} flat within the tolerance")
+    rho = unc.rank_correlation_of_means(
+        [p.runs_a[n] for n in ns], [p.runs_b[n] for n in ns], seed=inp.seed, resamples=inp.resamples
+    )
+    holds = rho.above(0.0)
+    interval = f"rho({label(p.model)}, {label(p.reference)}; {m}) {rho}"
     cause = (
-        f"{label(p.model)}'s {m} {_moves(dm)} from N = {n0} to {n1} while "
-        f"{label(p.reference)}'s {_moves(dr)}"
+        f"{label(p.model)}'s {m} does not rank over N as {label(p.reference)}'s "
+        f"(Spearman rho {rho}, 95 % bootstrap over runs)"
     )
-    return Finding(bool(holds), evidence, cause)
+    return Finding(holds, f"{series}; Spearman rho {rho}", cause, interval)
 
 
 def _within(inp: Inputs, p: Pair) -> Finding:
-    """Magnitude of a match: |model - reference| within the tolerance at every N."""
-    tol = inp.tolerance[p.metric]
-    error = p.a - p.b
-    outside = error[error.abs() > tol]
+    """Magnitude of a match: the relative error (model - reference) / |reference| within
+    +-tolerance at every N, each N's bootstrap interval over runs inside the band."""
+    tol = inp.tolerance
     m = METRICS[p.metric]
+    rel = {
+        n: unc.relative_difference(
+            p.runs_a[n], p.runs_b[n], seed=inp.seed + n, resamples=inp.resamples
+        )
+        for n in p.a.index
+    }
+    decisions = {n: r.within(-tol, tol) for n, r in rel.items()}
     evidence = (
-        f"{label(p.model)} - {label(p.reference)} on {m}: {_per_n(error)} (tolerance {_fmt(tol)})"
+        f"({label(p.model)} - {label(p.reference)}) / {label(p.reference)} on {m}: "
+        + ", ".join(f"N = {n}: {r}" for n, r in rel.items())
+        + f" (tolerance +-{_pct(tol)})"
     )
+    off = [n for n, d in decisions.items() if d is not True]
     cause = (
-        f"{label(p.model)} misses {label(p.reference)} on {m} beyond the tolerance "
-        f"{_fmt(tol)} at "
+        f"{label(p.model)} vs {label(p.reference)} on {m} (tolerance +-{_pct(tol)}): "
         + ", ".join(
-            f"N = {n} by {_fmt(e)} ({_fmt(p.a[n])} vs {_fmt(p.b[n])}, {_times(abs(e) / tol)})"
-            for n, e in outside.items()
+            f"N = {n} {'misses' if decisions[n] is False else 'undecided'} by "
+            f"{_pct(rel[n].point)} [{_pct(rel[n].lo)}, {_pct(rel[n].hi)}] "
+            f"({_fmt(p.a[n])} vs {_fmt(p.b[n])})"
+            for n in off
         )
     )
-    return Finding(outside.empty, evidence, cause)
+    interval = ", ".join(
+        f"{label(p.model)} {m} N = {n}: {_pct(rel[n].point)} [{_pct(rel[n].lo)}, {_pct(rel[n].hi)}]"
+        for n in (off or [max(rel, key=lambda n: abs(rel[n].point))])
+    )
+    return Finding(unc.all_of(decisions.values()), evidence, cause, interval)
 
 
 def _accuracy(pairs: Sequence[tuple[str, str, str]]) -> Measure:
@@ -473,29 +524,38 @@ def _significant(inp: Inputs, kin: pd.DataFrame) -> Finding:
     return Finding(bool(significant.any()), evidence, cause)
 
 
-def _smaller_than_gap(kin: pd.DataFrame, gap: Pair) -> Finding:
-    """Magnitude: the kinematics change M_c less than µM-A misses sub-µM, for most N."""
-    shift = kin["abs_error"]
-    miss = (gap.a - gap.b).abs()
-    common = shift.index.intersection(miss.index).sort_values()
-    if common.empty:
+def _smaller_than_gap(inp: Inputs, kin: Pair, gap: Pair) -> Finding:
+    """Magnitude: the kinematics change M_c less than µM-A misses sub-µM, for most N:
+    |µM-A - sub-µM| - |µM-A (no kin) - µM-A| > 0, its bootstrap interval over runs above 0."""
+    common = [n for n in kin.a.index if n in gap.a.index]
+    if not common:
         raise Missing("needs µM-A with and without kinematics and sub-µM at a common N")
-    smaller = shift[common] < miss[common]
-    pairs = ", ".join(f"N = {n}: {_fmt(shift[n])} vs {_fmt(miss[n])}" for n in common)
-    evidence = (
-        f"|µM-A (no kin) - µM-A| vs |µM-A - sub-µM| on M_c: {pairs}; smaller at "
-        f"{int(smaller.sum())} of {len(common)} N"
-    )
-    larger = common[~smaller.to_numpy()]
-    cause = (
-        f"the kinematics change M_c by more than µM-A misses sub-µM at {len(larger)} of "
-        f"{len(common)} N: "
-        + ", ".join(
-            f"N = {n}: {_fmt(shift[n])} vs {_fmt(miss[n])} ({_times(_ratio(shift[n], miss[n]))})"
-            for n in larger
+    wider = {
+        n: unc.abs_gap_difference(
+            (kin.runs_a[n], kin.runs_b[n]),
+            (gap.runs_a[n], gap.runs_b[n]),
+            seed=inp.seed + n,
+            resamples=inp.resamples,
         )
+        for n in common
+    }
+    flags = [w.above(0.0) for w in wider.values()]
+    per_n = ", ".join(
+        f"N = {n}: {_fmt(abs(kin.a[n] - kin.b[n]))} vs {_fmt(abs(gap.a[n] - gap.b[n]))}, "
+        f"difference {w}"
+        for n, w in wider.items()
     )
-    return Finding(_most(smaller), evidence, cause)
+    evidence = (
+        f"|µM-A (no kin) - µM-A| vs |µM-A - sub-µM| on M_c, m (|gap| - |kinematics|, 95 % "
+        f"bootstrap): {per_n}; {_count(flags)}"
+    )
+    cause = (
+        "the kinematics change M_c by no less than µM-A misses sub-µM at "
+        + ", ".join(f"N = {n}" for n, f in zip(common, flags, strict=True) if f is not True)
+        + f" ({_count(flags)})"
+    )
+    interval = ", ".join(f"N = {n}: {w}" for n, w in wider.items())
+    return Finding(_most(flags), evidence, cause, interval)
 
 
 def _kinematics(inp: Inputs) -> tuple[Finding, Finding]:
@@ -503,304 +563,313 @@ def _kinematics(inp: Inputs) -> tuple[Finding, Finding]:
     k = k[k["metric"] == "mc"].drop_duplicates("n").set_index("n").sort_index()
     if k.empty:
         raise Missing("needs µM-A with and without kinematics")
-    return _significant(inp, k), _smaller_than_gap(k, _pair(inp, "mma", "submicro", "mc"))
+    return _significant(inp, k), _smaller_than_gap(
+        inp, _pair(inp, "mma-nokin", "mma", "mc"), _pair(inp, "mma", "submicro", "mc")
+    )
+
+
+def _speed(inp: Inputs, model: str) -> pd.DataFrame:
+    """Per N, the median speed-up of ``model``'s repeated timings and its spread (columns
+    speedup, lo, hi); NaN spread where the timings were not repeated."""
+    rows = inp.speedups[inp.speedups["model"] == model]
+    if rows.empty:
+        raise Missing(f"needs the speed-ups of {label(model)}")
+    rows = rows.drop_duplicates("n").set_index("n").sort_index()
+    nan = pd.Series(np.nan, index=rows.index)
+    return pd.DataFrame(
+        {
+            "speedup": rows["speedup"].astype(float),
+            "lo": rows["speedup_lo"].astype(float) if "speedup_lo" in rows else nan,
+            "hi": rows["speedup_hi"].astype(float) if "speedup_hi" in rows else nan,
+        }
+    )
+
+
+def _speed_ratios(inp: Inputs, fast: str, slow: str) -> dict[int, Interval]:
+    """Per common N, speed-up(fast) / speed-up(slow): the ratio of the medians and the extreme
+    range of the two spreads (:func:`flockpipe.uncertainty.ratio_of_spreads`)."""
+    a, b = _speed(inp, fast), _speed(inp, slow)
+    common = a.index.intersection(b.index).sort_values()
+    if common.empty:
+        raise Missing(f"needs the speed-ups of {label(fast)} and {label(slow)} at a common N")
+    return {int(n): unc.ratio_of_spreads(tuple(a.loc[n]), tuple(b.loc[n])) for n in common}
 
 
 def _saving(inp: Inputs) -> tuple[Finding, Finding]:
-    """Cost saved by omitting the kinematics, 1 - t(no kin) / t(kin), mean over N."""
-    s = _speeds(inp, ("mma", "mma-nokin"))
-    saving = 1 - s["mma"] / s["mma-nokin"]
-    mean = float(saving.mean())
-    per_n = _per_n(saving, _pct)
+    """Cost saved by omitting the kinematics, 1 - t(no kin) / t(kin) = 1 - s(kin) / s(no kin),
+    per N from the repeated timings, and its mean over N; the interval of the mean is the mean
+    of the per-N bounds (at least as wide as any pairing of the repeats)."""
+    ratios = _speed_ratios(inp, "mma", "mma-nokin")
+    saving = {n: Interval(1 - r.point, 1 - r.hi, 1 - r.lo) for n, r in ratios.items()}
+    mean = Interval(
+        float(np.mean([v.point for v in saving.values()])),
+        float(np.mean([v.lo for v in saving.values()])),
+        float(np.mean([v.hi for v in saving.values()])),
+    )
+    per_n = ", ".join(f"N = {n}: {_pct_interval(v)}" for n, v in saving.items())
+    interval = f"mean saving {_pct_interval(mean)}"
     direction = Finding(
-        mean > 0,
-        f"cost saved without kinematics, 1 - t(no kin)/t(kin): {per_n}; mean {_pct(mean)}",
-        f"omitting kinematics makes µM-A {_pct(abs(mean))} slower on average, not cheaper "
-        f"({per_n})",
+        mean.above(0.0),
+        f"cost saved without kinematics, 1 - t(no kin)/t(kin), median [timing spread]: "
+        f"{per_n}; mean {_pct_interval(mean)}",
+        f"omitting kinematics does not make µM-A cheaper on average: {interval}",
+        interval,
     )
     low, high = SAVING_WITHOUT_KINEMATICS
-    off = mean - 0.25
     magnitude = Finding(
-        low <= mean <= high,
-        f"mean {_pct(mean)} against {_pct(low)}-{_pct(high)}",
-        f"omitting kinematics saves {_pct(mean)} on average, {100 * abs(off):.3g} points "
-        f"{'above' if off > 0 else 'below'} the paper's ~25 % ({_pct(low)}-{_pct(high)})",
+        mean.within(low, high),
+        f"mean {_pct_interval(mean)} against {_pct(low)}-{_pct(high)}",
+        f"omitting kinematics saves {_pct_interval(mean)} on average, against the paper's ~25 % "
+        f"({_pct(low)}-{_pct(high)})",
+        interval,
     )
     return direction, magnitude
+
+
+def _pct_interval(v: Interval) -> str:
+    return f"{_pct(v.point)} [{_pct(v.lo)}, {_pct(v.hi)}]"
 
 
 # --- Section 6: precision (standard deviations over runs) ------------------------------------
 
 
-@dataclass(frozen=True)
-class Spread:
-    """The standard deviation over runs of one model in one (N, metric) case, and its runs."""
-
-    model: str
-    std: float
-    runs: float
-
-
-def _spreads(inp: Inputs, model: str, metric: str) -> pd.DataFrame | None:
-    """Std over runs and run count of ``model`` on ``metric`` per N; None where it did not run."""
-    std = _optional(lambda: _of_model(inp, model, metric, "std"))
-    if std is None:
-        return None
-    return pd.DataFrame({"std": std, "runs": _of_model(inp, model, metric, "n")}).dropna()
-
-
-def _precision_cases(inp: Inputs) -> list[tuple[str, Spread, Spread]]:
-    """Per (N, metric) where µM-R (GMM) and one of Figure 14's other models ran: its spread and
-    the widest rival's."""
-    cases = []
-    for metric, m in METRICS.items():
-        mmr = _spreads(inp, "mmr-gmm", metric)
-        if mmr is None:
-            continue
-        rivals = {r: _spreads(inp, r, metric) for r in FIGURE14_RIVALS_OF_MMR}
-        for n, own in mmr.iterrows():
-            there = [
-                Spread(r, t.loc[n, "std"], t.loc[n, "runs"])
-                for r, t in rivals.items()
-                if t is not None and n in t.index
-            ]
-            if there:
-                widest = max(there, key=lambda s: s.std)
-                cases.append((f"N = {n} {m}", Spread("mmr-gmm", own["std"], own["runs"]), widest))
-    if not cases:
-        raise Missing("needs µM-R (GMM) and one of sub-µM, µM-A, µM-C (recorded) at a common N")
-    return cases
-
-
-def _widest(cases: list[tuple[str, Spread, Spread]]) -> Finding:
-    """Direction: µM-R (GMM) has the largest std over runs in most (N, metric) cases."""
-    flags = [own.std > rival.std for _, own, rival in cases]
-    evidence = f"µM-R (GMM) has the largest std over runs in {sum(flags)} of {len(cases)} cases"
-    narrower = ", ".join(
-        f"{case}: {label(rival.model)} {_fmt(rival.std)} vs {_fmt(own.std)}"
-        f" ({_times(_ratio(rival.std, own.std))})"
-        for (case, own, rival), wider in zip(cases, flags, strict=True)
-        if not wider
-    )
-    return Finding(_most(flags), evidence, f"{evidence}; {narrower}")
-
-
-def _f_test(own: Spread, rival: Spread) -> float:
-    """One-sided F-test p-value of 'own's variance is larger than rival's'."""
-    if rival.std == 0:
-        return 0.0 if own.std > 0 else 1.0
-    ratio = (own.std / rival.std) ** 2
-    return float(f_distribution.sf(ratio, own.runs - 1, rival.runs - 1))
-
-
-def _significantly_wider(inp: Inputs, cases: list[tuple[str, Spread, Spread]]) -> Finding:
-    """Magnitude ('a significant standard deviation'): µM-R (GMM)'s variance is above the
-    widest rival's with a one-sided F-test p < alpha in most cases."""
-    p = [_f_test(own, rival) for _, own, rival in cases]
-    significant = [v < inp.alpha for v in p]
-    per_case = ", ".join(f"{case}: {_fmt(v)}" for (case, _, _), v in zip(cases, p, strict=True))
-    evidence = (
-        f"F-test p of µM-R (GMM)'s variance against the widest rival's: {per_case}; "
-        f"p < {_fmt(inp.alpha)} in {sum(significant)} of {len(cases)} cases"
-    )
-    not_significant = ", ".join(
-        f"{case}: {_fmt(own.std)} vs {label(rival.model)} {_fmt(rival.std)} "
-        f"({_times(_ratio(own.std, rival.std))}, {_fmt(own.runs)} vs {_fmt(rival.runs)} runs), "
-        f"p = {_fmt(v)}"
-        for (case, own, rival), v, s in zip(cases, p, significant, strict=True)
-        if not s
-    )
-    cause = (
-        f"µM-R (GMM)'s std is not significantly above the widest rival's in "
-        f"{len(cases) - sum(significant)} of {len(cases)} cases: {not_significant}"
-    )
-    return Finding(_most(significant), evidence, cause)
+def _log_std_ratio(x, y, axis):
+    """log(std(x) / std(y)) over runs (> 0 when x spreads more)."""
+    return np.log(x.std(axis, ddof=1)) - np.log(y.std(axis, ddof=1))
 
 
 def _precision(inp: Inputs) -> tuple[Finding, Finding]:
-    cases = _precision_cases(inp)
-    return _widest(cases), _significantly_wider(inp, cases)
+    """µM-R (GMM)'s spread over runs against one robot of each spatial rival of Figure 14.
+
+    Eq. 14 scores µM-R's one central robot; the rivals' per-run values average N robots and
+    spread less for that alone. So µM-R is compared with the same score of one robot of sub-µM
+    and of µM-A (columns mc_one, md_one of the per-run summaries; µM-C has no robot to score):
+    what is left is the randomisation of its neighbourhood, the cause the paper names.
+    Direction: the std ratio's bootstrap interval above 1 against the widest rival, in most
+    (N, metric) cases; magnitude ('significant'): a one-sided F-test p < alpha there.
+    """
+    rivals = [m for m in FIGURE14_RIVALS_OF_MMR if m in ("submicro", "mma")]
+    direction_flags, magnitude_flags, shown = [], [], []
+    for metric, m in METRICS.items():
+        own = _run_values(inp, "mmr-gmm", metric)
+        their = {}
+        for r in rivals:
+            try:
+                their[r] = _run_values(inp, r, f"{metric}_one")
+            except (Missing, KeyError):
+                continue
+        for n, x in own.items():
+            there = {r: v[n] for r, v in their.items() if n in v and v[n].size > 1}
+            if not there or x.size < 2:
+                continue
+            widest = max(there, key=lambda r: float(np.std(there[r], ddof=1)))
+            y = there[widest]
+            ratio = unc.bootstrap_interval(
+                (x, y), _log_std_ratio, seed=inp.seed + n, resamples=inp.resamples
+            ).map(np.exp)
+            f = (np.std(x, ddof=1) / np.std(y, ddof=1)) ** 2 if np.std(y) > 0 else np.inf
+            p_f = float(f_distribution.sf(f, x.size - 1, y.size - 1))
+            direction_flags.append(ratio.above(1.0))
+            magnitude_flags.append(p_f < inp.alpha)
+            shown.append(
+                f"N = {n} {m}: std µM-R (GMM) {_fmt(float(np.std(x, ddof=1)))} / one robot of "
+                f"{label(widest)} {_fmt(float(np.std(y, ddof=1)))} = {ratio}, "
+                f"F-test p = {_fmt(p_f)}"
+            )
+    if not shown:
+        raise Missing("needs µM-R (GMM) and one robot of sub-µM or µM-A (mc_one, md_one)")
+    text = "; ".join(shown)
+    direction = Finding(
+        _most(direction_flags),
+        f"{text}; wider: {_count(direction_flags)}",
+        f"µM-R (GMM) does not spread more than one robot of its rivals in most cases "
+        f"({_count(direction_flags)})",
+        text,
+    )
+    magnitude = Finding(
+        _most(magnitude_flags),
+        f"F-test p < {_fmt(inp.alpha)}: {_count(magnitude_flags)}",
+        f"µM-R (GMM)'s variance is not significantly above one robot's in most cases "
+        f"({_count(magnitude_flags)})",
+        text,
+    )
+    return direction, magnitude
 
 
 # --- Section 6: sensitivity to k -------------------------------------------------------------
 
 
-def _growth_with_k(inp: Inputs) -> pd.DataFrame:
-    """Per N, metric and model of Figure 15: |error| at the smallest and the largest k."""
+def _growth_stat(*samples, axis):
+    """|relative error| at the largest k minus at the smallest, of (model k0, reference k0,
+    model k1, reference k1) samples; with eight samples, the first growth minus the second."""
+
+    def growth(m0, r0, m1, r1):
+        e0 = np.abs((m0.mean(axis) - r0.mean(axis)) / np.abs(r0.mean(axis)))
+        e1 = np.abs((m1.mean(axis) - r1.mean(axis)) / np.abs(r1.mean(axis)))
+        return e1 - e0
+
+    if len(samples) == 4:
+        return growth(*samples)
+    return growth(*samples[:4]) - growth(*samples[4:])
+
+
+def _sensitivity_cases(inp: Inputs) -> dict[str, dict[str, list[np.ndarray]]]:
+    """Per (N, metric) case of Figure 15, per model of it that ran: the per-run values
+    (model at the smallest k, its reference there, model at the largest k, reference there)."""
     s = inp.sensitivity
     s = s[(s["traj"] == inp.traj) & s["model"].isin(("mmr-gmm", *FIGURE15_UNAFFECTED))]
     if "mmr-gmm" not in set(s["model"]):
         raise Missing("needs the sensitivity comparisons of µM-R (GMM)")
     if s["model"].nunique() < 2:
         raise Missing("needs the sensitivity comparisons of µM-A or µM-C (recorded)")
-    rows = []
-    for (n, metric, model), g in s.groupby(["n", "metric", "model"]):
-        g = g.sort_values("k")
-        if len(g) < 2:
-            raise Missing(f"needs {label(model)} at two k at least")
-        first, last = g.iloc[0], g.iloc[-1]
-        rows.append(
-            {
-                "case": f"N = {n} {METRICS[metric]}",
-                "metric": metric,
-                "model": model,
-                "k0": int(first["k"]),
-                "k1": int(last["k"]),
-                "e0": float(first["abs_error"]),
-                "e1": float(last["abs_error"]),
-                "growth": float(last["abs_error"] - first["abs_error"]),
-            }
-        )
-    return pd.DataFrame(rows)
-
-
-def _grows(r) -> str:
-    return (
-        f"{label(r.model)} {_fmt(r.e0)} -> {_fmt(r.e1)} from k = {r.k0} to {r.k1} "
-        f"({_signed(r.growth)})"
-    )
-
-
-def _mmr(g: pd.DataFrame):
-    """The row of µM-R (GMM) in one (N, metric) case of :func:`_growth_with_k`."""
-    return next(r for r in g.itertuples() if r.model == "mmr-gmm")
-
-
-def _exception_degrades_most(cases: list[tuple[str, pd.DataFrame]]) -> Finding:
-    """Direction: µM-R (GMM)'s |error| grows with k more than every other model's, in most
-    (N, metric) cases."""
-
-    def degrades_most(g: pd.DataFrame) -> bool:
-        return _mmr(g).growth > g[g["model"] != "mmr-gmm"]["growth"].max()
-
-    flags = [degrades_most(g) for _, g in cases]
-    evidence = "; ".join(
-        f"{case} |error|: " + ", ".join(_grows(r) for r in g.itertuples()) for case, g in cases
-    )
-    cause = "; ".join(
-        f"{case}: µM-R (GMM)'s |error| {_moves(_mmr(g).growth, 'grows', 'shrinks')}, "
-        "not more than "
-        + ", ".join(
-            f"{label(r.model)}'s {_fmt(r.growth)}"
-            for r in g.itertuples()
-            if r.model != "mmr-gmm" and r.growth >= _mmr(g).growth
-        )
-        for (case, g), f in zip(cases, flags, strict=True)
-        if not f
-    )
-    return Finding(_most(flags), evidence, cause)
-
-
-def _only_the_exception_beyond_tolerance(
-    inp: Inputs, cases: list[tuple[str, pd.DataFrame]]
-) -> Finding:
-    """Magnitude: the others' |error| grows by at most the tolerance ('no significant impact')
-    and µM-R (GMM)'s by more, in most (N, metric) cases."""
-
-    def off(r) -> bool:
-        beyond = r.growth > inp.tolerance[r.metric]
-        return beyond != (r.model == "mmr-gmm")
-
-    flags = [not any(off(r) for r in g.itertuples()) for _, g in cases]
-    evidence = f"within the tolerance but for µM-R (GMM) in {sum(flags)} of {len(cases)} cases"
-    cause = "; ".join(
-        f"{case}: {label(r.model)}'s |error| {_moves(r.growth, 'grows', 'shrinks')} from "
-        f"k = {r.k0} to {r.k1}, {'within' if r.model == 'mmr-gmm' else 'beyond'} the tolerance "
-        f"{_fmt(inp.tolerance[r.metric])}"
-        for case, g in cases
-        for r in g.itertuples()
-        if off(r)
-    )
-    return Finding(_most(flags), evidence, cause)
+    cases: dict[str, dict[str, list[np.ndarray]]] = {}
+    for (n, metric), g in s.groupby(["n", "metric"]):
+        models = {}
+        for model, gm in g.groupby("model"):
+            ks = sorted(gm["k"].unique())
+            if len(ks) < 2:
+                raise Missing(f"needs {label(model)} at two k at least")
+            ref = str(gm["reference"].iloc[0])
+            got = []
+            for k in (ks[0], ks[-1]):
+                got += [
+                    _run_values(inp, model, metric, int(k))[int(n)],
+                    _run_values(inp, ref, metric, int(k))[int(n)],
+                ]
+            models[model] = got
+        if "mmr-gmm" in models and len(models) > 1:
+            cases[f"N = {n} {METRICS[metric]}"] = models
+    if not cases:
+        raise Missing("needs µM-R (GMM) and µM-A or µM-C (recorded) at a common N and metric")
+    return cases
 
 
 def _sensitivity(inp: Inputs) -> tuple[Finding, Finding]:
-    growth = _growth_with_k(inp)
-    cases = [
-        (case, g)
-        for case, g in growth.groupby("case", sort=False)
-        if "mmr-gmm" in set(g["model"]) and len(g) > 1
-    ]
-    if not cases:
-        raise Missing("needs µM-R (GMM) and µM-A or µM-C (recorded) at a common N and metric")
-    return _exception_degrades_most(cases), _only_the_exception_beyond_tolerance(inp, cases)
+    """Direction: µM-R (GMM)'s |relative error| grows from the smallest to the largest k more
+    than each other model's (interval of the difference above 0); magnitude: the others' growth
+    below the tolerance and µM-R (GMM)'s above it; each in most (N, metric) cases."""
+    cases = _sensitivity_cases(inp)
+
+    def boot(samples, seed):
+        return unc.bootstrap_interval(
+            samples, _growth_stat, seed=inp.seed + seed, resamples=inp.resamples
+        )
+
+    direction_flags, magnitude_flags, shown, off = [], [], [], []
+    for i, (case, models) in enumerate(cases.items()):
+        growth = {m: boot(v, i) for m, v in models.items()}
+        others = [m for m in models if m != "mmr-gmm"]
+        more = {m: boot(models["mmr-gmm"] + models[m], 100 + i) for m in others}
+        d = unc.all_of(more[m].above(0.0) for m in others)
+        mag = unc.all_of(
+            [growth["mmr-gmm"].above(inp.tolerance)]
+            + [growth[m].below(inp.tolerance) for m in others]
+        )
+        direction_flags.append(d)
+        magnitude_flags.append(mag)
+        shown.append(
+            f"{case}: growth of |relative error| from the smallest to the largest k: "
+            + ", ".join(f"{label(m)} {_pct_interval(g)}" for m, g in growth.items())
+        )
+        if d is not True or mag is not True:
+            off.append(case)
+    evidence = "; ".join(shown)
+    interval = "; ".join(shown)
+    direction = Finding(
+        _most(direction_flags),
+        f"{evidence}; µM-R (GMM) grows most: {_count(direction_flags)}",
+        f"µM-R (GMM)'s error does not grow with k more than the others' ({_count(direction_flags)}"
+        f"; at {', '.join(off)})",
+        interval,
+    )
+    magnitude = Finding(
+        _most(magnitude_flags),
+        f"only µM-R (GMM) beyond the tolerance +-{_pct(inp.tolerance)}: {_count(magnitude_flags)}",
+        f"the growths do not separate at the tolerance +-{_pct(inp.tolerance)} "
+        f"({_count(magnitude_flags)}; at {', '.join(off)})",
+        interval,
+    )
+    return direction, magnitude
 
 
 # --- Section 6: speed-ups (Table 3) ----------------------------------------------------------
 
 
-def _faster(speeds: pd.DataFrame, fast: str, slow: str) -> Finding:
-    """Direction of a speed claim: ``fast`` has the larger speed-up for most N."""
-    ratio = speeds[fast] / speeds[slow]
-    evidence = f"{label(fast)} / {label(slow)} speed-up: {_per_n(ratio, _times)}"
-    cause = f"{label(fast)} is not faster than {label(slow)} for most N: {_per_n(ratio, _times)}"
-    return Finding(_most(ratio > 1), evidence, cause)
-
-
-def _in_band(values: pd.Series, band: tuple[float, float]) -> pd.Series:
-    lo, hi = band
-    return (values >= lo) & (values < hi)
-
-
-def _slight_gain(inp: Inputs) -> tuple[Finding, Finding]:
-    s = _speeds(inp, ("submicro", "submicro-kin"))
-    ratio = s["submicro-kin"] / s["submicro"]
-    slight = ratio < SLIGHT_GAIN
-    magnitude = Finding(
-        _most(slight),
-        f"below {_times(SLIGHT_GAIN)} at {int(slight.sum())} of {len(ratio)} N",
-        f"sub-µM (kin) is {_span(ratio[~slight])} faster than sub-µM, not slightly "
-        f"(< {_times(SLIGHT_GAIN)}): without MuJoCo and its contact dynamics, the kinematic "
-        "mode skips the physics",
+def _ratios_text(ratios: Mapping[int, Interval], fmt: Callable[[float], str] = _times) -> str:
+    return ", ".join(
+        f"N = {n}: {fmt(r.point)} [{fmt(r.lo)}, {fmt(r.hi)}]" for n, r in ratios.items()
     )
-    return _faster(s, "submicro-kin", "submicro"), magnitude
+
+
+def _faster(inp: Inputs, fast: str, slow: str) -> Finding:
+    """Direction of a speed claim: ``fast`` has the larger speed-up for most N, each N's ratio
+    of speed-ups (timing spread carried through) above 1."""
+    ratios = _speed_ratios(inp, fast, slow)
+    flags = [r.above(1.0) for r in ratios.values()]
+    text = f"{label(fast)} / {label(slow)} speed-up, median [spread]: {_ratios_text(ratios)}"
+    return Finding(
+        _most(flags),
+        f"{text}; faster: {_count(flags)}",
+        f"{label(fast)} is not faster than {label(slow)} for most N ({_count(flags)})",
+        _ratios_text(ratios),
+    )
 
 
 def _rounds_to(
-    values: pd.Series, orders: int, fmt: Callable[[float], str], says: str, paper: Callable
+    values: Mapping[int, Interval], orders: int, fmt: Callable[[float], str], says: str, paper
 ) -> Finding:
-    """Magnitude of an 'N orders of magnitude' sentence: ``values`` round to 10^``orders``
-    for most N. The cause puts the others in ``says`` ('µM-A is {} faster than sub-µM'), with their
-    orders of magnitude and ``paper(N)``, their comparisons with the paper's Table 3."""
-    band = orders_of_magnitude(orders)
-    near = _in_band(values, band)
-    off = values[~near]
-    at = ", ".join(f"N = {n}" for n in off.index)
+    """Magnitude of an 'N orders of magnitude' sentence: ``values`` (per N, with spread) round
+    to 10^``orders`` for most N. The cause puts the others in ``says`` ('µM-A is {} faster than
+    sub-µM'), with ``paper(N)``, their comparisons with the paper's Table 3."""
+    low, high = orders_of_magnitude(orders)
+    flags = {n: v.within(low, high) for n, v in values.items()}
+    off = {n: values[n] for n, f in flags.items() if f is not True}
     cause = (
-        f"{says.format(_span(off, fmt))} at {at}, {_span(np.log10(off), _orders)} orders of "
-        f"magnitude, not {orders}"
+        f"{says.format(_ratios_text(off, fmt))}: not {orders} orders of magnitude "
+        f"({fmt(low)} to {fmt(high)}) for most N ({_count(list(flags.values()))})"
     )
     return Finding(
-        _most(near),
-        f"{_per_n(values, fmt)}; 10^{orders} ({fmt(band[0])} to {fmt(band[1])}) at "
-        f"{int(near.sum())} of {len(values)} N",
-        _with_paper(cause, *paper(off.index)),
+        _most(flags.values()),
+        f"{_ratios_text(values, fmt)}; 10^{orders} ({fmt(low)} to {fmt(high)}): "
+        f"{_count(list(flags.values()))}",
+        _with_paper(cause, *paper(list(off))),
+        _ratios_text(values, fmt),
     )
 
 
 def _one_order_over_submicro(inp: Inputs) -> tuple[Finding, Finding]:
-    s = _speeds(inp, ("submicro", "mma"))
     magnitude = _rounds_to(
-        s["mma"] / s["submicro"],
+        _speed_ratios(inp, "mma", "submicro"),
         1,
         _times,
         "µM-A is {} faster than sub-µM",
         lambda ns: [_against_paper(inp, m, ns) for m in ("mma", "submicro")],
     )
-    return _faster(s, "mma", "submicro"), magnitude
+    return _faster(inp, "mma", "submicro"), magnitude
 
 
 def _mmr_further(inp: Inputs) -> tuple[Finding, Finding]:
-    s = _speeds(inp, ("mma", "mmr-gmm"))
-    ratio = s["mmr-gmm"] / s["mma"]
-    n0, n1 = _two_n(ratio, "the speed-ups of µM-A and µM-R (GMM)")
-    gain = f"{_times(ratio[n0])} at N = {n0}, {_times(ratio[n1])} at N = {n1}"
-    magnitude = Finding(
-        bool(ratio[n1] > ratio[n0]),
-        f"µM-R (GMM)'s gain over µM-A: {gain}",
-        f"µM-R (GMM)'s gain over µM-A does not grow with N: {gain}",
+    """Magnitude ('an even more significant impact for larger numbers of robots'): µM-R
+    (GMM)'s gain over µM-A grows from the smallest to the largest N by half an order of
+    magnitude at least (Table 3: 1.2x at N = 4 to 20x at N = 100, a 17-fold growth). That the
+    gain grows at all follows from µM-R simulating one robot at every N."""
+    ratios = _speed_ratios(inp, "mmr-gmm", "mma")
+    ns = sorted(ratios)
+    if len(ns) < 2:
+        raise Missing("needs the speed-ups of µM-A and µM-R (GMM) at two N at least")
+    r0, r1 = ratios[ns[0]], ratios[ns[-1]]
+    growth = Interval(r1.point / r0.point, r1.lo / r0.hi, r1.hi / r0.lo)
+    text = (
+        f"µM-R (GMM)'s gain over µM-A grows {_times(growth.point)} [{_times(growth.lo)}, "
+        f"{_times(growth.hi)}] from N = {ns[0]} to {ns[-1]}"
     )
-    return _faster(s, "mmr-gmm", "mma"), magnitude
+    magnitude = Finding(
+        growth.above(MMR_GAIN_GROWTH),
+        f"{text} (at least {_times(MMR_GAIN_GROWTH)})",
+        f"{text}, less than half an order of magnitude ({_times(MMR_GAIN_GROWTH)})",
+        text,
+    )
+    return _faster(inp, "mmr-gmm", "mma"), magnitude
 
 
 def _mmc_fastest(inp: Inputs) -> tuple[Finding, Finding]:
@@ -808,22 +877,22 @@ def _mmc_fastest(inp: Inputs) -> tuple[Finding, Finding]:
     rivals = [m for m in TABLE3_RIVALS_OF_MMC if m in timed]
     if not rivals:
         raise Missing("needs the speed-ups of µM-C (recorded) and of another model of Table 3")
-    s = _speeds(inp, ("mmc-recorded", *rivals))
-    fastest_rival = s[rivals].max(axis=1)
-    rival_name = s[rivals].idxmax(axis=1)
-    fastest = s["mmc-recorded"] > fastest_rival
+    over = {r: _speed_ratios(inp, "mmc-recorded", r) for r in rivals}
+    ns = sorted(set.intersection(*(set(v) for v in over.values())))
+    flags = [unc.all_of(over[r][n].above(1.0) for r in rivals) for n in ns]
+    slowest_gap = {n: min((over[r][n] for r in rivals), key=lambda v: v.point) for n in ns}
     direction = Finding(
-        _most(fastest),
-        f"µM-C (recorded) fastest at {int(fastest.sum())} of {len(s)} N",
-        "µM-C (recorded) is not the fastest for most N: "
-        + ", ".join(
-            f"N = {n}: {label(rival_name[n])} {_x(fastest_rival[n])} vs "
-            f"{_x(s.loc[n, 'mmc-recorded'])}"
-            for n in s.index[~fastest.to_numpy()]
-        ),
+        _most(flags),
+        f"µM-C (recorded) over the fastest rival: {_ratios_text(slowest_gap)}; fastest: "
+        f"{_count(flags)}",
+        f"µM-C (recorded) is not the fastest of Table 3's models for most N ({_count(flags)}: "
+        f"{_ratios_text(slowest_gap)})",
+        _ratios_text(slowest_gap),
     )
+    own = _speed(inp, "mmc-recorded")
+    values = {int(n): Interval(r.speedup, r.lo, r.hi) for n, r in own.iterrows()}
     magnitude = _rounds_to(
-        s["mmc-recorded"],
+        values,
         4,
         _x,
         "µM-C (recorded) runs {}",
@@ -833,23 +902,35 @@ def _mmc_fastest(inp: Inputs) -> tuple[Finding, Finding]:
 
 
 def _submicro_at_larger_n(inp: Inputs) -> tuple[Finding, Finding]:
-    s = _speeds(inp, ("submicro",))["submicro"]
-    n0, n1 = _two_n(s, "the speed-ups of sub-µM")
-    ends = f"sub-µM {_x(s[n0])} at N = {n0}, {_x(s[n1])} at N = {n1}"
+    """Direction: sub-µM's speed-up falls at each step to a larger N (its interval of the ratio
+    below 1) for most steps; magnitude: below x 10 for most N above the smallest."""
+    s = _speed(inp, "submicro")
+    ns = list(s.index)
+    _two_n(s["speedup"], "the speed-ups of sub-µM")
+    steps = {
+        int(n1): unc.ratio_of_spreads(tuple(s.loc[n1]), tuple(s.loc[n0]))
+        for n0, n1 in zip(ns[:-1], ns[1:], strict=True)
+    }
+    falls = [r.below(1.0) for r in steps.values()]
+    text = "speed-up(N) / speed-up(previous N): " + _ratios_text(steps)
     direction = Finding(
-        bool(s[n1] < s[n0]), ends, f"sub-µM's speed-up does not fall with N: {ends}"
+        _most(falls),
+        f"{text}; falls: {_count(falls)}",
+        f"sub-µM's speed-up does not fall with N at most steps ({_count(falls)})",
+        text,
     )
-    larger = s.iloc[1:]
-    low = larger < HIGH_SPEEDUP
-    high = larger[~low]
+    larger = {int(n): Interval(r.speedup, r.lo, r.hi) for n, r in s.iloc[1:].iterrows()}
+    low = {n: v.below(HIGH_SPEEDUP) for n, v in larger.items()}
+    high = {n: larger[n] for n, f in low.items() if f is not True}
     magnitude = Finding(
-        _most(low),
-        f"below {_x(HIGH_SPEEDUP)} at {int(low.sum())} of {len(larger)} N above N = {n0}",
+        _most(low.values()),
+        f"{_ratios_text(larger, _x)}; below {_x(HIGH_SPEEDUP)}: {_count(list(low.values()))}",
         _with_paper(
-            f"sub-µM still runs {_per_n(high, _x)}, not below {_x(HIGH_SPEEDUP)} (one order "
-            "of magnitude)",
-            _against_paper(inp, "submicro", high.index),
+            f"sub-µM still runs {_ratios_text(high, _x)}, not below {_x(HIGH_SPEEDUP)} (one "
+            "order of magnitude)",
+            _against_paper(inp, "submicro", list(high)),
         ),
+        _ratios_text(larger, _x),
     )
     return direction, magnitude
 
@@ -857,6 +938,17 @@ def _submicro_at_larger_n(inp: Inputs) -> tuple[Finding, Finding]:
 # --- the claims ------------------------------------------------------------------------------
 
 MOST_N = "for most N"
+FOLLOWS = (
+    "Spearman rho over every N above 0, bootstrap over runs; a reference flat within the "
+    "tolerance gives no direction"
+)
+WITHIN = "each N's bootstrap interval inside the band"
+KINEMATIC_MODE_NOT_COMPARABLE = (
+    "not comparable: our kinematic mode moves the robots by their wheel speeds without MuJoCo "
+    "(no physics step at all), while the paper's kinematic mode is still Webots, stepping its "
+    "world without contact dynamics; our gain measures skipping the simulator, not the paper's "
+    "mode (docs/conclusions.md)"
+)
 
 
 def claims() -> list[Claim]:
@@ -893,8 +985,10 @@ def claims() -> list[Claim]:
             "6",
             ("the µM-A matches well with the submicroscopic simulator for both metrics",),
             ("mma", "submicro"),
-            "on M_c and M_d, µM-A's mean moves from the smallest to the largest N as sub-µM's",
-            "|µM-A - sub-µM| within the tolerance at every N, on M_c and M_d",
+            "on M_c and M_d, µM-A's means rank over N as sub-µM's (" + FOLLOWS + ")",
+            "(µM-A - sub-µM) / sub-µM within the tolerance at every N, on M_c and M_d ("
+            + WITHIN
+            + ")",
             _accuracy([("mma", "submicro", "mc"), ("mma", "submicro", "md")]),
         ),
         Claim(
@@ -902,9 +996,10 @@ def claims() -> list[Claim]:
             "6",
             ("both calibrated models, µM-R and µM-C, closely match the calibration baseline",),
             ("mmr-gmm", "mmc-recorded", "mma"),
-            "µM-R (GMM) on M_c and M_d, µM-C (recorded) on M_d: mean moves from the smallest "
-            "to the largest N as µM-A's",
-            "|model - µM-A| within the tolerance at every N",
+            "µM-R (GMM) on M_c and M_d, µM-C (recorded) on M_d: means rank over N as µM-A's ("
+            + FOLLOWS
+            + ")",
+            "(model - µM-A) / µM-A within the tolerance at every N (" + WITHIN + ")",
             _accuracy(
                 [("mmr-gmm", "mma", "mc"), ("mmr-gmm", "mma", "md"), ("mmc-recorded", "mma", "md")]
             ),
@@ -914,9 +1009,9 @@ def claims() -> list[Claim]:
             "4.2.1, 5.2.2, 6",
             ("using geometrical reasoning results in similar performances",),
             ("mmr-lattice", "mmc-geometric", "mma"),
-            "µM-R (lattice) on M_c (Figure 13), µM-C (geometric) on M_d (Figure 8): mean "
-            "moves from the smallest to the largest N as µM-A's",
-            "|model - µM-A| within the tolerance at every N",
+            "µM-R (lattice) on M_c (Figure 13), µM-C (geometric) on M_d (Figure 8): means "
+            "rank over N as µM-A's (" + FOLLOWS + ")",
+            "(model - µM-A) / µM-A within the tolerance at every N (" + WITHIN + ")",
             _accuracy([("mmr-lattice", "mma", "mc"), ("mmc-geometric", "mma", "md")]),
         ),
         Claim(
@@ -927,9 +1022,10 @@ def claims() -> list[Claim]:
                 "µM-R has the highest standard deviation",
             ),
             ("mmr-gmm", *FIGURE14_RIVALS_OF_MMR),
-            "µM-R (GMM)'s std over runs above each other Figure 14 model's in most (N, metric) "
-            "cases",
-            "its variance above the widest rival's, one-sided F-test p < alpha, in most cases",
+            "µM-R (GMM)'s std over runs above that of one robot of sub-µM and of µM-A (scored "
+            "as eq. 14 scores µM-R's robot; µM-C has none): the std ratio's bootstrap interval "
+            "above 1 against the widest, in most (N, metric) cases",
+            "its variance above that one's, one-sided F-test p < alpha, in most cases",
             _precision,
         ),
         Claim(
@@ -940,7 +1036,8 @@ def claims() -> list[Claim]:
                 "a high amount of speedup",
             ),
             ("submicro",),
-            "sub-µM's speed-up at the largest N below that at the smallest",
+            "sub-µM's speed-up falls at each step to a larger N (the ratio's spread below 1), "
+            "at most steps",
             "below x 10 (one order of magnitude) " + MOST_N + " above the smallest",
             _submicro_at_larger_n,
         ),
@@ -954,7 +1051,8 @@ def claims() -> list[Claim]:
             ("submicro-kin", "submicro"),
             "sub-µM (kin) faster than sub-µM " + MOST_N,
             "less than 1.5x faster " + MOST_N,
-            _slight_gain,
+            None,
+            not_comparable=KINEMATIC_MODE_NOT_COMPARABLE,
         ),
         Claim(
             "mma-one-order",
@@ -974,7 +1072,8 @@ def claims() -> list[Claim]:
             ),
             ("mmr-gmm", "mma"),
             "µM-R (GMM) faster than µM-A " + MOST_N,
-            "µM-R (GMM) / µM-A speed-up larger at the largest N than at the smallest",
+            "µM-R (GMM) / µM-A speed-up grows from the smallest to the largest N by 10^0.5 "
+            "(x 3.16) at least (Table 3: x 17)",
             _mmr_further,
         ),
         Claim(
@@ -994,9 +1093,10 @@ def claims() -> list[Claim]:
                 "exception of µM-R.",
             ),
             ("mmr-gmm", *FIGURE15_UNAFFECTED),
-            "at the sensitivity N, µM-R (GMM)'s |error| grows from the smallest to the largest "
-            "k more than µM-A's and µM-C (recorded)'s, in most (N, metric) cases",
-            "µM-A's and µM-C (recorded)'s growth within the tolerance, µM-R (GMM)'s beyond it, "
+            "at the sensitivity N, µM-R (GMM)'s |relative error| grows from the smallest to the "
+            "largest k more than µM-A's and µM-C (recorded)'s (interval of the difference above "
+            "0), in most (N, metric) cases",
+            "µM-A's and µM-C (recorded)'s growth below the tolerance, µM-R (GMM)'s above it, "
             "in most cases",
             _sensitivity,
         ),
@@ -1016,9 +1116,8 @@ def beyond_the_paper() -> list[Claim]:
                 "of it can be derived easily.",
             ),
             ("meanfield", "mmc-recorded"),
-            "on M_d, the mean field's mean moves from the smallest to the largest N as µM-C "
-            "(recorded)'s",
-            "|mean field - µM-C (recorded)| within the M_d tolerance at every N",
+            "on M_d, the mean field's means rank over N as µM-C (recorded)'s (" + FOLLOWS + ")",
+            "(mean field - µM-C (recorded)) / µM-C (recorded) within the tolerance at every N",
             _accuracy([("meanfield", "mmc-recorded", "md")]),
         ),
         Claim(
@@ -1029,34 +1128,66 @@ def beyond_the_paper() -> list[Claim]:
                 "σ = 0.2 in comparison to µM-A",
             ),
             ("mmr-lattice", "mma"),
-            "on M_d, µM-R (lattice)'s mean moves from the smallest to the largest N as µM-A's",
-            "|µM-R (lattice) - µM-A| within the M_d tolerance at every N",
+            "on M_d, µM-R (lattice)'s means rank over N as µM-A's (" + FOLLOWS + ")",
+            "(µM-R (lattice) - µM-A) / µM-A within the tolerance at every N",
             _accuracy([("mmr-lattice", "mma", "md")]),
         ),
     ]
 
 
 CLAIM_COLUMNS = (
+    "claim",
     "section",
+    "verdict",
+    "cause",
+    "interval",
+    "at ½ / 2x tolerance",
     "the paper says",
     "models",
     "direction test",
     "magnitude test",
-    "verdict",
-    "cause",
+    "computed cause",
     "evidence",
 )
+GLANCE_COLUMNS = ("claim", "section", "verdict", "cause", "interval", "at ½ / 2x tolerance")
+"""The claims table at a glance; the other columns go to each claim's evidence section."""
+
+
+def _one_line_cause(inp: Inputs, claim: Claim, v: Verdict) -> str:
+    """The cause column: '–' when reproduced, else the measured explanation of the miss
+    (docs/why-models-miss.md) where there is one, else the computed cause."""
+    if v.status == REPRODUCED:
+        return "–"
+    explained = (inp.causes or {}).get(claim.name)
+    return explained if explained and v.status not in (NOT_AVAILABLE,) else v.cause
 
 
 def judged(inp: Inputs, claim_list: Sequence[Claim]) -> pd.DataFrame:
-    """Each claim of ``claim_list`` with its criteria, verdict, cause and the numbers behind it."""
+    """Each claim of ``claim_list`` with its verdict, its one-line cause, its deciding
+    interval(s), its verdicts at half and at twice the tolerance, its criteria, the computed
+    cause and the numbers behind it."""
     rows = []
     for c in claim_list:
         v = c.judge(inp)
+        at = " / ".join(c.judge(inp.scaled(f)).status for f in TOLERANCE_SCALES)
         quote = " … ".join(f"“{q}”" for q in c.quote)
         models = ", ".join(label(m) for m in c.models)
-        criteria = (c.direction, c.magnitude)
-        rows.append((c.section, quote, models, *criteria, v.status, v.cause, v.evidence))
+        rows.append(
+            (
+                c.name,
+                c.section,
+                v.status,
+                _one_line_cause(inp, c, v),
+                v.interval or "–",
+                at,
+                quote,
+                models,
+                c.direction,
+                c.magnitude,
+                v.cause,
+                v.evidence,
+            )
+        )
     return pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
 
 
@@ -1067,7 +1198,23 @@ def conclusions(inp: Inputs) -> pd.DataFrame:
 
 def _verdict_counts(table: pd.DataFrame) -> str:
     counts = table["verdict"].value_counts()
-    return ", ".join(f"{int(counts.get(v, 0))} {v}" for v in VERDICTS)
+    return ", ".join(f"{int(counts.get(v, 0))} {v}" for v in VERDICTS if counts.get(v, 0))
+
+
+def _evidence_sections(table: pd.DataFrame) -> str:
+    """One subsection per claim: the sentence, the models, both tests, the computed cause and
+    every number behind the verdict."""
+    out = []
+    for r in table.to_dict("records"):
+        out.append(
+            f"### {r['claim']} (Section {r['section']}): {r['verdict']}\n\n"
+            f"- The paper says: {r['the paper says']}\n- Models: {r['models']}\n"
+            f"- Direction test: {r['direction test']}\n"
+            f"- Magnitude test: {r['magnitude test']}\n"
+            f"- Verdict at half / twice the tolerance: {r['at ½ / 2x tolerance']}\n"
+            f"- Computed cause: {r['computed cause']}\n- Evidence: {r['evidence']}\n"
+        )
+    return "\n".join(out)
 
 
 # --- the document ----------------------------------------------------------------------------
@@ -1096,10 +1243,14 @@ HOW_JUDGED = (
     "Each conclusion quotes the sentence it tests and is judged on the model variants that "
     "sentence is about, by a direction test and a magnitude test fixed from the paper's text "
     "(docs/conclusions.md): *reproduced* when both hold, *reproduced in direction, magnitude "
-    "differs* when only the direction does, *not reproduced* when the direction fails, *not "
-    "available* when a model it needs has not run. 'For most N' is at more than half of the N "
-    "compared: the paper does not find every effect at every N. The cause of every verdict but "
-    "*reproduced* is computed from the numbers below."
+    "differs* when only the direction does, *not reproduced* when the direction fails, "
+    "*undecided at these runs* when the interval a test rests on straddles its threshold, *not "
+    "comparable* when our implementation cannot test the sentence fairly, *not available* when "
+    "a model it needs has not run. Intervals are 95 % percentile bootstraps over runs (seeded, "
+    "resamples stated above) and, for speed-ups, the spread of repeated timings. 'For most N' "
+    "is at more than half of the N compared, undecided ones counted both ways. A cause is the "
+    "conclusion of the ablation that explains the miss (docs/why-models-miss.md) where there is "
+    "one."
 )
 
 
@@ -1116,14 +1267,31 @@ and not the section itself, because `all` does not depend on the design study.""
 
 
 def build_summary(inp: Inputs) -> str:
-    """The Markdown text of results/summary.md."""
+    """The Markdown text of results/summary.md: the claims at a glance, then the tables and the
+    long evidence of each claim."""
     out = ["# flockpipe: the paper, reproduced (summary)\n"]
     out.append(
         "Baumann & Martinoli (2023). Numbers are eq. 5 means over runs; errors are model minus "
-        f"reference; p-values are two-sided Mann-Whitney U tests. Tolerances: M_c "
-        f"{_fmt(inp.tolerance['mc'])} m, M_d {_fmt(inp.tolerance['md'])}; "
-        f"alpha = {_fmt(inp.alpha)}.\n"
+        "reference; p-values are two-sided Mann-Whitney U tests. A match allows a relative "
+        f"error of +-{_pct(inp.tolerance)} (verdicts at +-{_pct(inp.tolerance / 2)} and "
+        f"+-{_pct(inp.tolerance * 2)} beside); alpha = {_fmt(inp.alpha)}; bootstrap: "
+        f"{inp.resamples} resamples, seed {inp.seed}.\n"
     )
+    concl = conclusions(inp)
+    n_rep = int((concl["verdict"] == REPRODUCED).sum())
+    out.append(f"## Conclusions of the paper ({n_rep} of {len(concl)} reproduced)\n")
+    out.append(f"{HOW_JUDGED} Verdicts: {_verdict_counts(concl)}.\n")
+    out.append(markdown_table(concl[list(GLANCE_COLUMNS)]))
+    beyond = judged(inp, beyond_the_paper())
+    out.append("## Beyond the paper (not counted)\n")
+    out.append(
+        "Results the paper does not claim, judged the same way; they are not among the "
+        "conclusions counted above.\n"
+    )
+    out.append(markdown_table(beyond[list(GLANCE_COLUMNS)]))
+    for title, text in (inp.sections or {}).items():
+        out.append(f"## {title}\n")
+        out.append(text)
     out.append("## Models\n")
     out.append(
         markdown_table(
@@ -1136,24 +1304,13 @@ def build_summary(inp: Inputs) -> str:
             )
         )
     )
-    concl = conclusions(inp)
-    n_rep = int((concl["verdict"] == REPRODUCED).sum())
-    out.append(f"## Conclusions of the paper ({n_rep} of {len(concl)} reproduced)\n")
-    out.append(f"{HOW_JUDGED} Verdicts: {_verdict_counts(concl)}.\n")
-    out.append(markdown_table(concl))
-    out.append("## Beyond the paper (not counted)\n")
-    out.append(
-        "Results the paper does not claim, judged the same way; they are not among the "
-        "conclusions counted above.\n"
-    )
-    out.append(markdown_table(judged(inp, beyond_the_paper())))
     out.append("## Section 3.2: uM-A with vs without kinematics (Mann-Whitney U)\n")
     out.append(
         markdown_table(_errors_view(inp.kinematics))
         if not inp.kinematics.empty
         else f"_{NOT_AVAILABLE}_\n"
     )
-    out.append("## Table 3: speed-ups (one run, one thread, JIT excluded)\n")
+    out.append("## Table 3: speed-ups (median of repeated runs, one thread, JIT excluded)\n")
     out.append(table3_markdown(inp.speedups))
     if inp.cost_accuracy:
         out.append(inp.cost_accuracy)
@@ -1175,5 +1332,9 @@ def build_summary(inp: Inputs) -> str:
     out.append(
         markdown_table(_errors_view(inp.errors)) if not inp.errors.empty else f"_{NOT_AVAILABLE}_\n"
     )
+    out.append("## The evidence of each claim\n")
+    out.append(_evidence_sections(concl))
+    out.append("### Beyond the paper\n")
+    out.append(_evidence_sections(beyond))
     out.append(DESIGN_POINTER)
     return "\n".join(out)

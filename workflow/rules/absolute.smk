@@ -102,5 +102,8 @@ rule summarise_runs:
     params:
         k_start=config["experiment"]["k_start"],
         sensing_range=config["sensing"]["range"],
+        k=min(config["metrics"]["k"]),
+        D=config["controller"]["D"],
+        eps=config["metrics"]["eps"],
     script:
         "../scripts/summarise_runs.py"

@@ -29,6 +29,7 @@ rule summary:
         speedups="results/speedups.parquet",
         cost_accuracy="results/stats/cost_accuracy.parquet",
         tables=list(SUMMARY_TABLES.values()),
+        runs=run_summaries(),
     output:
         report(
             "results/summary.md",
@@ -43,7 +44,8 @@ rule summary:
         models=list(MODELS),
         table_names=list(SUMMARY_TABLES),
         alpha=ANALYSIS["alpha"],
-        tol=ANALYSIS["tolerance"],
+        tolerance=ANALYSIS["tolerance"],
+        bootstrap=ANALYSIS["bootstrap"],
         traj=MAIN_TRAJ,
         k=MAIN_K,
     script:

@@ -258,17 +258,18 @@ properties:
     type: object
     additionalProperties: false
     description: "Statistics, speed-ups, figures and the summary's criteria (Sections 3.2 and 6, Table 3)."
-    required: [alpha, tolerance, speedup_repeat, speedup_min_time, speedup_max_steps, snapshot_n_robots, gif_frames, gif_fps]
+    required: [alpha, tolerance, bootstrap, speedup_repeat, speedup_min_time, speedup_max_steps, snapshot_n_robots, gif_frames, gif_fps]
     properties:
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: "Significance level of the two-sided Mann-Whitney U tests (Section 3.2)."}
-      tolerance:
+      tolerance: {type: number, exclusiveMinimum: 0, default: 0.2, description: "A model 'matches' its reference in results/summary.md when its relative error (model - reference) / |reference| is within +- this at every N, the bootstrap interval over runs included; the same for M_c and M_d and for every match claim. 0.2 reads the paper's 'quantitatively accurate' as the reference's value to its leading digit (docs/conclusions.md); the summary also gives every verdict at half and at twice it."}
+      bootstrap:
         type: object
         additionalProperties: false
-        required: [mc, md]
-        description: "A model 'matches' its reference in results/summary.md when the absolute difference of the means over runs is within these at every N (the paper gives no number)."
+        required: [resamples, seed]
+        description: "The percentile bootstrap over runs behind every interval of results/summary.md."
         properties:
-          mc: {type: number, exclusiveMinimum: 0, default: 0.05, description: "Tolerance on M_c [m]: a third of the ideal-range half-width eps."}
-          md: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1, description: "Tolerance on M_d [-]: a tenth of its range."}
+          resamples: {type: integer, minimum: 100, default: 2000, description: "Bootstrap resamples of each interval."}
+          seed: {type: integer, minimum: 0, default: 2023, description: "Seed of the bootstrap's random stream (each interval offsets it by its N)."}
       speedup_repeat: {type: integer, minimum: 1, default: 1, description: "Least number of timed runs per model and N in measure_speedups; the fastest is kept (Table 3)."}
       speedup_max_steps: {type: integer, minimum: 10, default: 2400, description: "A timed run simulates min(this, experiment.n_steps) steps and its speed-up is (steps x T) / wall; 2400 is the paper's full 120 s run, fewer shortens measure_speedups (sub-uM at N = 100) at equal cost per step."}
       speedup_min_time: {type: number, minimum: 0, default: 2.0, description: "Timed runs are repeated (at most 100) until they took this long together [s], so millisecond runs are timed reliably."}

@@ -1,14 +1,15 @@
 """Per-run eq. 5 means of one model over every N and trajectory, as one table.
 
 For spatial models each run is also flagged when its flock broke apart (metrics.flock_split):
-columns components, split_fraction and split.
+columns components, split_fraction and split; and one robot of it is scored as µM-R scores its
+central robot (metrics.one_robot_means, main k): columns mc_one and md_one.
 """
 
 import pandas as pd
 
 from flockpipe.io import read_metadata, read_table, write_table
 from flockpipe.jobs import job
-from flockpipe.metrics import flock_split, time_mean
+from flockpipe.metrics import flock_split, one_robot_means, time_mean
 from flockpipe.provenance import check_params, shared_params
 
 sm = snakemake  # noqa: F821
@@ -22,10 +23,10 @@ with job(sm.log[0]):
         metas.append(meta)
         per_run = time_mean(read_table(path, "metrics"), sm.params.k_start)
         if trajs:
-            split = flock_split(
-                read_table(trajs[i], "traj"), sm.params.sensing_range, sm.params.k_start
-            )
-            per_run = per_run.merge(split, on="run", how="left")
+            traj = read_table(trajs[i], "traj")
+            split = flock_split(traj, sm.params.sensing_range, sm.params.k_start)
+            one = one_robot_means(traj, sm.params.k, sm.params.D, sm.params.eps, sm.params.k_start)
+            per_run = per_run.merge(split, on="run", how="left").merge(one, on="run", how="left")
         per_run.insert(0, "model", sm.wildcards.model)
         per_run.insert(1, "traj", meta["traj"])
         per_run.insert(2, "n", int(meta["n"]))

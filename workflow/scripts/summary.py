@@ -26,8 +26,13 @@ with job(sm.log[0]):
         speedups=read_table(sm.input.speedups, "speedups"),
         sensitivity=read_table(sm.input.sensitivity, "comparison"),
         models=list(p.models),
+        runs=pd.concat(
+            [read_table(path, "summary") for path in sm.input.runs], ignore_index=True
+        ),
         alpha=p.alpha,
-        tol=dict(p.tol),
+        tolerance=p.tolerance,
+        seed=p.bootstrap["seed"],
+        resamples=p.bootstrap["resamples"],
         traj=p.traj,
         k=p.k,
         cost_accuracy=summary_section(
