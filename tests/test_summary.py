@@ -1,6 +1,7 @@
 """results/summary.md builds from small synthetic inputs, and judges each of the paper's claims
-by its direction and magnitude tests: every claim is tried on one input just inside and one just
-outside each of its two criteria, with the verdict and the cause asserted."""
+by its direction and magnitude tests on intervals: every claim is tried on per-run values (or
+timings) that reproduce it, that fail its direction, that fail its magnitude and whose interval
+straddles a threshold, with the verdict and the cause asserted."""
 
 import re
 from dataclasses import replace
@@ -8,59 +9,40 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 import pytest
+from summary_inputs import (
+    MATCH_CASES,
+    MATCH_CLAIMS,
+    MATCH_REL,
+    NS,
+    REF_MEANS,
+    TIGHT,
+    alternating,
+    block,
+    comparisons,
+    inputs,
+    judge,
+    kinematics_inputs,
+    match_inputs,
+    off_by,
+    precision_inputs,
+    row,
+    saving_inputs,
+    sensitivity_inputs,
+    spaced,
+    speedups,
+)
 from synthetic_runs import per_run_table
 
-from flockpipe import registry, stats, summary
-from flockpipe.speedups import PAPER_SPEEDUPS, SPEEDUP_COLUMNS
-from flockpipe.summary import DIFFERS, NOT_AVAILABLE, NOT_REPRODUCED, REPRODUCED
-
-SMALL = {"ns": (4, 10, 20), "sens_n": 20, "n_runs": 12, "sd": 0.005}
-
-
-def speedups(values, paper=None):
-    """A speed-up table: ``values`` and ``paper`` map (model, N) to our and the paper's figure."""
-    rows = [
-        {
-            "model": m,
-            "n": n,
-            "steps": 2400,
-            "warmup_s": 0.1,
-            "wall_s": 120 / v,
-            "cpu_s": 120 / v,
-            "speedup": v,
-            "paper_speedup": (paper or {}).get((m, n), np.nan),
-        }
-        for (m, n), v in values.items()
-    ]
-    return pd.DataFrame(rows, columns=list(SPEEDUP_COLUMNS))
-
-
-def every_model_inputs(**kw):
-    """Synthetic runs of every model (uM-R widest), with the paper's Table 3 as our speed-ups."""
-    models = {
-        "submicro": 0.0,
-        "submicro-kin": 0.0,
-        "mma": 0.01,
-        "mma-nokin": 0.03,
-        "mmr-gmm": 0.2,
-        "mmr-lattice": 0.05,
-        "mmc-recorded": 0.02,
-        "mmc-geometric": 0.04,
-        "meanfield": 0.02,
-    }
-    per_run = per_run_table(models, **SMALL, sd_of={"mmr-gmm": 0.05})
-    errors = stats.model_errors(per_run)
-    table3 = {(m, n): float(v) for m, by_n in PAPER_SPEEDUPS.items() for n, v in by_n.items()}
-    table3 |= {("mma-nokin", n): v / 0.75 for (m, n), v in table3.items() if m == "mma"}
-    return summary.Inputs(
-        errors=errors,
-        kinematics=stats.kinematics_test(per_run),
-        speedups=speedups(table3),
-        sensitivity=stats.sensitivity(errors, 20, [3, 5, 19]),
-        models=list(models),
-        **kw,
-    )
-
+from flockpipe import stats, summary, uncertainty
+from flockpipe.registry import label, paper_speedups
+from flockpipe.summary import (
+    DIFFERS,
+    NOT_AVAILABLE,
+    NOT_COMPARABLE,
+    NOT_REPRODUCED,
+    REPRODUCED,
+    UNDECIDED,
+)
 
 CLAIM_NAMES = [
     "kinematics-significant",
@@ -79,6 +61,61 @@ CLAIM_NAMES = [
 BEYOND_NAMES = ["meanfield", "lattice-md"]
 
 
+def verdict(inp, name):
+    """(status, cause) of the claim called ``name``."""
+    v = judge(inp, name)
+    return v.status, v.cause
+
+
+def shape(text):
+    """``text`` with every bracketed interval '[lo, hi]' written '[…]': the bounds of a
+    bootstrap are asserted through the decisions they give, the words and points whole."""
+    return re.sub(r"\[[^\[\]]*\]", "[…]", text)
+
+
+def at_scales(inp, name):
+    """The 'at ½ / 2x tolerance' cell of the claim called ``name``."""
+    return row(inp, name)["at ½ / 2x tolerance"]
+
+
+def every_model_inputs(**kw):
+    """Synthetic runs of every model (uM-R (GMM) widest; one robot of sub-uM and uM-A scored
+    too), the kinematics and sensitivity tests derived from them, and the paper's Table 3 (uM-A
+    without kinematics 25 % cheaper) as our speed-ups with a 1 % spread."""
+    models = {
+        "submicro": 0.0,
+        "submicro-kin": 0.0,
+        "mma": 0.01,
+        "mma-nokin": 0.03,
+        "mmr-gmm": 0.2,
+        "mmr-lattice": 0.05,
+        "mmc-recorded": 0.02,
+        "mmc-geometric": 0.04,
+        "meanfield": 0.02,
+    }
+    runs = per_run_table(models, ns=NS, sens_n=20, n_runs=12, sd=0.005, sd_of={"mmr-gmm": 0.05})
+    rng = np.random.default_rng(1)
+    spatial = runs["model"].isin(["submicro", "mma"])
+    for m in ("mc", "md"):
+        runs[f"{m}_one"] = np.where(spatial, runs[m] + rng.normal(0, 0.01, len(runs)), np.nan)
+    errors = stats.model_errors(runs)
+    table3 = {(m, n): float(v) for m, by_n in paper_speedups().items() for n, v in by_n.items()}
+    table3 |= {("mma-nokin", n): v / 0.75 for (m, n), v in table3.items() if m == "mma"}
+    return summary.Inputs(
+        errors=errors,
+        kinematics=stats.kinematics_test(runs),
+        speedups=speedups(table3),
+        sensitivity=stats.sensitivity(errors, 20, [3, 5, 19]),
+        models=list(models),
+        runs=runs,
+        resamples=300,
+        **kw,
+    )
+
+
+# --- the claims ------------------------------------------------------------------------------
+
+
 def test_claims_are_built_per_call_with_their_quotes_and_models():
     """claims() builds a new table at each call (no table at import), one claim per name; each
     quotes its sentence, names its models and states both criteria."""
@@ -89,6 +126,7 @@ def test_claims_are_built_per_call_with_their_quotes_and_models():
     for c in first + summary.beyond_the_paper():
         assert c.quote and all(len(q) > 20 for q in c.quote), c.name
         assert c.models and c.direction and c.magnitude, c.name
+        assert (c.measure is None) == bool(c.not_comparable), c.name
 
 
 def test_section6_claims_concern_the_gmm_and_recorded_variants():
@@ -99,9 +137,14 @@ def test_section6_claims_concern_the_gmm_and_recorded_variants():
             assert not {"mmr-lattice", "mmc-geometric", "meanfield"} & set(c.models), c.name
 
 
+FOLLOWS = (
+    "(Spearman rho over every N above 0, bootstrap over runs; a reference flat within the "
+    "tolerance gives no direction)"
+)
+WITHIN = "(each N's bootstrap interval inside the band)"
 # The text cells of each claim's row in results/summary.md: the section its sentence stands in,
 # the sentence as the paper prints it (its math as text, µM-A for $\mu M-A$), the models by
-# their labels and the two criteria. docs/conclusions.md gives the same sections and sentences.
+# their labels and the two criteria.
 CLAIM_TEXT = {
     "kinematics-significant": (
         "3.2",
@@ -124,39 +167,41 @@ CLAIM_TEXT = {
         "6",
         "“the µM-A matches well with the submicroscopic simulator for both metrics”",
         "µM-A, sub-µM",
-        "on M_c and M_d, µM-A's mean moves from the smallest to the largest N as sub-µM's",
-        "|µM-A - sub-µM| within the tolerance at every N, on M_c and M_d",
+        f"on M_c and M_d, µM-A's means rank over N as sub-µM's {FOLLOWS}",
+        f"(µM-A - sub-µM) / sub-µM within the tolerance at every N, on M_c and M_d {WITHIN}",
     ),
     "calibrated-match": (
         "6",
         "“both calibrated models, µM-R and µM-C, closely match the calibration baseline”",
         "µM-R (GMM), µM-C (recorded), µM-A",
-        "µM-R (GMM) on M_c and M_d, µM-C (recorded) on M_d: mean moves from the smallest to the "
-        "largest N as µM-A's",
-        "|model - µM-A| within the tolerance at every N",
+        "µM-R (GMM) on M_c and M_d, µM-C (recorded) on M_d: means rank over N as µM-A's " + FOLLOWS,
+        f"(model - µM-A) / µM-A within the tolerance at every N {WITHIN}",
     ),
     "geometric-similar": (
         "4.2.1, 5.2.2, 6",
         "“using geometrical reasoning results in similar performances”",
         "µM-R (lattice), µM-C (geometric), µM-A",
-        "µM-R (lattice) on M_c (Figure 13), µM-C (geometric) on M_d (Figure 8): mean moves from "
-        "the smallest to the largest N as µM-A's",
-        "|model - µM-A| within the tolerance at every N",
+        "µM-R (lattice) on M_c (Figure 13), µM-C (geometric) on M_d (Figure 8): means rank over "
+        f"N as µM-A's {FOLLOWS}",
+        f"(model - µM-A) / µM-A within the tolerance at every N {WITHIN}",
     ),
     "mmr-precision": (
         "6",
         "“µM-R includes a significant standard deviation” … "
         "“µM-R has the highest standard deviation”",
         "µM-R (GMM), sub-µM, µM-A, µM-C (recorded)",
-        "µM-R (GMM)'s std over runs above each other Figure 14 model's in most (N, metric) cases",
-        "its variance above the widest rival's, one-sided F-test p < alpha, in most cases",
+        "µM-R (GMM)'s std over runs above that of one robot of sub-µM and of µM-A (scored as eq. "
+        "14 scores µM-R's robot; µM-C has none): the std ratio's bootstrap interval above 1 "
+        "against the widest, in most (N, metric) cases",
+        "its variance above that one's, one-sided F-test p < alpha, in most cases",
     ),
     "submicro-scales-badly": (
         "6",
         "“as soon as robot numbers increase, a submicroscopic simulation cannot provide a high "
         "amount of speedup”",
         "sub-µM",
-        "sub-µM's speed-up at the largest N below that at the smallest",
+        "sub-µM's speed-up falls at each step to a larger N (the ratio's spread below 1), at "
+        "most steps",
         "below x 10 (one order of magnitude) for most N above the smallest",
     ),
     "kinematic-mode-gain": (
@@ -180,7 +225,8 @@ CLAIM_TEXT = {
         "numbers of robots”",
         "µM-R (GMM), µM-A",
         "µM-R (GMM) faster than µM-A for most N",
-        "µM-R (GMM) / µM-A speed-up larger at the largest N than at the smallest",
+        "µM-R (GMM) / µM-A speed-up grows from the smallest to the largest N by 10^0.5 (x 3.16) "
+        "at least (Table 3: x 17)",
     ),
     "mmc-four-orders": (
         "6",
@@ -194,39 +240,39 @@ CLAIM_TEXT = {
         "“No significant impact on the accuracy of the modeling can be observed, with the "
         "exception of µM-R.”",
         "µM-R (GMM), µM-A, µM-C (recorded)",
-        "at the sensitivity N, µM-R (GMM)'s |error| grows from the smallest to the largest k "
-        "more than µM-A's and µM-C (recorded)'s, in most (N, metric) cases",
-        "µM-A's and µM-C (recorded)'s growth within the tolerance, µM-R (GMM)'s beyond it, in "
-        "most cases",
+        "at the sensitivity N, µM-R (GMM)'s |relative error| grows from the smallest to the "
+        "largest k more than µM-A's and µM-C (recorded)'s (interval of the difference above 0), "
+        "in most (N, metric) cases",
+        "µM-A's and µM-C (recorded)'s growth below the tolerance, µM-R (GMM)'s above it, in most "
+        "cases",
     ),
     "meanfield": (
         "6 (not derived there)",
         "“Given the linearity of the µM-C model in our scenario, a macroscopic version of it can "
         "be derived easily.”",
         "mean field, µM-C (recorded)",
-        "on M_d, the mean field's mean moves from the smallest to the largest N as µM-C "
-        "(recorded)'s",
-        "|mean field - µM-C (recorded)| within the M_d tolerance at every N",
+        f"on M_d, the mean field's means rank over N as µM-C (recorded)'s {FOLLOWS}",
+        "(mean field - µM-C (recorded)) / µM-C (recorded) within the tolerance at every N",
     ),
     "lattice-md": (
         "5.2.2 (M_c only there)",
         "“Figure 13 shows the resulting performance for µM-R using a Gaussian noise with σ = 0.2 "
         "in comparison to µM-A”",
         "µM-R (lattice), µM-A",
-        "on M_d, µM-R (lattice)'s mean moves from the smallest to the largest N as µM-A's",
-        "|µM-R (lattice) - µM-A| within the M_d tolerance at every N",
+        f"on M_d, µM-R (lattice)'s means rank over N as µM-A's {FOLLOWS}",
+        "(µM-R (lattice) - µM-A) / µM-A within the tolerance at every N",
     ),
 }
+TEXT_COLUMNS = ["section", "the paper says", "models", "direction test", "magnitude test"]
 
 
 @pytest.mark.parametrize("name", CLAIM_NAMES + BEYOND_NAMES)
 def test_a_claims_row_states_its_section_sentence_models_and_criteria(name):
     """The section, the quoted sentence, the models and both criteria of a claim's row (in
     results/summary.md, whatever its verdict) are the ones of CLAIM_TEXT."""
-    claim_list = summary.claims() if name in CLAIM_NAMES else summary.beyond_the_paper()
-    rows = summary.judged(claim_inputs(), claim_list)
-    row = rows.iloc[[c.name for c in claim_list].index(name)]
-    assert tuple(row[list(summary.CLAIM_COLUMNS[:5])]) == CLAIM_TEXT[name]
+    r = row(inputs(), name)
+    assert r["claim"] == name
+    assert tuple(r[TEXT_COLUMNS]) == CLAIM_TEXT[name]
 
 
 def test_the_criteria_state_the_thresholds_their_tests_use():
@@ -234,14 +280,570 @@ def test_the_criteria_state_the_thresholds_their_tests_use():
     text = {c.name: f"{c.direction} / {c.magnitude}" for c in summary.claims()}
     low, high = summary.SAVING_WITHOUT_KINEMATICS
     assert f"within {100 * low:.0f}-{100 * high:.0f} %" in text["kinematics-cost"]
-    assert f"less than {summary.SLIGHT_GAIN}x faster" in text["kinematic-mode-gain"]
     assert f"below x {summary.HIGH_SPEEDUP:.0f} " in text["submicro-scales-badly"]
+    assert f"(x {summary.MMR_GAIN_GROWTH:.3g})" in text["mmr-further"]
     for name, orders in (("mma-one-order", 1), ("mmc-four-orders", 4)):
         lo, hi = (f"10^{np.log10(b):g}" for b in summary.orders_of_magnitude(orders))
         assert f"in {lo}-{hi} for most N" in text[name]
 
 
-# --- the paper's own evidence passes each criterion it reports -------------------------------
+# --- a verdict from its two tests --------------------------------------------------------------
+
+
+def stub_claim(direction, magnitude):
+    """A claim whose measure returns findings that hold as ``direction`` and ``magnitude`` say
+    (True, False or None), each with its cause and interval."""
+
+    def measure(inp):
+        return (
+            summary.Finding(direction, "d-evidence", "d-cause", "d-interval"),
+            summary.Finding(magnitude, "m-evidence", "m-cause", "m-interval"),
+        )
+
+    return summary.Claim("stub", "6", ("a sentence of the paper",), ("mma",), "d", "m", measure)
+
+
+@pytest.mark.parametrize(
+    "direction, magnitude, expected",
+    [
+        (True, True, (REPRODUCED, "–", "m-interval")),
+        (True, False, (DIFFERS, "m-cause", "m-interval")),
+        (True, None, (UNDECIDED, "magnitude undecided: m-cause", "m-interval")),
+        (False, True, (NOT_REPRODUCED, "d-cause", "d-interval")),
+        (False, None, (NOT_REPRODUCED, "d-cause", "d-interval")),
+        (None, True, (UNDECIDED, "direction undecided: d-cause", "d-interval")),
+        (None, False, (UNDECIDED, "direction undecided: d-cause", "d-interval")),
+    ],
+)
+def test_the_direction_decides_first_an_undecided_test_is_undecided(direction, magnitude, expected):
+    """A failing direction is not reproduced whatever the magnitude; an undecided direction is
+    undecided at these runs whatever the magnitude; then the magnitude decides."""
+    v = stub_claim(direction, magnitude).judge(inputs())
+    assert (v.status, v.cause, v.interval) == expected
+    assert v.evidence == "direction: d-evidence; magnitude: m-evidence"
+
+
+def test_a_missing_input_is_not_available_and_a_not_comparable_claim_is_not_measured():
+    def missing(inp):
+        raise summary.Missing("needs the moon")
+
+    claim = replace(stub_claim(True, True), measure=missing)
+    assert claim.judge(inputs()) == summary.Verdict(NOT_AVAILABLE, "needs the moon", "–")
+    odd = replace(claim, not_comparable="not comparable: apples and pears")
+    assert odd.judge(inputs()) == summary.Verdict(
+        NOT_COMPARABLE, "not comparable: apples and pears", "–"
+    )
+
+
+def test_the_kinematic_mode_claim_is_not_comparable():
+    """Whatever the timings (here a gain of 30x, then none): the reason names the simulator."""
+    for kin in (30.0, 1.0):
+        speed = {("submicro", n): 1.0 for n in NS} | {("submicro-kin", n): kin for n in NS}
+        r = row(inputs(speed=speed), "kinematic-mode-gain")
+        assert r["verdict"] == NOT_COMPARABLE
+        assert r["cause"] == summary.KINEMATIC_MODE_NOT_COMPARABLE
+        assert r["at ½ / 2x tolerance"] == f"{NOT_COMPARABLE} / {NOT_COMPARABLE}"
+        assert (r["interval"], r["evidence"]) == ("–", "–")
+    assert "without MuJoCo" in summary.KINEMATIC_MODE_NOT_COMPARABLE
+
+
+# --- Section 6: accuracy ---------------------------------------------------------------------
+
+
+def wide(rel_spread):
+    """A half-width per N of ``rel_spread`` times the references' means."""
+    return {n: rel_spread * m for n, m in REF_MEANS.items()}
+
+
+@pytest.mark.parametrize("claim, model, ref, metric", MATCH_CASES)
+def test_match_reproduced(claim, model, ref, metric):
+    """Every model 5 % off its reference at every N, rising with it: reproduced, at half and
+    twice the tolerance too; the far-off rows of another trajectory and another k are not
+    read."""
+    inp = match_inputs(claim)
+    assert verdict(inp, claim) == (REPRODUCED, "–")
+    assert at_scales(inp, claim) == f"{REPRODUCED} / {REPRODUCED}"
+
+
+@pytest.mark.parametrize("claim, model, ref, metric", MATCH_CASES)
+def test_match_direction_fails_when_the_model_runs_the_other_way(claim, model, ref, metric):
+    """Direction: the model's means fall over N while its reference's rise (rho = -1)."""
+    falling = off_by(MATCH_REL, dict(zip(NS, [REF_MEANS[n] for n in NS][::-1], strict=True)))
+    inp = match_inputs(claim, (model, ref, metric), falling)
+    m = summary.METRICS[metric]
+    assert verdict(inp, claim) == (
+        NOT_REPRODUCED,
+        f"{label(model)}'s {m} does not rank over N as {label(ref)}'s (Spearman rho -1 [-1, -1], "
+        "95 % bootstrap over runs)",
+    )
+
+
+@pytest.mark.parametrize(
+    "rel, spread, status, word",
+    [(0.5, 0.01, DIFFERS, "misses"), (0.15, 0.25, UNDECIDED, "undecided")],
+    ids=["misses", "straddles"],
+)
+@pytest.mark.parametrize("claim, model, ref, metric", MATCH_CASES)
+def test_match_magnitude_off_the_band(claim, model, ref, metric, rel, spread, status, word):
+    """Magnitude: 50 % off at every N with tight runs misses the 20 % band at every N (the
+    magnitude differs); 15 % off with runs spread +-25 % straddles it at every N (undecided)."""
+    inp = match_inputs(claim, (model, ref, metric), off_by(rel), wide(spread))
+    per_n = ", ".join(
+        f"N = {n} {word} by {summary._pct(rel)} […] ({summary._fmt(m * (1 + rel))} vs "
+        f"{summary._fmt(m)})"
+        for n, m in REF_MEANS.items()
+    )
+    undecided = "magnitude undecided: " if status == UNDECIDED else ""
+    m, a, b = summary.METRICS[metric], label(model), label(ref)
+    status_, cause = verdict(inp, claim)
+    assert status_ == status
+    assert shape(cause) == f"{undecided}{a} vs {b} on {m} (tolerance +-20 %): {per_n}"
+    if status == DIFFERS:
+        assert "(1.5 vs 1), N = 10 misses by 50 % [" in cause
+
+
+def test_match_undecided_direction_when_the_model_is_flat_within_its_spread():
+    """Direction: uM-A's M_c nearly flat over N (1.5, 1.52, 1.48) with runs +-0.5 while sub-uM's
+    rises: rho is -0.5 and its interval over runs covers every order."""
+    inp = match_inputs("mma-matches", ("mma", "submicro", "mc"), {4: 1.5, 10: 1.52, 20: 1.48}, 0.5)
+    assert verdict(inp, "mma-matches") == (
+        UNDECIDED,
+        "direction undecided: µM-A's M_c does not rank over N as sub-µM's (Spearman rho -0.5 "
+        "[-1, 1], 95 % bootstrap over runs)",
+    )
+
+
+@pytest.mark.parametrize("claim, model, ref, metric", MATCH_CASES)
+def test_a_15_percent_error_matches_at_20_and_40_percent_not_at_10(claim, model, ref, metric):
+    """The tolerance column: 15 % off (tight runs) reproduces at the tolerance 0.2 and at twice
+    it, and differs in magnitude at half of it."""
+    inp = match_inputs(claim, (model, ref, metric), off_by(0.15))
+    assert verdict(inp, claim) == (REPRODUCED, "–")
+    assert at_scales(inp, claim) == f"{DIFFERS} / {REPRODUCED}"
+    assert verdict(replace(inp, tolerance=0.1), claim)[0] == DIFFERS
+    assert verdict(replace(inp, tolerance=0.4), claim)[0] == REPRODUCED
+
+
+def test_a_reference_flat_within_the_tolerance_gives_no_direction():
+    """sub-uM's M_c moving over N by 0.15 around 1.08 (within 20 % of its mean, not within 10 %):
+    uM-A running the other way is not held to follow it at the tolerance 0.2, but is at 0.1."""
+    flat = {4: 1.0, 10: 1.15, 20: 1.1}
+    against = {4: 1.1, 10: 1.0, 20: 1.05}
+    inp = match_inputs("mma-matches", ("mma", "submicro", "mc"), against, ref_means=flat)
+    assert verdict(inp, "mma-matches") == (REPRODUCED, "–")
+    assert "sub-µM flat within the tolerance" in judge(inp, "mma-matches").evidence
+    half = replace(inp, tolerance=0.1)
+    assert verdict(half, "mma-matches")[0] == NOT_REPRODUCED
+
+
+def test_match_needs_two_n_for_a_trend():
+    one_n = [block(m, 4, mc=spaced(1.0), md=spaced(2.0)) for m in ("mma", "submicro")]
+    assert verdict(inputs(one_n), "mma-matches") == (
+        NOT_AVAILABLE,
+        "needs µM-A and sub-µM at two N at least",
+    )
+
+
+def test_match_not_available_without_a_common_n():
+    apart = [block("mmr-lattice", 4, md=spaced(1.0)), block("mma", 10, md=spaced(1.0))]
+    assert verdict(inputs(apart), "lattice-md") == (
+        NOT_AVAILABLE,
+        "no N with both µM-R (lattice) and µM-A",
+    )
+
+
+def test_match_not_available_names_every_missing_model():
+    """Each pair without per-run values is named, '; '-joined; a model with runs at another k
+    only is named with the trajectory and k looked for."""
+    runs = [block("mmr-gmm", n, mc=spaced(1.0), md=spaced(1.0)) for n in NS]
+    runs += [block("mma", n, k=5, mc=spaced(1.0), md=spaced(1.0)) for n in NS]
+    assert verdict(inputs(runs), "calibrated-match") == (
+        NOT_AVAILABLE,
+        "no per-run µM-A results on M_c (eight, k = 3); "
+        "no per-run µM-A results on M_d (eight, k = 3); "
+        "no per-run µM-C (recorded) results on M_d",
+    )
+
+
+# --- Section 3.2: kinematics -----------------------------------------------------------------
+
+
+def test_kinematics_significant_reproduced():
+    """uM-A moves by 0.02 without kinematics (runs apart: p = 1.83e-4 at each N) and misses
+    sub-uM by 0.5: significant, and smaller than the miss."""
+    inp = kinematics_inputs()
+    assert verdict(inp, "kinematics-significant") == (REPRODUCED, "–")
+    assert at_scales(inp, "kinematics-significant") == f"{REPRODUCED} / {REPRODUCED}"
+
+
+def test_kinematics_not_significant():
+    """Direction: the same runs with and without kinematics give p = 1 at every N."""
+    per_n = ", ".join(
+        f"N = {n}: p = 1, no kin - kin 0 m = 0 std over runs (10 and 10 runs)" for n in NS
+    )
+    assert verdict(kinematics_inputs(kin=0.0), "kinematics-significant") == (
+        NOT_REPRODUCED,
+        f"µM-A with and without kinematics do not differ significantly on M_c at any N: {per_n}",
+    )
+
+
+def test_kinematics_read_on_the_main_trajectory_and_k():
+    """Significant shifts on another trajectory and at another k (their rows first) do not make
+    the main one's significant."""
+    inp = kinematics_inputs(kin=0.0)
+    kin = inp.kinematics
+    other = [kin.assign(traj="static", p=1e-4), kin.assign(k=5, p=1e-4), kin]
+    wider = replace(inp, kinematics=pd.concat(other, ignore_index=True))
+    assert verdict(wider, "kinematics-significant")[0] == NOT_REPRODUCED
+
+
+def test_kinematics_significant_at_one_n_is_enough():
+    """A shift at N = 10 only (none at N = 4, 20): significant at one N, the direction holds."""
+    inp = kinematics_inputs(kin={4: 0.0, 10: 0.02, 20: 0.0})
+    assert verdict(inp, "kinematics-significant") == (REPRODUCED, "–")
+    assert "p(M_c) < 0.05 at 1 of 3 N" in judge(inp, "kinematics-significant").evidence
+
+
+def test_kinematics_larger_than_the_model_gap():
+    """Magnitude: the kinematics' 0.02 exceeds uM-A's miss of sub-uM (0.01) at every N."""
+    assert verdict(kinematics_inputs(gap=0.01), "kinematics-significant") == (
+        DIFFERS,
+        "the kinematics change M_c by no less than µM-A misses sub-µM at N = 4, N = 10, N = 20 "
+        "(0 hold, 3 fail, 0 undecided of 3)",
+    )
+
+
+def test_kinematics_smaller_than_the_gap_for_most_n():
+    """Magnitude 'for most N': smaller at N = 4 and 10, larger at N = 20: it holds."""
+    inp = kinematics_inputs(gap={4: 0.5, 10: 0.5, 20: 0.01})
+    assert verdict(inp, "kinematics-significant") == (REPRODUCED, "–")
+
+
+def test_kinematics_undecided_when_the_gap_is_as_large_within_its_spread():
+    """Magnitude: uM-A misses sub-uM by 0.02, as much as the kinematics move it, with sub-uM's
+    runs +-0.1: every N's interval of the difference straddles 0."""
+    inp = kinematics_inputs(gap=0.02, gap_spread=0.1)
+    assert verdict(inp, "kinematics-significant") == (
+        UNDECIDED,
+        "magnitude undecided: the kinematics change M_c by no less than µM-A misses sub-µM at "
+        "N = 4, N = 10, N = 20 (0 hold, 0 fail, 3 undecided of 3)",
+    )
+
+
+@pytest.mark.parametrize(
+    "blocks, cause",
+    [
+        ([], "needs µM-A with and without kinematics"),
+        (
+            [block(m, 4, mc=spaced(1.0)) for m in ("mma", "mma-nokin")],
+            "no per-run sub-µM results on M_c",
+        ),
+        (
+            [block(m, 4, mc=spaced(1.0)) for m in ("mma", "mma-nokin")]
+            + [block("submicro", 10, mc=spaced(1.0)), block("mma", 10, mc=spaced(1.0))],
+            "needs µM-A with and without kinematics and sub-µM at a common N",
+        ),
+    ],
+    ids=["no-kinematics", "no-sub-uM", "no-common-n"],
+)
+def test_kinematics_not_available(blocks, cause):
+    assert verdict(inputs(blocks), "kinematics-significant") == (NOT_AVAILABLE, cause)
+
+
+# --- Section 3.2: the cost of kinematics -----------------------------------------------------
+
+
+def test_omitting_kinematics_saves_25_percent():
+    """uM-A at x 750 with, x 1000 without kinematics (timings +-1 %): 25 % saved."""
+    inp = saving_inputs(750.0)
+    assert verdict(inp, "kinematics-cost") == (REPRODUCED, "–")
+    assert judge(inp, "kinematics-cost").interval == "mean saving 25 % [23.5 %, 26.5 %]"
+
+
+def test_omitting_kinematics_costs_more():
+    """Direction: x 1100 with kinematics against x 1000 without: 10 % dearer without."""
+    assert verdict(saving_inputs(1100.0), "kinematics-cost") == (
+        NOT_REPRODUCED,
+        "omitting kinematics does not make µM-A cheaper on average: mean saving -10 % "
+        "[-12.2 %, -7.82 %]",
+    )
+
+
+def test_omitting_kinematics_saves_too_much():
+    """Magnitude: 50 % saved is not ~25 %."""
+    assert verdict(saving_inputs(500.0), "kinematics-cost") == (
+        DIFFERS,
+        "omitting kinematics saves 50 % [49 %, 51 %] on average, against the paper's ~25 % "
+        "(15 %-35 %)",
+    )
+
+
+@pytest.mark.parametrize(
+    "kin, cause",
+    [
+        # 75 % of the time, but the timings with kinematics spread from x 500 to x 1000
+        (
+            (750.0, 500.0, 1000.0),
+            "direction undecided: omitting kinematics does not make µM-A cheaper on average: "
+            "mean saving 25 % [-1.01 %, 50.5 %]",
+        ),
+        # the direction holds, but the saving's spread straddles 35 %
+        (
+            (750.0, 600.0, 800.0),
+            "magnitude undecided: omitting kinematics saves 25 % [19.2 %, 40.6 %] on average, "
+            "against the paper's ~25 % (15 %-35 %)",
+        ),
+        # timed once: no spread, no interval
+        (
+            (750.0, None, None),
+            "direction undecided: omitting kinematics does not make µM-A cheaper on average: "
+            "mean saving 25 % [–, –]",
+        ),
+    ],
+    ids=["direction", "magnitude", "timed-once"],
+)
+def test_the_saving_is_undecided_within_the_timings_spread(kin, cause):
+    assert verdict(saving_inputs(kin), "kinematics-cost") == (UNDECIDED, cause)
+
+
+def test_the_saving_needs_both_timings():
+    assert verdict(inputs(speed={("mma", 4): 1.0}), "kinematics-cost") == (
+        NOT_AVAILABLE,
+        "needs the speed-ups of µM-A (no kin)",
+    )
+
+
+# --- Section 6: precision --------------------------------------------------------------------
+
+
+def test_mmr_spreads_most():
+    """uM-R (GMM)'s runs spread 10x one robot's of sub-uM and uM-A at every (N, metric): wider
+    and significantly so (uM-C (recorded), wider still, is not compared)."""
+    inp = precision_inputs(0.5, 0.05)
+    assert verdict(inp, "mmr-precision") == (REPRODUCED, "–")
+    assert judge(inp, "mmr-precision").evidence.count("= 10 [") == 6
+
+
+def test_mmr_spreads_least():
+    """Direction: uM-R (GMM)'s runs spread a tenth of one robot's."""
+    assert verdict(precision_inputs(0.05, 0.5), "mmr-precision") == (
+        NOT_REPRODUCED,
+        "µM-R (GMM) does not spread more than one robot of its rivals in most cases "
+        "(0 hold, 6 fail, 0 undecided of 6)",
+    )
+
+
+def test_mmr_wider_but_not_significantly():
+    """Magnitude: two-point runs (20 each) with a std ratio of 1.2: the bootstrap interval of
+    the ratio lies above 1, the F-test's p (0.22) is not below alpha."""
+    inp = precision_inputs(0.12, 0.1, alternating, n_runs=20)
+    assert verdict(inp, "mmr-precision") == (
+        DIFFERS,
+        "µM-R (GMM)'s variance is not significantly above one robot's in most cases "
+        "(0 hold, 6 fail, 0 undecided of 6)",
+    )
+
+
+def test_mmr_spread_undecided_when_as_wide_as_one_robot():
+    """Direction: the same spread as one robot's: every case's std ratio interval straddles 1."""
+    assert verdict(precision_inputs(0.1, 0.1), "mmr-precision") == (
+        UNDECIDED,
+        "direction undecided: µM-R (GMM) does not spread more than one robot of its rivals in "
+        "most cases (0 hold, 0 fail, 6 undecided of 6)",
+    )
+
+
+def test_mmr_is_compared_with_the_widest_robot():
+    """Against one robot of sub-uM spread as wide as uM-R (GMM) and one of uM-A far narrower,
+    the wider one decides: undecided, not reproduced against uM-A alone."""
+    inp = precision_inputs(0.1, 0.1, rivals=("submicro",))
+    narrow = precision_inputs(0.1, 0.01, rivals=("mma",))
+    both = replace(inp, runs=pd.concat([inp.runs, narrow.runs[narrow.runs["model"] == "mma"]]))
+    assert verdict(narrow, "mmr-precision")[0] == REPRODUCED
+    assert verdict(both, "mmr-precision")[0] == UNDECIDED
+    assert "one robot of sub-µM" in judge(both, "mmr-precision").evidence
+
+
+def test_precision_needs_one_robot_of_a_rival():
+    """Without the one-robot columns (mc_one, md_one) of sub-uM or uM-A, no case."""
+    runs = [block("mmr-gmm", n, mc=spaced(1.0, 0.5), md=spaced(1.0, 0.5)) for n in NS]
+    runs += [block("mma", n, mc=spaced(1.0), md=spaced(1.0)) for n in NS]
+    runs += [block("mmc-recorded", n, md=spaced(1.0)) for n in NS]
+    assert verdict(inputs(runs), "mmr-precision") == (
+        NOT_AVAILABLE,
+        "needs µM-R (GMM) and one robot of sub-µM or µM-A (mc_one, md_one)",
+    )
+    without_columns = inputs(runs)
+    without_columns = replace(
+        without_columns, runs=without_columns.runs.drop(columns=["mc_one", "md_one"])
+    )
+    assert verdict(without_columns, "mmr-precision")[0] == NOT_AVAILABLE
+
+
+# --- Section 6: sensitivity to k -------------------------------------------------------------
+
+UNAFFECTED = {"mma": 0.02, "mmc-recorded": 0.02}
+
+
+def test_sensitivity_reproduced():
+    """uM-R (GMM) 50 % off uM-A at k = 19 (on it at k = 3), uM-A and uM-C (recorded) 2 % off
+    their references: only uM-R (GMM) degrades, beyond the tolerance."""
+    inp = sensitivity_inputs({"mmr-gmm": 0.5} | UNAFFECTED)
+    assert verdict(inp, "k-sensitivity") == (REPRODUCED, "–")
+    assert at_scales(inp, "k-sensitivity") == f"{REPRODUCED} / {REPRODUCED}"
+
+
+def test_sensitivity_another_model_degrades_most():
+    """Direction: uM-A's error grows by 50 %, uM-R (GMM)'s by 2 %."""
+    inp = sensitivity_inputs({"mmr-gmm": 0.02, "mma": 0.5, "mmc-recorded": 0.02})
+    assert verdict(inp, "k-sensitivity") == (
+        NOT_REPRODUCED,
+        "µM-R (GMM)'s error does not grow with k more than the others' (0 hold, 2 fail, "
+        "0 undecided of 2; at N = 20 M_c, N = 20 M_d)",
+    )
+
+
+def test_sensitivity_mmr_degrades_most_but_within_the_tolerance():
+    """Magnitude: uM-R (GMM)'s error grows by 15 %, the others' by 2 %: within the tolerance
+    0.2 and twice it (magnitude differs), beyond half of it (reproduced)."""
+    inp = sensitivity_inputs({"mmr-gmm": 0.15} | UNAFFECTED)
+    assert verdict(inp, "k-sensitivity") == (
+        DIFFERS,
+        "the growths do not separate at the tolerance +-20 % (0 hold, 2 fail, 0 undecided of 2; "
+        "at N = 20 M_c, N = 20 M_d)",
+    )
+    assert at_scales(inp, "k-sensitivity") == f"{REPRODUCED} / {DIFFERS}"
+
+
+def test_sensitivity_undecided_within_the_spread_of_the_runs():
+    """Direction: uM-R (GMM)'s runs at k = 19 spread +-50 % around a growth of 2 %, as much as
+    the others': the difference of the growths straddles 0."""
+    inp = sensitivity_inputs({"mmr-gmm": 0.02} | UNAFFECTED, spread={("mmr-gmm", 19): 0.5})
+    assert verdict(inp, "k-sensitivity") == (
+        UNDECIDED,
+        "direction undecided: µM-R (GMM)'s error does not grow with k more than the others' "
+        "(0 hold, 0 fail, 2 undecided of 2; at N = 20 M_c, N = 20 M_d)",
+    )
+
+
+def test_sensitivity_reads_the_figure15_models_only():
+    """uM-R (lattice) degrading more than uM-R (GMM) is no Section 6 model: not looked at."""
+    inp = sensitivity_inputs({"mmr-gmm": 0.5} | UNAFFECTED)
+    lattice = pd.concat(
+        [
+            block("mmr-lattice", 20, k=k, mc=spaced(1.0 + (k == 19) * 5.0), md=spaced(2.0))
+            for k in (3, 19)
+        ],
+        ignore_index=True,
+    )
+    runs = pd.concat([inp.runs, lattice], ignore_index=True)
+    errors = stats.model_errors(runs)
+    wider = replace(inp, runs=runs, sensitivity=stats.sensitivity(errors, 20, [3, 19]))
+    assert "mmr-lattice" in set(wider.sensitivity["model"])
+    assert verdict(wider, "k-sensitivity") == (REPRODUCED, "–")
+
+
+@pytest.mark.parametrize(
+    "models, cause",
+    [
+        ((), "needs the sensitivity comparisons of µM-R (GMM)"),
+        (("mmr-gmm",), "needs the sensitivity comparisons of µM-A or µM-C (recorded)"),
+    ],
+    ids=["empty", "mmr-only"],
+)
+def test_sensitivity_not_available(models, cause):
+    inp = sensitivity_inputs({"mmr-gmm": 0.5} | UNAFFECTED)
+    keep = inp.sensitivity[inp.sensitivity["model"].isin(models)]
+    assert verdict(replace(inp, sensitivity=keep), "k-sensitivity") == (NOT_AVAILABLE, cause)
+
+
+def test_sensitivity_needs_two_k():
+    inp = sensitivity_inputs({"mmr-gmm": 0.5} | UNAFFECTED)
+    one_k = inp.sensitivity[(inp.sensitivity["k"] == 3) | (inp.sensitivity["model"] != "mma")]
+    assert verdict(replace(inp, sensitivity=one_k), "k-sensitivity") == (
+        NOT_AVAILABLE,
+        "needs µM-A at two k at least",
+    )
+
+
+# --- Section 6: speed-ups --------------------------------------------------------------------
+
+
+def ratio_speed(fast, slow, ratios, spread=0.01):
+    """Speed-ups of ``slow`` 1 and of ``fast`` ``ratios[N]``, each timed within +-``spread``."""
+    speed = {}
+    for n, r in ratios.items():
+        speed[slow, n] = (1.0, 1 - spread, 1 + spread)
+        speed[fast, n] = (float(r), r * (1 - spread), r * (1 + spread))
+    return speed
+
+
+SPEED_CASES = {
+    # claim: (reproduces, fails its direction, fails its magnitude, straddles a threshold)
+    "submicro-scales-badly": [
+        {("submicro", n): v for n, v in zip(NS, (25.0, 8.0, 2.0), strict=True)},
+        {("submicro", n): v for n, v in zip(NS, (2.0, 8.0, 25.0), strict=True)},
+        {("submicro", n): v for n, v in zip(NS, (1000.0, 500.0, 200.0), strict=True)},
+        {("submicro", 4): (25.0, 5.0, 50.0), ("submicro", 10): (8.0, 2.0, 30.0)}
+        | {("submicro", 20): (2.0, 0.5, 10.0)},
+    ],
+    "mma-one-order": [
+        ratio_speed("mma", "submicro", dict.fromkeys(NS, 10.0)),
+        ratio_speed("mma", "submicro", dict.fromkeys(NS, 0.5)),
+        ratio_speed("mma", "submicro", dict.fromkeys(NS, 100.0)),
+        ratio_speed("mma", "submicro", dict.fromkeys(NS, 3.0), spread=0.2),
+    ],
+    "mmr-further": [
+        ratio_speed("mmr-gmm", "mma", {4: 1.2, 10: 3.0, 20: 20.0}),
+        ratio_speed("mmr-gmm", "mma", dict.fromkeys(NS, 0.5)),
+        ratio_speed("mmr-gmm", "mma", {4: 2.0, 10: 2.5, 20: 3.0}),
+        ratio_speed("mmr-gmm", "mma", {4: 2.0, 10: 4.0, 20: 6.4}, spread=0.2),
+    ],
+    "mmc-four-orders": [
+        ratio_speed("mmc-recorded", "mma", dict.fromkeys(NS, 1e4)),
+        ratio_speed("mmc-recorded", "mma", dict.fromkeys(NS, 0.5)),
+        ratio_speed("mmc-recorded", "mma", dict.fromkeys(NS, 1e6)),
+        ratio_speed("mmc-recorded", "mma", dict.fromkeys(NS, 3000.0), spread=0.2),
+    ],
+}
+SPEED_STATUS = [REPRODUCED, NOT_REPRODUCED, DIFFERS, UNDECIDED]
+
+
+@pytest.mark.parametrize(
+    "name, case, status",
+    [(name, i, s) for name in SPEED_CASES for i, s in enumerate(SPEED_STATUS)],
+)
+def test_speed_claims_on_either_side_and_straddling(name, case, status):
+    """Each speed claim on timings that reproduce it, that fail its direction, that fail its
+    magnitude, and whose spread straddles a threshold (the causes: test_summary_evidence)."""
+    assert verdict(inputs(speed=SPEED_CASES[name][case]), name)[0] == status
+
+
+@pytest.mark.parametrize("name", list(SPEED_CASES))
+def test_a_speed_claim_timed_once_is_undecided(name):
+    """The speed-ups that reproduce a claim, without the spread of repeated timings."""
+    once = {
+        key: (v if np.isscalar(v) else v[0], None, None) for key, v in SPEED_CASES[name][0].items()
+    }
+    assert verdict(inputs(speed=once), name)[0] == UNDECIDED
+
+
+MOST_N_CASES = {
+    # one N (or step) of three on the wrong side of each criterion
+    "submicro-scales-badly": {
+        ("submicro", n): v for n, v in zip((4, 10, 20, 40), (25.0, 30.0, 2.0, 0.5), strict=True)
+    },
+    "mma-one-order": ratio_speed("mma", "submicro", {4: 10.0, 10: 100.0, 20: 10.0}),
+    "mmr-further": ratio_speed("mmr-gmm", "mma", {4: 1.2, 10: 0.5, 20: 20.0}),
+    "mmc-four-orders": ratio_speed("mmc-recorded", "mma", {4: 1e4, 10: 0.5, 20: 1e4}),
+}
+
+
+@pytest.mark.parametrize("name", list(MOST_N_CASES))
+def test_speed_claims_hold_for_most_n_not_every_n(name):
+    """One N of three on the wrong side of a criterion does not change the verdict."""
+    assert verdict(inputs(speed=MOST_N_CASES[name]), name) == (REPRODUCED, "–")
+
 
 SPEED_CLAIMS = [
     "submicro-scales-badly",
@@ -254,60 +856,95 @@ SPEED_CLAIMS = [
 
 @pytest.mark.parametrize("name", SPEED_CLAIMS)
 def test_the_papers_table3_reproduces_every_speedup_claim(name):
-    """Table 3 of the paper, taken as our speed-ups, passes every speed-up claim: the paper does
-    not find every effect at every N (the kinematic mode gains nothing at N = 40 and 100; uM-A is
-    200x faster than sub-uM at N = 100), and the criteria say 'for most N'."""
-    table3 = {(m, n): float(v) for m, by_n in PAPER_SPEEDUPS.items() for n, v in by_n.items()}
-    assert verdict(claim_inputs(speed=table3), name) == (REPRODUCED, "–")
+    """Table 3 of the paper, taken as our speed-ups timed within +-1 %, passes every speed-up
+    claim but the kinematic mode's, which is not comparable: the paper does not find every
+    effect at every N (uM-A is 200x faster than sub-uM at N = 100; uM-C's x 3000 at N = 100 is
+    short of four orders), and the criteria say 'for most N'."""
+    table3 = {(m, n): float(v) for m, by_n in paper_speedups().items() for n, v in by_n.items()}
+    expected = NOT_COMPARABLE if name == "kinematic-mode-gain" else REPRODUCED
+    assert verdict(inputs(speed=table3), name)[0] == expected
+    if expected == REPRODUCED:
+        assert verdict(inputs(speed=table3), name) == (REPRODUCED, "–")
+
+
+def test_mmr_gain_grows_from_the_smallest_to_the_largest_n():
+    """Magnitude: the gain over uM-A growing 2x to 20x from N = 4 to 20 (whatever the row order)
+    holds; shrinking 20x to 2x, uM-R still faster, it does not."""
+    grows = ratio_speed("mmr-gmm", "mma", {20: 20.0, 10: 5.0, 4: 2.0})
+    shrinks = ratio_speed("mmr-gmm", "mma", {20: 2.0, 10: 5.0, 4: 20.0})
+    assert verdict(inputs(speed=grows), "mmr-further") == (REPRODUCED, "–")
+    assert verdict(inputs(speed=shrinks), "mmr-further")[0] == DIFFERS
+
+
+def test_mmc_must_beat_every_rival():
+    """Direction: uM-C (recorded) at x 10,000 but uM-R (GMM) at x 20,000 at two N of three."""
+    speed = ratio_speed("mmc-recorded", "mma", dict.fromkeys(NS, 1e4))
+    speed |= {("submicro", n): 1.0 for n in NS} | {("mmr-gmm", n): 2e4 for n in (4, 10)}
+    speed[("mmr-gmm", 20)] = 100.0
+    assert verdict(inputs(speed=speed), "mmc-four-orders")[0] == NOT_REPRODUCED
 
 
 # --- the document ----------------------------------------------------------------------------
 
 
 def test_conclusions_table_has_a_row_per_claim():
+    """On runs of every model: a row per claim with the columns of CLAIM_COLUMNS; none not
+    available, the kinematic mode's not comparable; a reproduced claim's cause a dash."""
     concl = summary.conclusions(every_model_inputs())
     assert list(concl.columns) == list(summary.CLAIM_COLUMNS)
-    assert len(concl) == len(CLAIM_NAMES)
+    assert list(concl["claim"]) == CLAIM_NAMES
     assert set(concl["verdict"]) <= set(summary.VERDICTS)
-    assert not (concl["verdict"] == NOT_AVAILABLE).any(), concl
+    assert not (concl["verdict"] == NOT_AVAILABLE).any(), concl[["claim", "verdict", "cause"]]
+    assert concl.set_index("claim").loc["kinematic-mode-gain", "verdict"] == NOT_COMPARABLE
     assert concl["the paper says"].str.startswith("“").all()
     assert (concl.loc[concl["verdict"] == REPRODUCED, "cause"] == "–").all()
     assert (concl.loc[concl["verdict"] != REPRODUCED, "cause"].str.len() > 20).all()
+    scales = concl["at ½ / 2x tolerance"].str.split(" / ")
+    assert all(len(s) == 2 and set(s) <= set(summary.VERDICTS) for s in scales)
 
 
 def test_summary_markdown_has_every_section():
-    inp = every_model_inputs(extra_tables={"Table 1: test": pd.DataFrame({"p": [0.1, 0.2]})})
+    inp = every_model_inputs(
+        extra_tables={"Table 1: test": pd.DataFrame({"p": [0.1, 0.2]})},
+        sections={"The paper's numbers beside ours": "Some text.\n"},
+        cost_accuracy="## Cost and accuracy\n\nA map.\n",
+    )
     text = summary.build_summary(inp)
     for heading in (
-        "## Models",
         "## Conclusions of the paper",
         "## Beyond the paper (not counted)",
+        "## The paper's numbers beside ours",
+        "## Models",
         "## Section 3.2",
         "## Table 3",
+        "## Cost and accuracy",
         "## Table 1: test",
         "## Section 6: sensitivity to k (N = 20)",
         "## Model errors",
+        "## The evidence of each claim",
+        "### Beyond the paper",
         "## Design with the models",
     ):
-        assert heading in text
+        assert heading in text, heading
+    for name in CLAIM_NAMES + BEYOND_NAMES:
+        assert f"### {name} (Section " in text, name
     assert "`snakemake -j2 design`" in text and "results/design/summary.md" in text
     assert "| meanfield | mean field | available |" in text
     assert "| mma | µM-A | available |" in text
     assert "x 200 |" in text  # uM-A at N = 4 in Table 3
+    assert "bootstrap: 300 resamples, seed 2023" in text
     tables = markdown_tables(text)
-    assert len(tables) == 8  # models, conclusions, beyond, 3.2, Table 3, Table 1, 6, errors
+    assert len(tables) == 8  # conclusions, beyond, models, 3.2, Table 3, Table 1, 6, errors
     assert_well_formed(tables)
-    assert tables[1][0] == list(summary.CLAIM_COLUMNS)
-    assert len(tables[1]) == 2 + len(CLAIM_NAMES)
-    assert len(tables[2]) == 2 + len(BEYOND_NAMES)
+    assert tables[0][0] == list(summary.GLANCE_COLUMNS)
+    assert len(tables[0]) == 2 + len(CLAIM_NAMES)
+    assert len(tables[1]) == 2 + len(BEYOND_NAMES)
 
 
 def test_beyond_the_paper_is_not_counted():
     """A reproduced mean field adds nothing to 'N of M reproduced', and no row of the paper's
     conclusions is about it."""
-    rows = [match_row("meanfield", n, "md", 0.5, 0.5) for n in (4, 10)]
-    rows += [match_row("mmc-recorded", n, "md", 0.5, 0.5) for n in (4, 10)]
-    inp = claim_inputs(errors=rows)
+    inp = match_inputs("meanfield")
     assert verdict(inp, "meanfield") == (REPRODUCED, "–")
     text = summary.build_summary(inp)
     assert f"## Conclusions of the paper (0 of {len(CLAIM_NAMES)} reproduced)" in text
@@ -317,15 +954,31 @@ def test_beyond_the_paper_is_not_counted():
 
 
 def test_summary_builds_when_nothing_is_available():
-    empty = pd.DataFrame(columns=list(stats.COMPARISON_COLUMNS))
+    """Empty comparison and speed-up tables, no per-run table: every claim not available but the
+    kinematic mode's (not comparable), and the document's tables well formed."""
+    empty = comparisons()
     inp = summary.Inputs(
         errors=empty, kinematics=empty, sensitivity=empty, speedups=speedups({}), models=[]
     )
     text = summary.build_summary(inp)
     concl = summary.conclusions(inp)
-    assert (concl["verdict"] == NOT_AVAILABLE).all()
+    assert set(concl.loc[concl["claim"] != "kinematic-mode-gain", "verdict"]) == {NOT_AVAILABLE}
     assert f"0 of {len(CLAIM_NAMES)} reproduced" in text
     assert_well_formed(markdown_tables(text))
+
+
+def test_measured_causes_explain_a_miss_but_not_a_missing_input():
+    """A claim's entry of ``causes`` (the ablation's conclusion) is its cause when it is not
+    reproduced; the computed cause stays in its own column; a claim not available keeps the
+    reason."""
+    causes = {"mma-matches": "uM-A's turning rate is calibrated on sub-uM's mean (ablation)"}
+    off = match_inputs("mma-matches", ("mma", "submicro", "mc"), off_by(0.5), causes=causes)
+    r = row(off, "mma-matches")
+    assert (r["verdict"], r["cause"]) == (DIFFERS, causes["mma-matches"])
+    assert r["computed cause"].startswith("µM-A vs sub-µM on M_c (tolerance +-20 %): N = 4 misses")
+    assert row(match_inputs("mma-matches", causes=causes), "mma-matches")["cause"] == "–"
+    absent = row(inputs(causes=causes), "mma-matches")
+    assert absent["cause"] == absent["computed cause"] != causes["mma-matches"]
 
 
 def test_markdown_table_formats_numbers():
@@ -390,14 +1043,14 @@ def test_a_table_indexed_by_its_row_labels_keeps_them():
 def markdown_tables(text):
     """Each block of consecutive lines starting with '|', as lists of cells per line (a cell
     boundary is a '|' not escaped by a backslash)."""
-    tables, block = [], []
+    tables, lines = [], []
     for line in [*text.splitlines(), ""]:
         if line.startswith("|"):
             assert line.endswith("|") and not line.endswith("\\|"), line
-            block.append([c.strip() for c in re.split(r"(?<!\\)\|", line)[1:-1]])
-        elif block:
-            tables.append(block)
-            block = []
+            lines.append([c.strip() for c in re.split(r"(?<!\\)\|", line)[1:-1]])
+        elif lines:
+            tables.append(lines)
+            lines = []
     return tables
 
 
@@ -408,8 +1061,8 @@ def assert_well_formed(tables):
         assert all(header), header  # every column has a header
         assert not any(h.startswith("Unnamed") for h in header), header
         assert rows, header
-        for row in rows:
-            assert len(row) == len(header), (header, row)
+        for r in rows:
+            assert len(r) == len(header), (header, r)
 
 
 def test_markdown_table_cells_are_counted_with_escaped_pipes():
@@ -425,650 +1078,22 @@ def test_no_table_cell_has_more_than_4_significant_digits():
     csv = pd.DataFrame({"Unnamed: 0": ["p"], "N=4": ["0.48677248677248675"]})
     text = summary.build_summary(every_model_inputs(extra_tables={"Table 1": csv}))
     for table in markdown_tables(text):
-        for row in table[2:]:
-            for cell in row:
+        for cells in table[2:]:
+            for cell in cells:
                 for number in re.findall(r"\d[\d,]*\.\d+(?:e[+-]\d+)?", cell):
                     digits = re.sub(r"e.*", "", number).replace(",", "").replace(".", "")
                     assert len(digits.lstrip("0")) <= 4, (cell, number)
 
 
-# --- each claim at the boundary of its criteria ----------------------------------------------
-
-TOL = {"mc": 0.0625, "md": 0.125}  # binary fractions: a boundary value is exactly the tolerance
-COLUMNS = list(stats.COMPARISON_COLUMNS)
-
-
-def up(x):
-    """The next float above x."""
-    return float(np.nextafter(x, np.inf))
-
-
-def down(x):
-    """The next float below x."""
-    return float(np.nextafter(x, -np.inf))
-
-
-def comparison_row(model, n, metric, error=0.0, **fields):
-    """One row of a comparison table (stats.compare): ``model`` against its reference."""
-    mean_model = fields.pop("mean_model", 0.5)
-    mean_ref = mean_model - error
-    row = {
-        "model": model,
-        "reference": stats.REFERENCES.get(model, "submicro"),
-        "traj": "eight",
-        "n": n,
-        "k": 3,
-        "metric": metric,
-        "n_model": 10,
-        "n_ref": 10,
-        "mean_model": mean_model,
-        "std_model": 0.01,
-        "mean_ref": mean_ref,
-        "std_ref": 0.01,
-        "error": error,
-        "abs_error": abs(error),
-        "rel_error": error / abs(mean_ref) if mean_ref else np.nan,
-        "u": 50.0,
-        "p": 0.5,
-    }
-    row.update(fields)
-    return row
-
-
-def match_row(model, n, metric, mean_model, mean_ref, **fields):
-    """A comparison row with the two means given (error = their difference)."""
-    return comparison_row(model, n, metric, mean_model - mean_ref, mean_model=mean_model, **fields)
-
-
-def table(rows):
-    return pd.DataFrame(rows, columns=COLUMNS)
-
-
-def claim_inputs(errors=(), kinematics=(), speed=None, sensitivity=(), paper=None, **kw):
-    return summary.Inputs(
-        errors=table(list(errors)),
-        kinematics=table(list(kinematics)),
-        speedups=speedups(speed or {}, paper),
-        sensitivity=table(list(sensitivity)),
-        models=[],
-        tol=TOL,
-        **kw,
+def test_uncertainty_is_what_the_summary_decides_with():
+    """The match's interval of a pair is flockpipe.uncertainty's relative difference of the
+    per-run values, seeded with the inputs' seed plus N."""
+    inp = match_inputs("mma-matches", ("mma", "submicro", "mc"), off_by(0.15), wide(0.25))
+    want = uncertainty.relative_difference(
+        spaced(1.15 * REF_MEANS[10], 0.25 * REF_MEANS[10]),
+        spaced(REF_MEANS[10], TIGHT),
+        seed=inp.seed + 10,
+        resamples=inp.resamples,
     )
-
-
-def judge(inp, name):
-    """The verdict of the claim (or result beyond the paper) called ``name``."""
-    (claim,) = [c for c in summary.claims() + summary.beyond_the_paper() if c.name == name]
-    return claim.judge(inp)
-
-
-def verdict(inp, name):
-    """(status, cause) of the claim called ``name``."""
-    v = judge(inp, name)
-    return v.status, v.cause
-
-
-def flips(name, make, inside, outside, expected, inside_status=REPRODUCED):
-    """Just inside the criterion, ``make(inside)`` gets ``inside_status`` (reproduced, or
-    differing in magnitude where the other test cannot hold at the same boundary); just outside,
-    ``make(outside)`` gets ``expected``: (status, cause)."""
-    assert judge(make(inside), name).status == inside_status, inside
-    assert verdict(make(outside), name) == expected, outside
-
-
-# --- Section 3.2 -----------------------------------------------------------------------------
-
-
-def kinematics_inputs(p=(0.5, 0.001, 0.001), gap=(0.5, 0.5, 0.01)):
-    """uM-A without vs with kinematics at N = 4, 10, 20 (shift 0.02 on M_c, p-values ``p``) and
-    uM-A against sub-uM (misses ``gap``); M_d's p-value is 0.9 and not looked at."""
-    ns = (4, 10, 20)
-    kin = [
-        comparison_row("mma-nokin", n, "mc", 0.02, reference="mma", p=pn)
-        for n, pn in zip(ns, p, strict=True)
-    ]
-    kin.append(comparison_row("mma-nokin", 10, "md", 0.0, reference="mma", p=0.9))
-    misses = [match_row("mma", n, "mc", g, 0.0) for n, g in zip(ns, gap, strict=True)]
-    return claim_inputs(errors=misses, kinematics=kin, alpha=0.05)
-
-
-def test_kinematics_significant_at_one_n_at_least():
-    """Direction: p < alpha on M_c at one N at least (p = alpha is not significant)."""
-    flips(
-        "kinematics-significant",
-        lambda p: kinematics_inputs(p=(0.5, p, 0.5)),
-        down(0.05),
-        0.05,
-        (
-            NOT_REPRODUCED,
-            "µM-A with and without kinematics do not differ significantly on M_c at any N: "
-            "N = 4: p = 0.5, no kin - kin 0.02 m = 2 std over runs (10 and 10 runs), "
-            "N = 10: p = 0.05, no kin - kin 0.02 m = 2 std over runs (10 and 10 runs), "
-            "N = 20: p = 0.5, no kin - kin 0.02 m = 2 std over runs (10 and 10 runs)",
-        ),
-    )
-
-
-def test_kinematics_smaller_than_the_model_gap_at_most_n():
-    """Magnitude: |no kin - kin| < |uM-A - sub-uM| for most N: smaller at N = 4 (0.02 vs 0.5),
-    not at N = 20 (0.02 vs 0.01); equal at N = 10 is not smaller."""
-    flips(
-        "kinematics-significant",
-        lambda g: kinematics_inputs(gap=(0.5, g, 0.01)),
-        up(0.02),
-        0.02,
-        (
-            DIFFERS,
-            "the kinematics change M_c by more than µM-A misses sub-µM at 2 of 3 N: "
-            "N = 10: 0.02 vs 0.02 (1x), N = 20: 0.02 vs 0.01 (2x)",
-        ),
-    )
-
-
-def saving_inputs(kin, nokin=1000.0, ns=(4, 10)):
-    """uM-A timed at ``kin`` with and ``nokin`` without kinematics at each N of ``ns``."""
-    speed = {}
-    for n, k in zip(ns, np.broadcast_to(kin, len(ns)), strict=True):
-        speed |= {("mma", n): float(k), ("mma-nokin", n): nokin}
-    return claim_inputs(speed=speed)
-
-
-def test_omitting_kinematics_saves_cost():
-    """Direction: the mean saving 1 - t(no kin)/t(kin) is above 0 (none is no saving)."""
-    assert verdict(saving_inputs(down(1000.0)), "kinematics-cost")[0] == DIFFERS
-    assert verdict(saving_inputs(1000.0), "kinematics-cost") == (
-        NOT_REPRODUCED,
-        "omitting kinematics makes µM-A 0 % slower on average, not cheaper "
-        "(N = 4: 0 %, N = 10: 0 %)",
-    )
-    assert verdict(saving_inputs(1100.0), "kinematics-cost")[1] == (
-        "omitting kinematics makes µM-A 10 % slower on average, not cheaper "
-        "(N = 4: -10 %, N = 10: -10 %)"
-    )
-
-
-@pytest.mark.parametrize(
-    "inside, outside, cause",
-    [
-        (849.0, 851.0, "14.9 % on average, 10.1 points below"),  # savings 15.1 % | 14.9 %
-        (651.0, 649.0, "35.1 % on average, 10.1 points above"),  # 34.9 % | 35.1 %
-    ],
-    ids=["lower-15%", "upper-35%"],
-)
-def test_kinematics_saving_within_15_to_35_percent(inside, outside, cause):
-    """Magnitude: "~25%" is a mean saving within 15-35 %."""
-    flips(
-        "kinematics-cost",
-        saving_inputs,
-        inside,
-        outside,
-        (DIFFERS, f"omitting kinematics saves {cause} the paper's ~25 % (15 %-35 %)"),
-    )
-
-
-@pytest.mark.parametrize(
-    "kin",
-    [
-        # 1 - kin / 1000 averages to exactly 0.15 (the float nearest 15 %) over these N = 4, 10, 20
-        (849.9999999999993, 850.0000000000001, 850.0000000000007),
-        # 1 - 650 / 1000 is the float nearest 35 %, and so is its mean over N = 4, 10 (over
-        # three N the mean of it is one float below)
-        (650.0, 650.0),
-    ],
-    ids=["exactly-15%", "exactly-35%"],
-)
-def test_kinematics_saving_bounds_are_inclusive(kin):
-    """A mean saving of exactly 15 % or exactly 35 % is within the 15-35 % criterion."""
-    inp = saving_inputs(kin, ns=(4, 10, 20)[: len(kin)])
-    speed = inp.speedups.set_index(["model", "n"])["speedup"]
-    saving = (1 - speed["mma"] / speed["mma-nokin"]).mean()
-    assert saving in summary.SAVING_WITHOUT_KINEMATICS
-    assert verdict(inp, "kinematics-cost") == (REPRODUCED, "–")
-
-
-# --- Section 6: accuracy ---------------------------------------------------------------------
-
-MATCH_CLAIMS = {
-    "mma-matches": [("mma", "submicro", "mc"), ("mma", "submicro", "md")],
-    "calibrated-match": [("mmr-gmm", "mma", "mc"), ("mmr-gmm", "mma", "md")]
-    + [("mmc-recorded", "mma", "md")],
-    "geometric-similar": [("mmr-lattice", "mma", "mc"), ("mmc-geometric", "mma", "md")],
-    "meanfield": [("meanfield", "mmc-recorded", "md")],
-    "lattice-md": [("mmr-lattice", "mma", "md")],
-}
-MATCH_CASES = [(c, *pair) for c, pairs in MATCH_CLAIMS.items() for pair in pairs]
-
-
-def match_inputs(claim, changed, model_at_10=None, ref_at_10=0.0):
-    """Every pair of ``claim`` at N = 4 and 10 with means 0, but: the reference of the pair
-    ``changed`` is ``ref_at_10`` at N = 10 (the models compared with it follow it) and its model
-    ``model_at_10`` (None: it follows too). A reference that is itself a model of the paper gets
-    its own rows; rows of the other trajectory and another k are far off, and come first."""
-    model_c, ref_c, metric_c = changed
-
-    def ref_mean(ref, metric, n):
-        return ref_at_10 if (ref, metric, n) == (ref_c, metric_c, 10) else 0.0
-
-    def model_mean(model, ref, metric, n):
-        moved = (model, metric, n) == (model_c, metric_c, 10) and model_at_10 is not None
-        return model_at_10 if moved else ref_mean(ref, metric, n)
-
-    pairs = MATCH_CLAIMS[claim]
-    rows = []
-    for model, ref, metric in pairs:
-        for n in (4, 10):
-            rows.append(match_row(model, n, metric, 1.0, 0.0, traj="static"))
-            rows.append(match_row(model, n, metric, 1.0, 0.0, k=5))
-            rows.append(
-                match_row(
-                    model, n, metric, model_mean(model, ref, metric, n), ref_mean(ref, metric, n)
-                )
-            )
-    for ref, metric in sorted({(r, m) for _, r, m in pairs if r != "submicro"}):
-        rows += [match_row(ref, n, metric, ref_mean(ref, metric, n), 0.0) for n in (4, 10)]
-    return claim_inputs(errors=rows)
-
-
-def label(model):
-    return registry.MODELS[model].label
-
-
-@pytest.mark.parametrize("claim, model, ref, metric", MATCH_CASES)
-def test_match_follows_the_reference_over_n(claim, model, ref, metric):
-    """Direction: from the smallest to the largest N the model moves the way its reference does
-    (the reference rises by twice the tolerance: the model rising by the least float follows it,
-    staying put does not; it then misses by about twice the tolerance, so the magnitude differs)."""
-    m, rise = summary.METRICS[metric], 2 * TOL[metric]
-    flips(
-        claim,
-        lambda v: match_inputs(claim, (model, ref, metric), v, rise),
-        up(0.0),
-        0.0,
-        (
-            NOT_REPRODUCED,
-            f"{label(model)}'s {m} stays put from N = 4 to 10 while {label(ref)}'s rises by {rise}",
-        ),
-        inside_status=DIFFERS,
-    )
-
-
-def test_a_reference_moving_by_the_tolerance_gives_no_direction():
-    """A reference that moves by the tolerance or less has no direction to follow: uM-A staying
-    put while sub-uM's M_c rises by the tolerance is reproduced, by the next float above not."""
-    pair = ("mma", "submicro", "mc")
-    flips(
-        "mma-matches",
-        lambda r: match_inputs("mma-matches", pair, 0.0, r),
-        TOL["mc"],
-        up(TOL["mc"]),
-        (NOT_REPRODUCED, "µM-A's M_c stays put from N = 4 to 10 while sub-µM's rises by 0.0625"),
-    )
-
-
-@pytest.mark.parametrize("claim, model, ref, metric", MATCH_CASES)
-def test_match_within_the_tolerance_at_every_n(claim, model, ref, metric):
-    """Magnitude: |model - reference| <= tol at every N: = tol matches, the next float above
-    does not; rows of the other trajectory or another k are not looked at."""
-    m, tol = summary.METRICS[metric], TOL[metric]
-    flips(
-        claim,
-        lambda e: match_inputs(claim, (model, ref, metric), e),
-        tol,
-        up(tol),
-        (
-            DIFFERS,
-            f"{label(model)} misses {label(ref)} on {m} beyond the tolerance {tol} at "
-            f"N = 10 by {tol} ({tol} vs 0, 1x)",
-        ),
-    )
-
-
-def test_match_needs_two_n_for_a_trend():
-    rows = [match_row("mma", 4, metric, 0.0, 0.0) for metric in ("mc", "md")]
-    assert verdict(claim_inputs(errors=rows), "mma-matches") == (
-        NOT_AVAILABLE,
-        "needs µM-A and sub-µM at two N at least",
-    )
-
-
-# --- Section 6: precision --------------------------------------------------------------------
-
-
-def precision_inputs(mmr_std_at_10, rival, rival_std=0.1):
-    """uM-R (GMM) and uM-C (recorded) against uM-A, uM-A against sub-uM, on M_d at N = 4, 10, 20,
-    10 runs each: uM-R is far widest at N = 4, ``mmr_std_at_10`` at N = 10 against ``rival``'s
-    ``rival_std`` (the others 0.01), and narrowest at N = 20."""
-    std = {"submicro": 0.01, "mma": 0.01, "mmc-recorded": 0.01}
-    rows = []
-    for n, mmr in ((4, 1.0), (10, mmr_std_at_10), (20, 0.001)):
-        at_n = std | ({rival: rival_std} if n == 10 else {})
-        rows += [
-            comparison_row("mma", n, "md", std_model=at_n["mma"], std_ref=at_n["submicro"]),
-            comparison_row("mmc-recorded", n, "md", std_model=at_n["mmc-recorded"]),
-            comparison_row("mmr-gmm", n, "md", std_model=mmr, std_ref=at_n["mma"]),
-            comparison_row("mmr-lattice", n, "md", std_model=10.0),  # not a rival
-            comparison_row("mmr-gmm", n, "md", std_model=0.0, traj="static"),
-        ]
-    return claim_inputs(errors=rows)
-
-
-@pytest.mark.parametrize("rival", ["submicro", "mma", "mmc-recorded"])
-def test_mmr_widest_in_most_cases(rival):
-    """Direction: uM-R (GMM) has the largest std in most (N, metric) cases, against Figure 14's
-    models (a reference included); the lattice variant and the other trajectory do not count.
-    Just inside, its std at N = 10 is not significantly larger: the magnitude differs."""
-    flips(
-        "mmr-precision",
-        lambda s: precision_inputs(s, rival),
-        up(0.1),
-        0.1,
-        (
-            NOT_REPRODUCED,
-            "µM-R (GMM) has the largest std over runs in 1 of 3 cases; "
-            f"N = 10 M_d: {label(rival)} 0.1 vs 0.1 (1x), N = 20 M_d: sub-µM 0.01 vs 0.001 (10x)",
-        ),
-        inside_status=DIFFERS,
-    )
-
-
-def test_mmr_significantly_wider_in_most_cases():
-    """Magnitude: uM-R's variance is above the widest rival's with a one-sided F-test p < alpha
-    in most cases; at N = 10 the std ratio is set just above and just below p = alpha."""
-    from scipy.stats import f
-
-    critical = float(np.sqrt(f.isf(0.05, 9, 9)))  # std ratio with p = 0.05 at 10 vs 10 runs
-    flips(
-        "mmr-precision",
-        lambda ratio: precision_inputs(0.1 * ratio, "mma"),
-        critical * (1 + 1e-9),
-        critical * (1 - 1e-9),
-        (
-            DIFFERS,
-            "µM-R (GMM)'s std is not significantly above the widest rival's in 2 of 3 cases: "
-            f"N = 10 M_d: {0.1 * critical:.4g} vs µM-A 0.1 ({critical:.3g}x, 10 vs 10 runs), "
-            "p = 0.05, N = 20 M_d: 0.001 vs sub-µM 0.01 (0.1x, 10 vs 10 runs), p = 1",
-        ),
-    )
-
-
-def test_mmr_variance_with_p_equal_to_alpha_is_not_significant():
-    """p = alpha is not p < alpha: alpha set to the very p-value of the case at N = 10."""
-    inp = precision_inputs(0.2, "mma")
-    own, rival = summary.Spread("mmr-gmm", 0.2, 10), summary.Spread("mma", 0.1, 10)
-    p = summary._f_test(own, rival)
-    assert judge(replace(inp, alpha=p), "mmr-precision").status == DIFFERS
-    assert judge(replace(inp, alpha=up(p)), "mmr-precision").status == REPRODUCED
-
-
-# --- Section 6: speed-ups --------------------------------------------------------------------
-
-
-def ratio_inputs(fast, slow, ratios, paper=None):
-    """Speed-ups of ``slow`` 1 and of ``fast`` ``ratios[N]`` (so that their ratio is exact)."""
-    speed = {(slow, n): 1.0 for n in ratios} | {(fast, n): float(r) for n, r in ratios.items()}
-    return claim_inputs(speed=speed, paper=paper)
-
-
-def submicro_inputs(values, paper=None):
-    return claim_inputs(speed={("submicro", n): v for n, v in values.items()}, paper=paper)
-
-
-def test_submicro_speedup_falls_with_n():
-    """Direction: sub-uM's speed-up at the largest N is below that at the smallest."""
-    flips(
-        "submicro-scales-badly",
-        lambda v: submicro_inputs({4: 9.0, 10: 2.0, 20: v}),
-        down(9.0),
-        9.0,
-        (
-            NOT_REPRODUCED,
-            "sub-µM's speed-up does not fall with N: sub-µM x 9 at N = 4, x 9 at N = 20",
-        ),
-    )
-
-
-def test_submicro_speedup_low_above_the_smallest_n():
-    """Magnitude: below x 10 for most N above the smallest (x 10 is one order of magnitude); the
-    cause compares with the paper's Table 3."""
-    flips(
-        "submicro-scales-badly",
-        lambda v: submicro_inputs({4: 100.0, 10: 5.0, 20: v, 40: 50.0}, {("submicro", 40): 0.5}),
-        down(10.0),
-        10.0,
-        (
-            DIFFERS,
-            "sub-µM still runs N = 20: x 10, N = 40: x 50, not below x 10 (one order of "
-            "magnitude); our sub-µM runs 100x as fast as the paper's (Table 3)",
-        ),
-    )
-
-
-def test_kinematic_mode_gain_at_most_n():
-    """Direction: sub-uM (kin) faster than sub-uM for most N (equal is no gain)."""
-    flips(
-        "kinematic-mode-gain",
-        lambda r: ratio_inputs("submicro-kin", "submicro", {4: 1.2, 10: r, 20: 1.0}),
-        up(1.0),
-        1.0,
-        (
-            NOT_REPRODUCED,
-            "sub-µM (kin) is not faster than sub-µM for most N: "
-            "N = 4: 1.2x, N = 10: 1x, N = 20: 1x",
-        ),
-    )
-
-
-def test_kinematic_mode_gain_is_slight():
-    """Magnitude: less than 1.5x faster for most N; the cause names the mechanism."""
-    flips(
-        "kinematic-mode-gain",
-        lambda r: ratio_inputs("submicro-kin", "submicro", {4: 1.2, 10: r, 20: 25.0}),
-        down(1.5),
-        1.5,
-        (
-            DIFFERS,
-            "sub-µM (kin) is 1.5x to 25x faster than sub-µM, not slightly (< 1.5x): without MuJoCo "
-            "and its contact dynamics, the kinematic mode skips the physics",
-        ),
-    )
-
-
-@pytest.mark.parametrize(
-    "name, fast, slow, inside_status",
-    [
-        # just inside, the ratio at N = 10 is about 1: not one order of magnitude
-        ("mma-one-order", "mma", "submicro", DIFFERS),
-        ("mmr-further", "mmr-gmm", "mma", REPRODUCED),
-    ],
-)
-def test_faster_at_most_n(name, fast, slow, inside_status):
-    """Direction of uM-A over sub-uM and of uM-R over uM-A: faster for most N."""
-    flips(
-        name,
-        lambda r: ratio_inputs(fast, slow, {4: 0.5, 10: r, 20: 5.0}),
-        up(1.0),
-        1.0,
-        (
-            NOT_REPRODUCED,
-            f"{label(fast)} is not faster than {label(slow)} for most N: N = 4: 0.5x, "
-            "N = 10: 1x, N = 20: 5x",
-        ),
-        inside_status,
-    )
-
-
-@pytest.mark.parametrize(
-    "inside, outside, shown, orders",
-    [(10**0.5, down(10**0.5), "3.16x", "0.5"), (down(10**1.5), 10**1.5, "31.6x", "1.5")],
-    ids=["lower", "upper"],
-)
-def test_mma_one_order_of_magnitude_over_submicro(inside, outside, shown, orders):
-    """Magnitude: the uM-A / sub-uM ratio rounds to one order of magnitude (10^0.5 included,
-    10^1.5 not) for most N; the cause compares both models with the paper's Table 3."""
-    paper = {("mma", 20): 26.0, ("submicro", 20): 2.0}
-    flips(
-        "mma-one-order",
-        lambda r: ratio_inputs("mma", "submicro", {4: 10.0, 10: r, 20: 1000.0}, paper),
-        inside,
-        outside,
-        (
-            DIFFERS,
-            f"µM-A is {shown} to 1000x faster than sub-µM at N = 10, N = 20, "
-            f"{orders} to 3 orders of magnitude, not 1; our µM-A runs 38.5x as fast as the "
-            "paper's (Table 3), our sub-µM runs 0.5x as fast as the paper's (Table 3)",
-        ),
-    )
-
-
-def test_mmr_gain_grows_from_the_smallest_to_the_largest_n():
-    """Magnitude: uM-R / uM-A larger at the largest N than at the smallest; the N between do not
-    count, whatever the order of the rows."""
-    flips(
-        "mmr-further",
-        lambda r: ratio_inputs("mmr-gmm", "mma", {20: r, 10: 0.5, 4: 2.0}),
-        up(2.0),
-        2.0,
-        (DIFFERS, "µM-R (GMM)'s gain over µM-A does not grow with N: 2x at N = 4, 2x at N = 20"),
-    )
-
-
-def test_mmr_gain_needs_two_n():
-    assert verdict(ratio_inputs("mmr-gmm", "mma", {4: 2.0}), "mmr-further") == (
-        NOT_AVAILABLE,
-        "needs the speed-ups of µM-A and µM-R (GMM) at two N at least",
-    )
-
-
-def mmc_inputs(mmc, mmr_at_10=10.0, paper=None):
-    """uM-C (recorded) timed at ``mmc[N]``; Table 3's other models slower (x 1 to x 200), but
-    uM-R (GMM) at N = 10, ``mmr_at_10``."""
-    speed = {("mmc-recorded", n): v for n, v in mmc.items()}
-    for n in mmc:
-        speed |= {("submicro", n): 1.0, ("submicro-kin", n): 1.1, ("mma", n): 10.0}
-        speed |= {("mmr-gmm", n): mmr_at_10 if n == 10 else 200.0}
-    return claim_inputs(speed=speed, paper=paper)
-
-
-def test_mmc_fastest_at_most_n():
-    """Direction: uM-C (recorded) has Table 3's largest speed-up for most N."""
-    flips(
-        "mmc-four-orders",
-        lambda v: mmc_inputs({4: 5000.0, 10: v, 20: 100.0}, mmr_at_10=4000.0),
-        up(4000.0),
-        4000.0,
-        (
-            NOT_REPRODUCED,
-            "µM-C (recorded) is not the fastest for most N: N = 10: µM-R (GMM) x 4000 vs x 4000, "
-            "N = 20: µM-R (GMM) x 200 vs x 100",
-        ),
-    )
-
-
-@pytest.mark.parametrize(
-    "inside, outside, shown, orders, ours",
-    [
-        (down(10**4.5), 10**4.5, "x 31,620", "4.5", "3.72x"),
-        (10**3.5, down(10**3.5), "x 3162", "3.5", "0.372x"),
-    ],
-    ids=["upper", "lower"],
-)
-def test_mmc_four_orders_of_magnitude(inside, outside, shown, orders, ours):
-    """Magnitude: uM-C's speed-up rounds to four orders of magnitude (10^3.5 included, 10^4.5
-    not) for most N; the cause compares it with the paper's Table 3."""
-    flips(
-        "mmc-four-orders",
-        lambda v: mmc_inputs({4: 5000.0, 10: v, 20: 300.0}, paper={("mmc-recorded", 10): 8500.0}),
-        inside,
-        outside,
-        (
-            DIFFERS,
-            f"µM-C (recorded) runs x 300 to {shown} at N = 10, N = 20, 2.5 to {orders} orders of "
-            f"magnitude, not 4; our µM-C (recorded) runs {ours} as fast as the paper's (Table 3)",
-        ),
-    )
-
-
-# --- Section 6: sensitivity to k -------------------------------------------------------------
-
-
-def sensitivity_rows(growth):
-    """Sensitivity rows at N = 20, k = 19, 5, 3 (unsorted): |error| 0 at k = 3, growth[model,
-    metric] at k = 19 and half of it at k = 5."""
-    rows = []
-    for (model, metric), g in growth.items():
-        for k, e in ((19, g), (5, g / 2), (3, 0.0)):
-            rows.append(comparison_row(model, 20, metric, e, k=k))
-    return rows
-
-
-IGNORED_VARIANTS = {  # Section 6 does not discuss these: their growth is not looked at
-    ("mmr-lattice", "mc"): 5.0,
-    ("mmc-geometric", "md"): 5.0,
-    ("mma-nokin", "mc"): 5.0,
-}
-
-
-def test_sensitivity_mmr_degrades_most():
-    """Direction: uM-R (GMM)'s |error| grows from the smallest to the largest k more than uM-A's
-    and uM-C (recorded)'s, in most (N, metric) cases (here both): equal is not more."""
-
-    def make(g):
-        growth = {("mma", "mc"): 0.0, ("mma", "md"): 0.0, ("mmc-recorded", "md"): 0.125}
-        growth |= {("mmr-gmm", "mc"): 0.5, ("mmr-gmm", "md"): g} | IGNORED_VARIANTS
-        return claim_inputs(sensitivity=sensitivity_rows(growth))
-
-    flips(
-        "k-sensitivity",
-        make,
-        up(0.125),
-        0.125,
-        (
-            NOT_REPRODUCED,
-            "N = 20 M_d: µM-R (GMM)'s |error| grows by 0.125, not more than "
-            "µM-C (recorded)'s 0.125",
-        ),
-    )
-
-
-def test_sensitivity_others_within_the_tolerance():
-    """Magnitude: uM-A's and uM-C (recorded)'s growth within the tolerance ('no significant
-    impact'), uM-R (GMM)'s beyond it, in most cases: uM-A's M_c growth = tol passes, the next
-    float above does not."""
-
-    def make(g):
-        growth = {("mma", "mc"): g, ("mma", "md"): 0.0, ("mmc-recorded", "md"): 0.0}
-        growth |= {("mmr-gmm", "mc"): 0.5, ("mmr-gmm", "md"): 0.5} | IGNORED_VARIANTS
-        return claim_inputs(sensitivity=sensitivity_rows(growth))
-
-    flips(
-        "k-sensitivity",
-        make,
-        TOL["mc"],
-        up(TOL["mc"]),
-        (
-            DIFFERS,
-            "N = 20 M_c: µM-A's |error| grows by 0.0625 from k = 3 to 19, beyond the tolerance "
-            "0.0625",
-        ),
-    )
-
-
-def test_sensitivity_the_exception_must_exceed_the_tolerance():
-    """Magnitude: uM-R (GMM)'s growth beyond the tolerance, in most cases."""
-
-    def make(g):
-        growth = {("mma", "mc"): 0.0, ("mma", "md"): 0.0}
-        growth |= {("mmr-gmm", "mc"): g, ("mmr-gmm", "md"): 0.5}
-        return claim_inputs(sensitivity=sensitivity_rows(growth))
-
-    flips(
-        "k-sensitivity",
-        make,
-        up(TOL["mc"]),
-        TOL["mc"],
-        (
-            DIFFERS,
-            "N = 20 M_c: µM-R (GMM)'s |error| grows by 0.0625 from k = 3 to 19, within the "
-            "tolerance 0.0625",
-        ),
-    )
+    assert f"N = 10: {want}" in judge(inp, "mma-matches").evidence
+    assert set(MATCH_CLAIMS) == {c for c, *_ in MATCH_CASES}
