@@ -385,6 +385,12 @@ def test_speedup_claims_not_available():
     assert judge(alone, "mmc-four-orders").cause == (
         "needs the speed-ups of µM-C (recorded) and of another model of Table 3"
     )
+    # each rival beside uM-C at some N, but no N with all of them: no N to judge it at
+    scattered = {("mmc-recorded", 4): 1e4, ("mmc-recorded", 10): 1e4}
+    scattered |= {("submicro", 4): 1.0, ("mma", 10): 10.0}
+    assert judge(inputs(speed=scattered), "mmc-four-orders").cause == (
+        "needs the speed-ups of µM-C (recorded) and of sub-µM, µM-A at a common N"
+    )
     one_n = inputs(speed={("submicro", 4): 1.0})
     assert judge(one_n, "submicro-scales-badly").cause == (
         "needs the speed-ups of sub-µM at two N at least"

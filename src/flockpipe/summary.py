@@ -879,6 +879,12 @@ def _mmc_fastest(inp: Inputs) -> tuple[Finding, Finding]:
         raise Missing("needs the speed-ups of µM-C (recorded) and of another model of Table 3")
     over = {r: _speed_ratios(inp, "mmc-recorded", r) for r in rivals}
     ns = sorted(set.intersection(*(set(v) for v in over.values())))
+    if not ns:
+        raise Missing(
+            "needs the speed-ups of µM-C (recorded) and of "
+            + ", ".join(label(r) for r in rivals)
+            + " at a common N"
+        )
     flags = [unc.all_of(over[r][n].above(1.0) for r in rivals) for n in ns]
     slowest_gap = {n: min((over[r][n] for r in rivals), key=lambda v: v.point) for n in ns}
     direction = Finding(
