@@ -342,8 +342,8 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "summary-speedups-order",
         "src/flockpipe/summary.py",
-        "bool(ratio[n1] > ratio[n0]),",
-        "bool(ratio[n1] < ratio[n0]),",
+        "growth = Interval(r1.point / r0.point, r1.lo / r0.hi, r1.hi / r0.lo)",
+        "growth = Interval(r0.point / r1.point, r0.lo / r1.hi, r0.hi / r1.lo)",
         (
             "tests/test_summary.py::test_mmr_gain_grows_from_the_smallest_to_the_largest_n",
             "tests/test_summary.py::test_the_papers_table3_reproduces_every_speedup_claim",
