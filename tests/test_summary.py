@@ -821,11 +821,15 @@ def test_speed_claims_on_either_side_and_straddling(name, case, status):
 
 @pytest.mark.parametrize("name", list(SPEED_CASES))
 def test_a_speed_claim_timed_once_is_undecided(name):
-    """The speed-ups that reproduce a claim, without the spread of repeated timings."""
+    """The speed-ups that reproduce a claim, without the spread of repeated timings (NaN, or
+    no columns speedup_lo, speedup_hi at all, as a table of single timings has)."""
     once = {
         key: (v if np.isscalar(v) else v[0], None, None) for key, v in SPEED_CASES[name][0].items()
     }
     assert verdict(inputs(speed=once), name)[0] == UNDECIDED
+    inp = inputs(speed=SPEED_CASES[name][0])
+    no_spread = replace(inp, speedups=inp.speedups.drop(columns=["speedup_lo", "speedup_hi"]))
+    assert verdict(no_spread, name)[0] == UNDECIDED
 
 
 MOST_N_CASES = {
