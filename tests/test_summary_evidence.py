@@ -282,11 +282,11 @@ SPEED_CAUSES = {
         "–",
         "µM-A is not faster than sub-µM for most N (0 hold, 3 fail, 0 undecided of 3)",
         "µM-A is N = 4: 100x [98x, 102x], N = 10: 100x [98x, 102x], N = 20: 100x [98x, 102x] "
-        "faster than sub-µM: not 1 orders of magnitude (3.16x to 31.6x) for most N (0 hold, "
+        "faster than sub-µM: not 1 order of magnitude (3.16x to 31.6x) for most N (0 hold, "
         "3 fail, 0 undecided of 3); our µM-A runs 1.49x as fast as the paper's (Table 3), "
         "our sub-µM runs 0.125x as fast as the paper's (Table 3)",
         "magnitude undecided: µM-A is N = 4: 3x [2x, 4.5x], N = 10: 3x [2x, 4.5x], N = 20: 3x "
-        "[2x, 4.5x] faster than sub-µM: not 1 orders of magnitude (3.16x to 31.6x) for most N "
+        "[2x, 4.5x] faster than sub-µM: not 1 order of magnitude (3.16x to 31.6x) for most N "
         "(0 hold, 0 fail, 3 undecided of 3); our µM-A runs 0.0448x as fast as the paper's "
         "(Table 3), our sub-µM runs 0.125x as fast as the paper's (Table 3)",
     ],

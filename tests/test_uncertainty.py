@@ -130,8 +130,8 @@ def test_rank_correlation_needs_the_same_two_n_at_least():
 
 
 def test_spearman_rows_is_scipys_spearmanr_row_by_row():
-    """On random rows (ties among them), vectorised over two leading axes; NaN for a constant
-    row, as scipy gives it."""
+    """On random rows (ties among them), vectorised over two leading axes, as scipy gives it;
+    0 for a constant row (scipy: NaN), which has no order to share."""
     rng = np.random.default_rng(7)
     x = rng.integers(0, 4, size=(3, 5, 6)).astype(float)
     y = rng.normal(size=(3, 5, 6))
@@ -141,8 +141,19 @@ def test_spearman_rows_is_scipys_spearmanr_row_by_row():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # scipy warns of the constant row
         want = [[spearmanr(x[i, j], y[i, j]).statistic for j in range(5)] for i in range(3)]
-    np.testing.assert_allclose(got, want, equal_nan=True)
-    assert np.isnan(got[0, 0])
+    assert np.isnan(want[0][0]) and got[0, 0] == 0.0
+    want[0][0] = 0.0
+    np.testing.assert_allclose(got, want)
+
+
+def test_a_resample_tying_every_mean_keeps_the_interval():
+    """Few discrete runs, where one resample can tie the model's means over every N: the
+    interval stays defined (that resample counts as rho = 0) instead of turning NaN."""
+    model = [np.array([1.0, 1.0, 2.0]), np.array([1.0, 2.0, 2.0]), np.array([2.0, 2.0, 2.0])]
+    reference = [np.array([0.1, 0.1]), np.array([0.2, 0.2]), np.array([0.3, 0.3])]
+    rho = unc.rank_correlation_of_means(model, reference, seed=0, resamples=RESAMPLES)
+    assert rho.point == pytest.approx(1.0)
+    assert np.isfinite(rho.lo) and np.isfinite(rho.hi) and rho.lo <= 0.0 < rho.hi
 
 
 # --- the spread of repeated timings ----------------------------------------------------------

@@ -100,7 +100,7 @@ class Inputs:
     after Table 3; None leaves it out."""
     sections: Mapping[str, str] | None = None
     """Further Markdown sections by title (the paper's numbers beside ours, split time),
-    printed after the claims' evidence."""
+    printed after the claims table and the results beyond the paper."""
     causes: Mapping[str, str] | None = None
     """Per claim name, the one-line conclusion of the ablation that explains its miss
     (docs/why-models-miss.md), quoted in the cause column."""
@@ -825,7 +825,8 @@ def _rounds_to(
     flags = {n: v.within(low, high) for n, v in values.items()}
     off = {n: values[n] for n, f in flags.items() if f is not True}
     cause = (
-        f"{says.format(_ratios_text(off, fmt))}: not {orders} orders of magnitude "
+        f"{says.format(_ratios_text(off, fmt))}: not {orders} order"
+        f"{'s' if orders != 1 else ''} of magnitude "
         f"({fmt(low)} to {fmt(high)}) for most N ({_count(list(flags.values()))})"
     )
     return Finding(
@@ -1165,7 +1166,7 @@ def _one_line_cause(inp: Inputs, claim: Claim, v: Verdict) -> str:
     if v.status == REPRODUCED:
         return "–"
     explained = (inp.causes or {}).get(claim.name)
-    return explained if explained and v.status not in (NOT_AVAILABLE,) else v.cause
+    return explained if explained and v.status not in (NOT_AVAILABLE, NOT_COMPARABLE) else v.cause
 
 
 def judged(inp: Inputs, claim_list: Sequence[Claim]) -> pd.DataFrame:

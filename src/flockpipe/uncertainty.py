@@ -162,7 +162,8 @@ def rank_correlation_of_means(
     model's means with the reference's, runs resampled within each (model, N).
 
     With the means at few N, rho takes few values; its interval says how often resampled runs
-    reorder them. Ties are ranked by their average rank; a constant series gives NaN.
+    reorder them. Ties are ranked by their average rank; a series constant over N (a resample
+    that ties every mean) has no order to share and counts as rho = 0.
     """
     k = len(model)
     if k != len(reference) or k < 2:
@@ -177,15 +178,16 @@ def rank_correlation_of_means(
 
 
 def spearman_rows(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Spearman's rho of x and y along the last axis (shape (..., K) each -> (...)); NaN where
-    either is constant. :func:`scipy.stats.spearmanr` on one pair, vectorised over resamples."""
+    """Spearman's rho of x and y along the last axis (shape (..., K) each -> (...)); 0 where
+    either is constant (no order). :func:`scipy.stats.spearmanr` on one pair, vectorised over
+    resamples."""
     rx = rankdata(x, axis=-1)
     ry = rankdata(y, axis=-1)
     rx = rx - rx.mean(axis=-1, keepdims=True)
     ry = ry - ry.mean(axis=-1, keepdims=True)
     den = np.sqrt((rx**2).sum(-1) * (ry**2).sum(-1))
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(den > 0, (rx * ry).sum(-1) / den, np.nan)
+        return np.where(den > 0, (rx * ry).sum(-1) / den, 0.0)
 
 
 def ratio_of_spreads(
