@@ -190,9 +190,7 @@ def spearman_rows(x: np.ndarray, y: np.ndarray) -> np.ndarray:
         return np.where(den > 0, (rx * ry).sum(-1) / den, 0.0)
 
 
-def ratio_of_spreads(
-    num: tuple[float, float, float], den: tuple[float, float, float]
-) -> Interval:
+def ratio_of_spreads(num: tuple[float, float, float], den: tuple[float, float, float]) -> Interval:
     """num / den for two positive quantities each given as (median, lo, hi) of repeated
     timings: the median ratio and its extreme range [lo_num / hi_den, hi_num / lo_den], an
     interval at least as wide as that of any pairing of the repeats."""
