@@ -4,7 +4,7 @@ import inspect
 
 import pytest
 
-from flockpipe import plots, registry, speedups, stats
+from flockpipe import paper_numbers, plots, registry, speedups, stats
 from flockpipe.models import absolute, canonical, relative, submicro
 from flockpipe.models.loader import model_function, model_stages
 from flockpipe.registry import MODELS, STAGES
@@ -81,13 +81,15 @@ def test_derived_tables_of_the_library():
         "mmr-gmm": "mma", "mmr-lattice": "mma",
     }  # fmt: skip
     assert list(stats.REFERENCES) == list(registry.references())  # the order of model_errors
+    # the paper's Table 3 columns, as the registry's models: its uM-R is GMM, its uM-C recorded
+    table3 = paper_numbers.TABLE3.values
     assert speedups.PAPER_SPEEDUPS == {
-        "submicro": {4: 25, 10: 8, 20: 2, 40: 0.5, 100: 0.01},
-        "submicro-kin": {4: 28, 10: 9, 20: 2.3, 40: 0.5, 100: 0.01},
-        "mma": {4: 200, 10: 67, 20: 26, 40: 9, 100: 2},
-        "mmr-gmm": {4: 239, 10: 146, 20: 79, 40: 59, 100: 40},
-        "mmc-recorded": {4: 15000, 10: 8500, 20: 5000, 40: 3200, 100: 3000},
-    }  # Table 3 of the paper
+        "submicro": table3["Sub-µM"],
+        "submicro-kin": table3["Sub-µM (kin)"],
+        "mma": table3["µM-A"],
+        "mmr-gmm": table3["µM-R"],
+        "mmc-recorded": table3["µM-C"],
+    }
     colours = [m.colour for m in MODELS.values()]
     assert len(set(colours)) == len(colours) and all(0 <= c < 10 for c in colours)
     assert plots.registry is registry

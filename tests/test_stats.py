@@ -9,6 +9,7 @@ import pytest
 from synthetic_runs import per_run_table
 
 from flockpipe import stats
+from flockpipe.paper_numbers import TABLE3
 from flockpipe.speedups import paper_speedup, speedup, speedup_table, time_one_run
 
 
@@ -88,7 +89,7 @@ def test_kinematics_test_and_sensitivity_select_their_rows():
 def test_speedup_is_simulated_over_wall_time():
     assert speedup(1.2, 2400, 0.05) == pytest.approx(100.0)
     assert speedup(0.0, 2400, 0.05) == float("inf")
-    assert paper_speedup("mma", 20) == 26
+    assert paper_speedup("mma", 20) == TABLE3.values["µM-A"][20]
     assert np.isnan(paper_speedup("meanfield", 20))
 
 

@@ -252,6 +252,10 @@ SPEED_CLAIMS = [
 ]
 
 
+# The paper's Table 3 entry of uM-C (recorded) at N = 10.
+PAPER_MMC_10 = float(PAPER_SPEEDUPS["mmc-recorded"][10])
+
+
 @pytest.mark.parametrize("name", SPEED_CLAIMS)
 def test_the_papers_table3_reproduces_every_speedup_claim(name):
     """Table 3 of the paper, taken as our speed-ups, passes every speed-up claim: the paper does
@@ -293,7 +297,7 @@ def test_summary_markdown_has_every_section():
     assert "`snakemake -j2 design`" in text and "results/design/summary.md" in text
     assert "| meanfield | mean field | available |" in text
     assert "| mma | µM-A | available |" in text
-    assert "x 200 |" in text  # uM-A at N = 4 in Table 3
+    assert f"x {PAPER_SPEEDUPS['mma'][4]:.0f} |" in text  # uM-A at N = 4 in Table 3
     tables = markdown_tables(text)
     assert len(tables) == 8  # models, conclusions, beyond, 3.2, Table 3, Table 1, 6, errors
     assert_well_formed(tables)
@@ -977,7 +981,9 @@ def test_mmc_four_orders_of_magnitude(inside, outside, shown, orders, ours):
     not) for most N; the cause compares it with the paper's Table 3."""
     flips(
         "mmc-four-orders",
-        lambda v: mmc_inputs({4: 5000.0, 10: v, 20: 300.0}, paper={("mmc-recorded", 10): 8500.0}),
+        lambda v: mmc_inputs(
+            {4: 5000.0, 10: v, 20: 300.0}, paper={("mmc-recorded", 10): PAPER_MMC_10}
+        ),
         inside,
         outside,
         (

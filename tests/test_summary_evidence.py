@@ -14,6 +14,7 @@ import pandas as pd
 import pytest
 from test_summary import (
     CLAIM_NAMES,
+    PAPER_MMC_10,
     claim_inputs,
     comparison_row,
     judge,
@@ -321,7 +322,7 @@ SPEED_EVIDENCE = [
         "magnitude: µM-R (GMM)'s gain over µM-A: 2x at N = 4, 3x at N = 10",
     ),
     (
-        mmc_inputs({4: 5000.0, 10: 300000.0}, paper={("mmc-recorded", 10): 8500.0}),
+        mmc_inputs({4: 5000.0, 10: 300000.0}, paper={("mmc-recorded", 10): PAPER_MMC_10}),
         "mmc-four-orders",
         DIFFERS,
         "µM-C (recorded) runs x 300,000 at N = 10, 5.5 orders of magnitude, not 4; "

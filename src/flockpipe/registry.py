@@ -3,14 +3,15 @@
 Each :class:`Model` record names a model as it appears on disk (``results/sim/<name>/``), the
 label of its figures and tables, the function that simulates it and the options that select
 it, the workflow stage that runs it, the model it is compared against, whether it has
-trajectories, and its speed-up in the paper's Table 3. Every other list of models (the
+trajectories, and its column of the paper's Table 3 (whose numbers are in
+:mod:`flockpipe.paper_numbers`). Every other list of models (the
 workflow's per-stage lists and targets, the figure labels, the reference of each comparison,
 Table 3's paper column, each module's name of its variants) derives from :data:`MODELS`.
 
 The simulate functions have the common shape ``simulate(scenario, n_robots, n_runs, seed,
 **options) -> Result``; :func:`flockpipe.models.loader.model_function` imports one by name, so
 a model's dependencies (MuJoCo, scikit-learn) load only when it runs. This module imports
-nothing of the models: any module may read the records.
+nothing of the models (only the paper's numbers): any module may read the records.
 """
 
 from __future__ import annotations
@@ -18,6 +19,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from types import MappingProxyType
 from typing import Any, NamedTuple
+
+from flockpipe.paper_numbers import TABLE3
 
 STAGES = ("submicro", "mma", "mmc", "mmr")
 """Workflow stages, each a rule file of ``workflow/rules/`` that simulates its models."""
@@ -52,9 +55,15 @@ class Model(NamedTuple):
     """The variant the paper's model-comparison figures (14, 15) show for its level."""
     colour: int
     """Its colour in figures, an index into matplotlib's ``tab10`` palette."""
-    paper_speedup: Mapping[int, float] | None
-    """Speed-up per N in the paper's Table 3 (Intel i9-11900, one thread; sub-uM in Webots),
-    None where Table 3 has no row for it."""
+    table3: str | None
+    """Its column of the paper's Table 3 (a key of ``paper_numbers.TABLE3.values``), None
+    where Table 3 has none: the paper's uM-R is the GMM variant, its uM-C the recorded one."""
+
+    @property
+    def paper_speedup(self) -> Mapping[int, float] | None:
+        """Speed-up per N in the paper's Table 3 (Intel i9-11900, one thread; sub-uM in Webots),
+        None where Table 3 has no column for it."""
+        return None if self.table3 is None else TABLE3.values[self.table3]
 
     @property
     def module(self) -> str:
@@ -62,7 +71,7 @@ class Model(NamedTuple):
         return self.target.split(":")[0]
 
 
-def _model(name, label, target, options, stage, reference, level, main, colour, speedup=None):
+def _model(name, label, target, options, stage, reference, level, main, colour, table3=None):
     return Model(
         name=name,
         label=label,
@@ -74,7 +83,7 @@ def _model(name, label, target, options, stage, reference, level, main, colour, 
         level=level,
         main=main,
         colour=colour,
-        paper_speedup=None if speedup is None else MappingProxyType(dict(speedup)),
+        table3=table3,
     )
 
 
@@ -83,23 +92,22 @@ _CAN, _REL = "flockpipe.models.canonical:simulate", "flockpipe.models.relative:s
 
 # fmt: off
 MODELS: Mapping[str, Model] = MappingProxyType({m.name: m for m in (
-    # name, label, simulate, options, stage, reference, level, main, colour, Table 3
-    _model("mma", "µM-A", _ABS, {"kinematics": True}, "mma", "submicro", 1, True, 2,
-           {4: 200, 10: 67, 20: 26, 40: 9, 100: 2}),
+    # name, label, simulate, options, stage, reference, level, main, colour, Table 3 column
+    _model("mma", "µM-A", _ABS, {"kinematics": True}, "mma", "submicro", 1, True, 2, "µM-A"),
     _model("mma-nokin", "µM-A (no kin)", _ABS, {"kinematics": False}, "mma", "submicro", 1,
            False, 3),
     _model("submicro", "sub-µM", _SUB, {"mode": "full"}, "submicro", None, 0, True, 0,
-           {4: 25, 10: 8, 20: 2, 40: 0.5, 100: 0.01}),
+           "Sub-µM"),
     _model("submicro-kin", "sub-µM (kin)", _SUB, {"mode": "kin"}, "submicro", "submicro", 0,
-           False, 1, {4: 28, 10: 9, 20: 2.3, 40: 0.5, 100: 0.01}),
+           False, 1, "Sub-µM (kin)"),
     _model("mmc-recorded", "µM-C (recorded)", _CAN, {"source": "recorded"}, "mmc", "mma", 3,
-           True, 7, {4: 15000, 10: 8500, 20: 5000, 40: 3200, 100: 3000}),
+           True, 7, "µM-C"),
     _model("mmc-geometric", "µM-C (geometric)", _CAN, {"source": "geometric"}, "mmc", "mma", 3,
            False, 8),
     _model("meanfield", "mean field", "flockpipe.models.meanfield:simulate", {}, "mmc", "mma",
            4, True, 9),
     _model("mmr-gmm", "µM-R (GMM)", _REL, {"neighbourhood": "gmm"}, "mmr", "mma", 2, True, 5,
-           {4: 239, 10: 146, 20: 79, 40: 59, 100: 40}),
+           "µM-R"),
     _model("mmr-lattice", "µM-R (lattice)", _REL, {"neighbourhood": "lattice"}, "mmr", "mma", 2,
            False, 6),
 )})
@@ -155,7 +163,8 @@ def references() -> dict[str, str]:
 
 
 def paper_speedups() -> dict[str, dict[int, float]]:
-    """Table 3 of the paper: {model: {N: speed-up}} for the models it lists."""
+    """Table 3 of the paper (``paper_numbers.TABLE3``): {model: {N: speed-up}} for the models
+    it has a column of."""
     return {m.name: dict(m.paper_speedup) for m in MODELS.values() if m.paper_speedup is not None}
 
 

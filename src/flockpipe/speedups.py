@@ -19,7 +19,8 @@ from flockpipe.io import register_schema
 from flockpipe.registry import paper_speedups
 from flockpipe.scenario import Scenario
 
-# Table 3 of the paper: speed-ups per N (Intel i9-11900, one thread; sub-uM in Webots).
+# Table 3 of the paper (paper_numbers.TABLE3) per registry model: speed-ups per N (Intel
+# i9-11900, one thread; sub-uM in Webots).
 PAPER_SPEEDUPS: dict[str, dict[int, float]] = paper_speedups()
 
 SPEEDUP_COLUMNS: dict[str, pa.DataType] = {
