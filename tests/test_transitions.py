@@ -17,7 +17,9 @@ from flockpipe.calibration.transitions import (
     mean_speed,
     population_occupancy,
     probabilities,
+    record_transitions,
     recorded_probabilities,
+    run_counts,
     table1,
     transition_counts,
     zone_code,
@@ -148,7 +150,9 @@ def test_extract_transitions_script_keeps_each_trajectory(tmp_path):
         write_table(traj_frame(two_robots(dists)), path, "traj", n=2, traj=traj, params=params)
         paths.append(str(path))
     out = SimpleNamespace(
-        table=str(tmp_path / "transitions.parquet"), csv=str(tmp_path / "table1.csv")
+        table=str(tmp_path / "transitions.parquet"),
+        runs=str(tmp_path / "transition_runs.parquet"),
+        csv=str(tmp_path / "table1.csv"),
     )
     sm = SimpleNamespace(
         input=SimpleNamespace(traj=paths),
@@ -165,6 +169,28 @@ def test_extract_transitions_script_keeps_each_trajectory(tmp_path):
     np.testing.assert_allclose(recorded_probabilities(table, 2, "eight"), OTHER_P)
     csv = pd.read_csv(out.csv, index_col=0)
     assert float(csv.loc["p_F-A", "N=2"]) == 0.25  # Table 1 of the main trajectory, eight
+    runs = read_table(out.runs, "transition_runs")  # one run per file: its counts are the pooled
+    keys = ["traj", "n", "source", "target"]
+    merged = table.merge(runs, on=keys, suffixes=("", "_run"))
+    assert len(merged) == len(table) == 18 and set(runs["run"]) == {0}
+    assert (merged["count"] == merged["count_run"]).all()
+    assert (merged["total"] == merged["total_run"]).all()
+
+
+def test_counts_per_run_add_up_to_the_pooled_counts():
+    """record_transitions keeps each run's counts: run 0 is HAND, run 1 the same robots held at
+    0.5 m (zone F throughout), so only run 0 has transitions out of F, and the pooled table's
+    counts and totals are the sums over the two runs."""
+    poses = np.concatenate([two_robots(HAND), two_robots([0.5] * len(HAND))])
+    pooled, runs = record_transitions(poses, 2, D, EPS, R_S, 0, 0.05)
+    counts, _ = run_counts(poses, 1, D, EPS, 0)
+    np.testing.assert_array_equal(counts[0], [[0, 2, 0], [0, 2, 4], [2, 2, 4]])
+    np.testing.assert_array_equal(counts[1], [[0, 0, 0], [0, 16, 0], [0, 0, 0]])
+    fa = runs[(runs["source"] == "F") & (runs["target"] == "A")].set_index("run")
+    assert fa["count"].to_dict() == {0: 4, 1: 0} and fa["total"].to_dict() == {0: 6, 1: 16}
+    summed = runs.groupby(["source", "target"])[["count", "total"]].sum()
+    by_pair = pooled.set_index(["source", "target"])[["count", "total"]]
+    pd.testing.assert_frame_equal(summed.sort_index(), by_pair.sort_index())
 
 
 def test_mean_speed_of_constant_motion():

@@ -17,11 +17,13 @@ PERT_SPEED = "results/calibration/perturbation/N{n}.speed.parquet"
 
 
 rule extract_transitions:
-    """Table 1: p_R-F, p_F-R, p_F-A, p_A-F and their counts from uM-A trajectories (k >= k_start)."""
+    """Table 1: p_R-F, p_F-R, p_F-A, p_A-F and their counts from uM-A trajectories (k >= k_start),
+    and the counts of each run (for the bootstrap over runs of compare_paper)."""
     input:
         traj=[sim_traj("mma", t, n) for t in TRAJS for n in MMC_N],
     output:
         table="results/calibration/transitions.parquet",
+        runs="results/calibration/transition_runs.parquet",
         csv=report(
             "results/tables/table1_transitions.csv",
             caption="../report/table1.rst",

@@ -24,6 +24,19 @@ ZONES = ("R", "F", "A")
 TRANSITIONS = ("R-F", "F-R", "F-A", "A-F")
 
 register_schema(
+    "transition_runs",
+    {
+        "traj": pa.string(),
+        "n": pa.int32(),
+        "n_ngb": pa.int32(),
+        "run": pa.int32(),
+        "source": pa.string(),
+        "target": pa.string(),
+        "count": pa.int64(),
+        "total": pa.int64(),
+    },
+)
+register_schema(
     "transitions",
     {
         "traj": pa.string(),
@@ -134,17 +147,27 @@ def population_counts(
     return counts, occupancy
 
 
+def run_counts(
+    poses: np.ndarray, n_ngb: int, D: float, eps: float, k_start: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`population_counts` of each uM-A run, poses (R, S+1, N, 3): transition counts
+    (R, 3, 3) and zone counts (R, 3). Runs are independent, so a bootstrap over runs resamples
+    these (Table 1's p are pooled counts over pooled exposures, :func:`probabilities`)."""
+    xy = np.ascontiguousarray(np.asarray(poses, dtype=np.float64)[..., :2])
+    _check_population(xy.shape[2], n_ngb)
+    counts = np.zeros((xy.shape[0], 3, 3), dtype=np.int64)
+    occupancy = np.zeros((xy.shape[0], 3), dtype=np.int64)
+    for run in range(xy.shape[0]):
+        _count_run(xy[run], int(k_start), int(n_ngb), D - eps, D + eps, counts[run], occupancy[run])
+    return counts, occupancy
+
+
 def transition_counts(
     poses: np.ndarray, n_ngb: int, D: float, eps: float, k_start: int
 ) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`population_counts` of uM-A runs, poses (R, S+1, N, 3), summed over runs."""
-    xy = np.ascontiguousarray(np.asarray(poses, dtype=np.float64)[..., :2])
-    _check_population(xy.shape[2], n_ngb)
-    counts = np.zeros((3, 3), dtype=np.int64)
-    occupancy = np.zeros(3, dtype=np.int64)
-    for run in range(xy.shape[0]):
-        _count_run(xy[run], int(k_start), int(n_ngb), D - eps, D + eps, counts, occupancy)
-    return counts, occupancy
+    """:func:`run_counts` of uM-A runs, poses (R, S+1, N, 3), summed over runs."""
+    counts, occupancy = run_counts(poses, n_ngb, D, eps, k_start)
+    return counts.sum(axis=0), occupancy.sum(axis=0)
 
 
 def mean_occupancy(occupancy: np.ndarray, n_ngb: int) -> np.ndarray:
@@ -185,7 +208,7 @@ def probabilities(counts: np.ndarray) -> np.ndarray:
         return np.where(totals > 0, counts / np.where(totals > 0, totals, 1.0), np.nan)
 
 
-def fit_transitions(
+def record_transitions(
     poses: np.ndarray,
     n_robots: int,
     D: float,
@@ -194,19 +217,39 @@ def fit_transitions(
     k_start: int,
     dt: float,
     traj: str = "eight",
-) -> pd.DataFrame:
-    """Table 1 column of one N and trajectory: one row per (source, target) zone pair, counts, p.
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(Table 1 column, its counts per run) of one N and trajectory, counted once.
 
-    The population is each robot's N_ngb nearest (eq. 18 with R_w = R_S). ``occupancy`` is the
-    population's mean count of neighbours in the source zone per robot and step (the three sum
-    to N_ngb); ``speed`` (the same in every row) is the mean robot speed over k >= k_start, V of
-    eq. 8.
+    The Table 1 column has one row per (source, target) zone pair, counts and p. The population
+    is each robot's N_ngb nearest (eq. 18 with R_w = R_S). ``occupancy`` is the population's
+    mean count of neighbours in the source zone per robot and step (the three sum to N_ngb);
+    ``speed`` (the same in every row) is the mean robot speed over k >= k_start, V of eq. 8.
+
+    The counts per run have one row per run and zone pair: ``count`` neighbour-steps from
+    source to target in that run, ``total`` neighbour-steps starting in source in that run (the
+    ``transition_runs`` table). Summed over runs they are the column's ``count`` and ``total``.
     """
     n_ngb = n_neighbours(n_robots, D, R_S)
-    counts, occupancy = transition_counts(poses, n_ngb, D, eps, k_start)
+    per_run, per_run_occupancy = run_counts(poses, n_ngb, D, eps, k_start)
+    counts, occupancy = per_run.sum(axis=0), per_run_occupancy.sum(axis=0)
     p = probabilities(counts)
     mean_counts = mean_occupancy(occupancy, n_ngb)
     speed = mean_speed(poses, dt, k_start)
+    runs = [
+        {
+            "traj": traj,
+            "n": n_robots,
+            "n_ngb": n_ngb,
+            "run": run,
+            "source": a,
+            "target": b,
+            "count": int(per_run[run, i, j]),
+            "total": int(per_run[run, i].sum()),
+        }
+        for run in range(per_run.shape[0])
+        for i, a in enumerate(ZONES)
+        for j, b in enumerate(ZONES)
+    ]
     rows = [
         {
             "traj": traj,
@@ -223,7 +266,13 @@ def fit_transitions(
         for i, a in enumerate(ZONES)
         for j, b in enumerate(ZONES)
     ]
-    return pd.DataFrame(rows)
+    return pd.DataFrame(rows), pd.DataFrame(runs)
+
+
+def fit_transitions(*args, **kwargs) -> pd.DataFrame:
+    """The Table 1 column of :func:`record_transitions` (same arguments), without the counts
+    per run."""
+    return record_transitions(*args, **kwargs)[0]
 
 
 def recorded_probabilities(table: pd.DataFrame, n_robots: int, traj: str = "eight") -> np.ndarray:
