@@ -109,6 +109,9 @@ analysis:
   speedup_repeat: 1
   speedup_min_time: 2.0
   speedup_max_steps: 2400
+  bootstrap:
+    resamples: 9999
+    seed: 2023
   snapshot_n_robots: 20
   gif_frames: 60
   gif_fps: 10

@@ -45,6 +45,9 @@ mmr:
 analysis:
   speedup_min_time: 0.05
   gif_frames: 10
+  bootstrap:
+    resamples: 999
+    seed: 2023
 
 # The design target at test size: N = 10, three settings of K_u and one more of k_nav, the
 # ground truth, uM-A and uM-R (which K_u reaches and k_nav does not), the test repetitions, an

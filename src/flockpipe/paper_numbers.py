@@ -85,7 +85,7 @@ TABLE2 = Reported(
 """Table 2: ``values[gamma name]`` = Gamma_X-Y."""
 
 KINEMATICS_P = Reported(
-    "Section 3.2 p-values",
+    "Mann-Whitney p-values",
     "3.2",
     "Mann-Whitney U test of uM-A with against without kinematics on M_c, 20 runs each",
     # N -> p; "< 0.001" is printed for three N and kept as an upper bound

@@ -133,6 +133,12 @@ MMR_FIGURES = {
     "11b_mmr_gmm_md": ("md", ["mma", "mmr-gmm"]),
     "13_mmr_lattice_mc": ("mc", ["mma", "mmr-lattice"]),
 }
+# The comparison tables of rule compare_paper (workflow/rules/paper.smk), each a Parquet
+# artifact and a CSV, and the Markdown of all of them.
+PAPER_COMPARISONS = ("table1", "trends", "claims", "table2", "pvalues", "table3")
+PAPER_STATS = "results/stats/paper_{}.parquet"
+PAPER_TABLES = "results/tables/paper_{}.csv"
+PAPER_MD = "results/tables/paper_comparison.md"
 MMR_GMM = "results/calibration/gmm.parquet"
 MMR_LATTICE = "results/calibration/lattice.parquet"
 
@@ -210,6 +216,10 @@ def final_outputs():
         "results/tables/mann_whitney_kinematics.csv",
         "results/tables/sensitivity.csv",
         "results/tables/table3_speedups.md",
+        # the paper's numbers beside ours (Tables 1-3, Section 3.2 p-values)
+        *(PAPER_STATS.format(t) for t in PAPER_COMPARISONS),
+        *(PAPER_TABLES.format(t) for t in PAPER_COMPARISONS),
+        PAPER_MD,
         # figures 1-6, 14, 15
         *figure_paths("fig01_potential"),
         *(

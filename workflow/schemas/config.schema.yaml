@@ -258,7 +258,7 @@ properties:
     type: object
     additionalProperties: false
     description: "Statistics, speed-ups, figures and the summary's criteria (Sections 3.2 and 6, Table 3)."
-    required: [alpha, tolerance, speedup_repeat, speedup_min_time, speedup_max_steps, snapshot_n_robots, gif_frames, gif_fps]
+    required: [alpha, tolerance, speedup_repeat, speedup_min_time, speedup_max_steps, bootstrap, snapshot_n_robots, gif_frames, gif_fps]
     properties:
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: "Significance level of the two-sided Mann-Whitney U tests (Section 3.2)."}
       tolerance:
@@ -272,6 +272,14 @@ properties:
       speedup_repeat: {type: integer, minimum: 1, default: 1, description: "Least number of timed runs per model and N in measure_speedups; the fastest is kept (Table 3)."}
       speedup_max_steps: {type: integer, minimum: 10, default: 2400, description: "A timed run simulates min(this, experiment.n_steps) steps and its speed-up is (steps x T) / wall; 2400 is the paper's full 120 s run, fewer shortens measure_speedups (sub-uM at N = 100) at equal cost per step."}
       speedup_min_time: {type: number, minimum: 0, default: 2.0, description: "Timed runs are repeated (at most 100) until they took this long together [s], so millisecond runs are timed reliably."}
+      bootstrap:
+        type: object
+        additionalProperties: false
+        required: [resamples, seed]
+        description: "The percentile bootstrap over runs of the comparison with the paper's numbers (rule compare_paper: Table 1's ratios, rank correlations and curvature), 95 % intervals."
+        properties:
+          resamples: {type: integer, minimum: 100, default: 9999, description: "Resamples of the runs (scipy.stats.bootstrap's n_resamples)."}
+          seed: {type: integer, minimum: 0, default: 2023, description: "Seed of the resampling, numpy.random.default_rng(seed)."}
       snapshot_n_robots: {type: integer, minimum: 2, default: 20, description: "N of the snapshots of Figures 2 and 3 (the closest of experiment.n_robots is used)."}
       gif_frames: {type: integer, minimum: 2, maximum: 500, default: 60, description: "Frames of the animated GIF of one run."}
       gif_fps: {type: integer, minimum: 1, maximum: 50, default: 10, description: "Frames per second of the GIF."}
