@@ -127,6 +127,19 @@ def test_table1_keeps_the_n_the_paper_has_and_identical_runs_give_a_point_interv
 
 def test_directions_of_each_step():
     assert pc.directions([1.0, 2.0, 2.0, 1.0]) == [1, 0, -1]
+    assert pc.directions([1.0, np.nan, 2.0]) == [None, None]
+
+
+def test_a_zone_never_visited_has_no_step_and_no_peak():
+    """No run visits zone R at N = 10: p_R-F is NaN there, its two steps are not compared, and
+    the peak is taken over the other N."""
+    ns = [4, 8, 10, 20, 40, 100]
+    runs = runs_table(paper_rows(ns), [10000] * 3)
+    runs.loc[(runs["n"] == 10) & (runs["source"] == "R"), ["count", "total"]] = 0
+    trends = pc.table1_trends(runs, 99, 0, alpha=0.05).set_index("transition")
+    assert trends.loc["R-F", "steps_ours"] == "- ? ? - -"
+    assert trends.loc["R-F", "steps"] == 3 and trends.loc["R-F", "steps_agree"] == 3
+    assert trends.loc["R-F", "peak_ours"] == 4 and trends.loc["F-R", "steps"] == 5
 
 
 def test_spearman_is_scipys_with_ties():

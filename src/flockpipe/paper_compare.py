@@ -255,9 +255,17 @@ def table1_comparison(
     return _typed(rows, "paper_table1")
 
 
-def directions(values: Sequence[float]) -> list[int]:
-    """Sign of each step of a row over increasing N: +1 up, -1 down, 0 equal."""
-    return [int(s) for s in np.sign(np.diff(np.asarray(values, dtype=float)))]
+def directions(values: Sequence[float]) -> list[int | None]:
+    """Sign of each step of a row over increasing N: +1 up, -1 down, 0 equal, None where a
+    value is NaN (a zone never visited at that N)."""
+    steps = np.sign(np.diff(np.asarray(values, dtype=float)))
+    return [int(s) if np.isfinite(s) else None for s in steps]
+
+
+def _peak(ns: Sequence[int], values: np.ndarray):
+    """The N of the largest value of a row (NaN values ignored); None where all are NaN."""
+    finite = np.isfinite(values)
+    return ns[int(np.argmax(np.where(finite, values, -np.inf)))] if finite.any() else None
 
 
 def spearman(ours: np.ndarray, paper: np.ndarray) -> np.ndarray:
@@ -328,14 +336,15 @@ def table1_trends(
     """Table 1 row by row: the shape over N of ours beside the paper's, at the N both have.
 
     Per transition: ``steps_ours`` and ``steps_paper`` (the sign of each step over increasing
-    N, "+", "-" or "0"), ``steps_agree`` of ``steps`` compared (a step the paper prints as equal
-    has no direction and is not compared), ``peak_ours`` and ``peak_paper`` (the N of the
-    largest p), ``rho`` (Spearman's rank correlation over N of ours with the paper's) with
-    ``rho_lo``, ``rho_hi`` and ``rho_threshold`` (:func:`spearman_threshold`), and
-    ``curvature`` (:func:`curvature` of our row) with ``curvature_lo``, ``curvature_hi``,
-    ``curvature_threshold`` and ``curvature_paper`` (the paper's row's). A last row,
-    ``all``, has the median over the four transitions of rho and of the curvature, with their
-    intervals (the median of each resample). One bootstrap over runs gives every interval.
+    N, "+", "-", "0", or "?" next to a NaN p), ``steps_agree`` of ``steps`` compared (a step
+    the paper prints as equal, or next to our NaN, has no direction and is not compared),
+    ``peak_ours`` and ``peak_paper`` (the N of the largest p), ``rho`` (Spearman's rank
+    correlation over N of ours with the paper's) with ``rho_lo``, ``rho_hi`` and
+    ``rho_threshold`` (:func:`spearman_threshold`), and ``curvature`` (:func:`curvature` of our
+    row) with ``curvature_lo``, ``curvature_hi``, ``curvature_threshold`` and
+    ``curvature_paper`` (the paper's row's). A last row, ``all``, has the median over the four
+    transitions of rho and of the curvature, with their intervals (the median of each
+    resample). One bootstrap over runs gives every interval.
     """
     counts = RunCounts(runs, traj)
     ns, paper_values = _common_ns(counts, paper)
@@ -358,7 +367,7 @@ def table1_trends(
     rows = []
     for j, t in enumerate(TRANSITIONS):
         d_ours, d_paper = directions(ours[:, j]), directions(paper_values[:, j])
-        compared = [(a, b) for a, b in zip(d_ours, d_paper, strict=True) if b != 0]
+        compared = [(a, b) for a, b in zip(d_ours, d_paper, strict=True) if a is not None and b]
         rows.append(
             {
                 "transition": t,
@@ -367,8 +376,8 @@ def table1_trends(
                 "steps_paper": _signs(d_paper),
                 "steps_agree": sum(a == b for a, b in compared),
                 "steps": len(compared),
-                "peak_ours": ns[int(np.nanargmax(ours[:, j]))] if ns else np.nan,
-                "peak_paper": ns[int(np.argmax(paper_values[:, j]))] if ns else np.nan,
+                "peak_ours": _peak(ns, ours[:, j]),
+                "peak_paper": _peak(ns, paper_values[:, j]),
             }
         )
     rows.append({"transition": "all", "ns": ", ".join(str(n) for n in ns)})
@@ -382,8 +391,8 @@ def table1_trends(
     return _typed(table, "paper_trends")
 
 
-def _signs(steps: Sequence[int]) -> str:
-    return " ".join({1: "+", -1: "-", 0: "0"}[s] for s in steps)
+def _signs(steps: Sequence[int | None]) -> str:
+    return " ".join({1: "+", -1: "-", 0: "0", None: "?"}[s] for s in steps)
 
 
 def table1_claims(trends: pd.DataFrame) -> pd.DataFrame:
