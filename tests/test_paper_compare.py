@@ -275,7 +275,7 @@ def test_table3_ratios_for_the_models_of_table3_only():
         }
     )
     table = pc.table3_comparison(speedups).set_index("model")
-    assert list(table.index) == ["mma", "submicro"]
+    assert list(table.index) == ["submicro", "mma"]  # Table 3's order: Sub-uM first
     assert table.loc["mma", "ratio"] == pytest.approx(2.0) and table.loc["mma", "table3"] == "µM-A"
     assert bool(table.loc["submicro", "approximate"]) and not table.loc["mma", "approximate"]
 

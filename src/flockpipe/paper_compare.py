@@ -29,7 +29,7 @@ from scipy.stats import bootstrap, pearsonr, rankdata
 from flockpipe.calibration.sysid import GAMMA_NAMES
 from flockpipe.calibration.transitions import TRANSITIONS
 from flockpipe.io import register_schema
-from flockpipe.paper_numbers import KINEMATICS_P, TABLE1, TABLE2, TABLE3_APPROXIMATE
+from flockpipe.paper_numbers import KINEMATICS_P, TABLE1, TABLE2, TABLE3, TABLE3_APPROXIMATE
 from flockpipe.registry import MODELS, label
 
 CONFIDENCE = 0.95
@@ -504,10 +504,12 @@ def pvalue_comparison(
 
 
 def table3_comparison(speedups: pd.DataFrame) -> pd.DataFrame:
-    """Table 3 as ratios: per model with a Table 3 column and N, our speed-up, the paper's and
-    ours / paper's (a ``speedups`` table has both). ``approximate``: the paper prints "~"."""
+    """Table 3 as ratios: per model with a Table 3 column and N (in the paper's column order),
+    our speed-up, the paper's and ours / paper's (a ``speedups`` table has both).
+    ``approximate``: the paper prints "~"."""
     rows = []
-    for r in speedups.sort_values(["model", "n"]).itertuples():
+    order = {column: i for i, column in enumerate(TABLE3.values)}
+    for r in speedups.itertuples():
         column = MODELS[r.model].table3 if r.model in MODELS else None
         if column is None or not np.isfinite(r.paper_speedup):
             continue
@@ -523,4 +525,5 @@ def table3_comparison(speedups: pd.DataFrame) -> pd.DataFrame:
                 "approximate": (column, int(r.n)) in TABLE3_APPROXIMATE,
             }
         )
+    rows.sort(key=lambda row: (order[row["table3"]], row["n"]))  # the paper's column order
     return _typed(rows, "paper_table3")
