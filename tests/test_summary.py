@@ -858,10 +858,6 @@ SPEED_CLAIMS = [
 ]
 
 
-# The paper's Table 3 entry of uM-C (recorded) at N = 10.
-PAPER_MMC_10 = float(PAPER_SPEEDUPS["mmc-recorded"][10])
-
-
 @pytest.mark.parametrize("name", SPEED_CLAIMS)
 def test_the_papers_table3_reproduces_every_speedup_claim(name):
     """Table 3 of the paper, taken as our speed-ups timed within +-1 %, passes every speed-up

@@ -98,6 +98,9 @@ class Inputs:
     cost_accuracy: str | None = None
     """The cost-accuracy map's section (Markdown, flockpipe.costmap.summary_section), printed
     after Table 3; None leaves it out."""
+    paper_claims: pd.DataFrame = field(default_factory=pd.DataFrame)
+    """Table 1's two claims per transition as (point, lo, hi, threshold) (the ``paper_claims``
+    artifact of rule compare_paper, flockpipe.paper_compare.table1_claims)."""
     sections: Mapping[str, str] | None = None
     """Further Markdown sections by title (the paper's numbers beside ours, split time),
     printed after the claims table and the results beyond the paper."""
@@ -197,6 +200,15 @@ def tidy_table(df: pd.DataFrame) -> pd.DataFrame:
     out = df.copy() if isinstance(df.index, pd.RangeIndex) else df.reset_index()
     out.columns = [_header(c) for c in out.columns]
     return out.apply(lambda column: column.map(_number_or_text))
+
+
+def nested(markdown: str) -> str:
+    """A Markdown document made a section of the summary: its title (a leading '# ' line)
+    dropped, and every other heading one level deeper ('## ' -> '### ')."""
+    lines = markdown.splitlines()
+    if lines and lines[0].startswith("# "):
+        lines = lines[1:]
+    return "\n".join("#" + line if line.startswith("#") else line for line in lines) + "\n"
 
 
 def table3_markdown(speedups: pd.DataFrame) -> str:
@@ -942,6 +954,47 @@ def _submicro_at_larger_n(inp: Inputs) -> tuple[Finding, Finding]:
     return direction, magnitude
 
 
+# --- Section 4.2: Table 1 against the paper's -------------------------------------------------
+
+TRANSITION_ROWS = ("R-F", "F-R", "F-A", "A-F")
+"""Table 1's rows; the row 'all' of paper_claims (medians) is not judged."""
+
+
+def _table1_claim(name: str, statistic: str) -> Measure:
+    """A claim on Table 1's rows: each transition's ``statistic`` (from paper_claims) above its
+    threshold, interval included, for most of the four transitions. The sentence states a
+    shape over N, not a size, so the magnitude test has nothing to add and holds."""
+
+    def measure(inp: Inputs) -> tuple[Finding, Finding]:
+        c = inp.paper_claims
+        if c.empty or name not in set(c["claim"]):
+            raise Missing("needs Table 1 beside the paper's (rule compare_paper)")
+        rows = c[(c["claim"] == name) & c["transition"].isin(TRANSITION_ROWS)]
+        if rows.empty or not np.isfinite(rows["threshold"].astype(float)).any():
+            raise Missing(f"needs Table 1 at enough N for a {statistic} threshold")
+        per = {
+            r.transition: (Interval(r.point, r.lo, r.hi), float(r.threshold))
+            for r in rows.itertuples()
+        }
+        flags = [v.above(t) for v, t in per.values()]
+        text = ", ".join(f"p_{t} {v} (threshold {_fmt(th)})" for t, (v, th) in per.items())
+        direction = Finding(
+            _most(flags),
+            f"{statistic} of each row over N, 95 % bootstrap over runs: {text}; {_count(flags)}",
+            f"{statistic} not above its threshold for most transitions ({_count(flags)}: "
+            + ", ".join(
+                f"p_{t} {v}"
+                for (t, (v, th)), f in zip(per.items(), flags, strict=True)
+                if f is not True
+            )
+            + ")",
+            text,
+        )
+        return direction, Finding(True, "a shape over N; no size to test")
+
+    return measure
+
+
 # --- the claims ------------------------------------------------------------------------------
 
 MOST_N = "for most N"
@@ -986,6 +1039,32 @@ def claims() -> list[Claim]:
             "mean over N of 1 - t(no kin)/t(kin) > 0",
             "that mean within 15-35 %",
             _saving,
+        ),
+        Claim(
+            "nonlinear-in-n",
+            "4.2.1",
+            (
+                "given the spatiality, respectively, non well-mixedness of the system, the "
+                "transition probabilities change non-linearly with the number of robots N, as "
+                "illustrated by Table 1",
+            ),
+            ("mma", "mmc-recorded"),
+            "each row of our Table 1 bends over N: the curvature |s_lo - s_hi| / (|s_lo| + "
+            "|s_hi|) of its slopes over the smaller and the larger N above 1/3 (slopes differing "
+            "by a factor of 2), interval included, for most transitions",
+            "– (a shape, not a size)",
+            _table1_claim("nonlinear-in-n", "curvature"),
+        ),
+        Claim(
+            "table1-trends",
+            "4.2",
+            ("Table 1 reports the probabilities obtained for different numbers of robots",),
+            ("mma", "mmc-recorded"),
+            "each row of our Table 1 ranks over N as the paper's: Spearman's rho above the "
+            "value unrelated orders reach with probability alpha (0.829 at six N), interval "
+            "included, for most transitions",
+            "– (ratios ours / paper's are shown, not judged: two implementations)",
+            _table1_claim("table1-trends", "Spearman rho"),
         ),
         Claim(
             "mma-matches",

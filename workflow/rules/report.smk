@@ -30,6 +30,8 @@ rule summary:
         cost_accuracy="results/stats/cost_accuracy.parquet",
         tables=list(SUMMARY_TABLES.values()),
         runs=run_summaries(),
+        paper_claims=PAPER_STATS.format("claims"),
+        paper_md=PAPER_MD,
     output:
         report(
             "results/summary.md",

@@ -4,12 +4,13 @@ from pathlib import Path
 
 import pandas as pd
 
+import flockpipe.paper_compare  # noqa: F401  (registers the paper_* table kinds)
 import flockpipe.speedups  # noqa: F401  (registers the speedups table kind)
 import flockpipe.stats  # noqa: F401  (registers the comparison table kind)
 from flockpipe.costmap import summary_section
 from flockpipe.io import read_table
 from flockpipe.jobs import job
-from flockpipe.summary import Inputs, build_summary
+from flockpipe.summary import Inputs, build_summary, nested
 
 sm = snakemake  # noqa: F821
 
@@ -26,9 +27,7 @@ with job(sm.log[0]):
         speedups=read_table(sm.input.speedups, "speedups"),
         sensitivity=read_table(sm.input.sensitivity, "comparison"),
         models=list(p.models),
-        runs=pd.concat(
-            [read_table(path, "summary") for path in sm.input.runs], ignore_index=True
-        ),
+        runs=pd.concat([read_table(path, "summary") for path in sm.input.runs], ignore_index=True),
         alpha=p.alpha,
         tolerance=p.tolerance,
         seed=p.bootstrap["seed"],
@@ -38,6 +37,8 @@ with job(sm.log[0]):
         cost_accuracy=summary_section(
             read_table(sm.input.cost_accuracy, "cost_accuracy"), traj=p.traj, k=p.k
         ),
+        paper_claims=read_table(sm.input.paper_claims, "paper_claims"),
+        sections={"The paper's numbers beside ours": nested(Path(sm.input.paper_md).read_text())},
         extra_tables={
             name: any_table(path) for name, path in zip(p.table_names, sm.input.tables, strict=True)
         },
