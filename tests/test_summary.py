@@ -47,6 +47,8 @@ from flockpipe.summary import (
 CLAIM_NAMES = [
     "kinematics-significant",
     "kinematics-cost",
+    "nonlinear-in-n",
+    "table1-trends",
     "mma-matches",
     "calibrated-match",
     "geometric-similar",
@@ -101,6 +103,16 @@ def every_model_inputs(**kw):
     errors = stats.model_errors(runs)
     table3 = {(m, n): float(v) for m, by_n in paper_speedups().items() for n, v in by_n.items()}
     table3 |= {("mma-nokin", n): v / 0.75 for (m, n), v in table3.items() if m == "mma"}
+    kw.setdefault(
+        "paper_claims",
+        pd.concat(
+            [
+                table1_claims("nonlinear-in-n", [(0.8, 0.6, 0.9)] * 4, threshold=1 / 3),
+                table1_claims("table1-trends", [(0.9, 0.85, 0.95)] * 4, threshold=0.829),
+            ],
+            ignore_index=True,
+        ),
+    )
     return summary.Inputs(
         errors=errors,
         kinematics=stats.kinematics_test(runs),
@@ -153,15 +165,35 @@ CLAIM_TEXT = {
         "is larger than this difference”",
         "µM-A, µM-A (no kin), sub-µM",
         "µM-A with vs without kinematics: Mann-Whitney p < alpha on M_c at one N at least",
-        "|µM-A (no kin) - µM-A| < |µM-A - sub-µM| on M_c for most N",
+        "|µM-A - sub-µM| - |µM-A (no kin) - µM-A| on M_c, its bootstrap interval above 0, for "
+        "most N",
     ),
     "kinematics-cost": (
         "3.2",
         "“the kinematics could be omitted, resulting in a ~25% reduction of the computational "
         "cost in our implementation”",
         "µM-A, µM-A (no kin)",
-        "mean over N of 1 - t(no kin)/t(kin) > 0",
-        "that mean within 15-35 %",
+        "mean over N of 1 - t(no kin)/t(kin) above 0, its timing spread included",
+        "that mean's interval within 15-35 %",
+    ),
+    "nonlinear-in-n": (
+        "4.2.1",
+        "“given the spatiality, respectively, non well-mixedness of the system, the transition "
+        "probabilities change non-linearly with the number of robots N, as illustrated by Table 1”",
+        "µM-A, µM-C (recorded)",
+        "each row of our Table 1 bends over N: the curvature |s_lo - s_hi| / (|s_lo| + |s_hi|) of "
+        "its slopes over the smaller and the larger N above 1/3 (slopes differing by a factor of "
+        "2), interval included, for most transitions",
+        "– (a shape, not a size)",
+    ),
+    "table1-trends": (
+        "4.2",
+        "“Table 1 reports the probabilities obtained for different numbers of robots”",
+        "µM-A, µM-C (recorded)",
+        "each row of our Table 1 ranks over N as the paper's: Spearman's rho above the value "
+        "unrelated orders reach with probability alpha (0.829 at six N), interval included, for "
+        "most transitions",
+        "– (ratios ours / paper's are shown, not judged: two implementations)",
     ),
     "mma-matches": (
         "6",
@@ -1101,3 +1133,54 @@ def test_uncertainty_is_what_the_summary_decides_with():
     )
     assert f"N = 10: {want}" in judge(inp, "mma-matches").evidence
     assert set(MATCH_CLAIMS) == {c for c, *_ in MATCH_CASES}
+
+
+# --- Section 4.2: Table 1's claims -----------------------------------------------------------
+
+
+def table1_claims(name, intervals, threshold=0.5):
+    """A paper_claims table: ``name``'s (point, lo, hi) per transition, one threshold, and the
+    row 'all' (medians) that the summary must not judge."""
+    rows = [
+        {
+            "claim": name,
+            "section": "4.2",
+            "transition": t,
+            "statistic": "x",
+            "point": p,
+            "lo": lo,
+            "hi": hi,
+            "threshold": threshold,
+            "side": "",
+        }
+        for t, (p, lo, hi) in zip(("R-F", "F-R", "F-A", "A-F"), intervals, strict=True)
+    ]
+    rows.append({**rows[0], "transition": "all", "point": -9.0, "lo": -9.0, "hi": -9.0})
+    return pd.DataFrame(rows)
+
+
+@pytest.mark.parametrize(
+    ("name", "statistic"), [("nonlinear-in-n", "curvature"), ("table1-trends", "Spearman rho")]
+)
+def test_table1_claims_decide_from_their_intervals(name, statistic):
+    """Three of four rows above the threshold reproduce the claim, whatever the row 'all' says;
+    three below fail it; two above and two straddling leave it undecided."""
+    above, below, across = (0.8, 0.6, 0.9), (0.2, 0.1, 0.3), (0.5, 0.3, 0.7)
+    cases = {
+        REPRODUCED: [above, above, above, below],
+        NOT_REPRODUCED: [below, below, below, above],
+        UNDECIDED: [above, above, across, across],
+    }
+    for status, intervals in cases.items():
+        inp = inputs(paper_claims=table1_claims(name, intervals))
+        got, cause = verdict(inp, name)
+        assert got == status, (status, cause)
+        if status != REPRODUCED:
+            assert f"{statistic} not above its threshold" in cause
+
+
+def test_table1_claims_need_the_comparison_and_a_threshold():
+    """Without compare_paper's table, or at too few N for a threshold (NaN), not available."""
+    assert verdict(inputs(), "nonlinear-in-n")[0] == NOT_AVAILABLE
+    nan = table1_claims("table1-trends", [(0.9, 0.8, 1.0)] * 4, threshold=float("nan"))
+    assert verdict(inputs(paper_claims=nan), "table1-trends")[0] == NOT_AVAILABLE

@@ -492,7 +492,7 @@ def test_document_opening_and_headings_in_order():
     ]
     assert headings(text) == [
         "# flockpipe: the paper, reproduced (summary)",
-        "## Conclusions of the paper (1 of 12 reproduced)",
+        "## Conclusions of the paper (1 of 14 reproduced)",
         "## Beyond the paper (not counted)",
         "## Split time",
         "## Models",
@@ -515,7 +515,7 @@ def test_document_opening_and_headings_in_order():
     ) in lines
     assert "| mmr-gmm | µM-R (GMM) | not available |" in lines
     counts = next(line for line in lines if "Verdicts:" in line)
-    assert counts.endswith("Verdicts: 1 reproduced, 1 not comparable, 10 not available.")
+    assert counts.endswith("Verdicts: 1 reproduced, 1 not comparable, 12 not available.")
 
 
 def test_document_with_nothing_available():

@@ -1025,7 +1025,8 @@ def claims() -> list[Claim]:
             ),
             ("mma", "mma-nokin", "submicro"),
             "µM-A with vs without kinematics: Mann-Whitney p < alpha on M_c at one N at least",
-            "|µM-A (no kin) - µM-A| < |µM-A - sub-µM| on M_c " + MOST_N,
+            "|µM-A - sub-µM| - |µM-A (no kin) - µM-A| on M_c, its bootstrap interval above 0, "
+            + MOST_N,
             _kinematics,
         ),
         Claim(
@@ -1036,8 +1037,8 @@ def claims() -> list[Claim]:
                 "computational cost in our implementation",
             ),
             ("mma", "mma-nokin"),
-            "mean over N of 1 - t(no kin)/t(kin) > 0",
-            "that mean within 15-35 %",
+            "mean over N of 1 - t(no kin)/t(kin) above 0, its timing spread included",
+            "that mean's interval within 15-35 %",
             _saving,
         ),
         Claim(
