@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 from scipy.stats import bootstrap
 
-from flockpipe.io import read_metadata
+from flockpipe.io import read_metadata, read_table, traj_array
 from flockpipe.metrics import time_mean
 from flockpipe.scenario import Scenario
 
@@ -45,9 +45,21 @@ def paper_scenario(results: Path, model: str, traj: str, n: int) -> tuple[Scenar
 def paper_md(results: Path, model: str, traj: str, n: int, k: int = 3) -> np.ndarray:
     """Per-run eq. 5 means of M_d,k of a paper run set (runs,), steps k >= its k_start."""
     path = metrics_path(results, model, traj, n)
-    k_start = int(read_metadata(path)["k_start"])
+    k_start = int(read_metadata(path)["params"]["k_start"])
     per_run = time_mean(pd.read_parquet(path, columns=["run", "step", "k", "md"]), k_start)
     return per_run.loc[per_run["k"] == k].sort_values("run")["md"].to_numpy(dtype=float)
+
+
+def mean_neighbours(results: Path, scen, n: int) -> float:
+    """Mean number of neighbours within R_w of a uM-A robot, over runs, robots and every 10th
+    step >= k_start of the paper run's uM-A trajectories at N."""
+    traj = scen.trajectory.kind
+    poses = traj_array(read_table(results / "sim" / "mma" / traj / f"N{n}.traj.parquet", "traj"))
+    counts = []
+    for xy in poses[:, scen.k_start :: 10, :, :2]:  # one run at a time: (steps, N, 2)
+        d2 = ((xy[:, :, None, :] - xy[:, None, :, :]) ** 2).sum(axis=-1)
+        counts.append(((d2 <= scen.sensing.range**2).sum(axis=-1) - 1).mean())
+    return float(np.mean(counts))
 
 
 def run_means(md: np.ndarray, k_start: int, k_index: int = 0) -> np.ndarray:

@@ -18,7 +18,15 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from ablation_common import difference_interval, fmt, interval, paper_md, paper_scenario, run_means
+from ablation_common import (
+    difference_interval,
+    fmt,
+    interval,
+    metrics_path,
+    paper_md,
+    paper_scenario,
+    run_means,
+)
 
 from flockpipe.models import absolute
 from flockpipe.summary import markdown_table
@@ -46,7 +54,8 @@ def main() -> None:
         before = paper_md(args.results, "mma", args.traj, n)
         if args.set is None and args.runs is None:
             np.testing.assert_allclose(after, before, rtol=0, atol=1e-12)
-        mmr = paper_md(args.results, "mmr-gmm", args.traj, n)
+        has_mmr = metrics_path(args.results, "mmr-gmm", args.traj, n).exists()
+        mmr = fmt(interval(paper_md(args.results, "mmr-gmm", args.traj, n))) if has_mmr else "-"
         rows.append(
             {
                 "N": n,
@@ -54,7 +63,7 @@ def main() -> None:
                 "M_d uM-A (paper)": fmt(interval(before)),
                 "M_d uM-A (changed)": fmt(interval(after)),
                 "changed - paper": fmt(difference_interval(after, before)),
-                "M_d uM-R GMM (paper)": fmt(interval(mmr)),
+                "M_d uM-R GMM (paper)": mmr,
             }
         )
     print(markdown_table(pd.DataFrame(rows)))

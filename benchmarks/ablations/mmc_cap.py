@@ -8,8 +8,10 @@ probabilities of eq. 9 (P_T of eq. 8 at one measured speed V, times one fitted G
 and the initial fractions of eqs. 10-12. At N = 40 and 100 all three are the same, so the two
 run sets are draws of one law on two random streams. Each option changes ONE input:
 
-- ``--n-ngb uncapped``: N_ngb = N - 1 (every other robot a neighbour), or ``--n-ngb VALUE``: that
-  N_ngb at every N, instead of eq. 18's min(23, N - 1);
+- ``--n-ngb uncapped``: N_ngb = N - 1 (every other robot a neighbour); ``--n-ngb measured``: the
+  mean number of neighbours within R_w of a uM-A robot at that N (rounded; the paper run's uM-A
+  trajectories, every 10th step >= k_start); or ``--n-ngb VALUE``: that N_ngb at every N; instead
+  of eq. 18's min(23, N - 1);
 - ``--speed per-n``: V of eq. 8 measured at that N (the mean over the perturbation runs of N,
   ``calibration/perturbation/N{n}.speed.parquet``), instead of Table 2's one V.
 
@@ -25,7 +27,15 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from ablation_common import difference_interval, fmt, interval, paper_md, paper_scenario, run_means
+from ablation_common import (
+    difference_interval,
+    fmt,
+    interval,
+    mean_neighbours,
+    paper_md,
+    paper_scenario,
+    run_means,
+)
 
 from flockpipe.calibration.inputs import model_inputs
 from flockpipe.io import read_table
@@ -64,6 +74,8 @@ def variant_md(args, n: int) -> tuple[np.ndarray, str]:
         n_ngb = None
     elif args.n_ngb == "uncapped":
         n_ngb = n - 1
+    elif args.n_ngb == "measured":
+        n_ngb = int(round(mean_neighbours(args.results, scen, n)))
     else:
         n_ngb = int(args.n_ngb)
     s = chains_setup(scen, n, options, n_ngb)
@@ -80,7 +92,7 @@ def change(values: np.ndarray, first: np.ndarray) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, nargs="+", default=[40, 100])
-    ap.add_argument("--n-ngb", default="paper", help="paper, uncapped or a number")
+    ap.add_argument("--n-ngb", default="paper", help="paper, uncapped, measured or a number")
     ap.add_argument("--speed", choices=("paper", "per-n"), default="paper")
     ap.add_argument("--traj", default="eight")
     ap.add_argument("--results", type=Path, default=Path("results"))

@@ -20,6 +20,9 @@ with the paper run's GMM table, motor gain, seed and number of runs:
   ``--tau`` seconds, instead of staying where it was drawn;
 - ``k-min`` / ``k-max``: the GMM with K = N_ngb or K = N components of the same fit, instead of
   the K of the best silhouette;
+- ``count``: the paper's GMM, drawing as many neighbours as uM-A robots have within R_w on
+  average (rounded; measured on the uM-A trajectories, every 10th step >= k_start) instead of
+  N_ngb of eq. 18;
 - ``empirical``: no GMM: each run's neighbours are the real neighbours within R_w of one uM-A
   robot at one step (run, step >= k_start and robot drawn at random), in its body frame;
 - ``empirical-frozen``: the same neighbourhoods, the central robot not moving (a check: its M_d
@@ -33,6 +36,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from functools import partial
 from pathlib import Path
 
 import numba as nb
@@ -42,6 +46,7 @@ from ablation_common import (
     difference_interval,
     fmt,
     interval,
+    mean_neighbours,
     metrics_path,
     paper_md,
     paper_scenario,
@@ -69,6 +74,7 @@ VARIANTS = (
     "k-max",
     "empirical",
     "empirical-frozen",
+    "count",
 )
 MODEL = "mmr-gmm"
 
@@ -228,6 +234,22 @@ def variant_md(args, n: int) -> tuple[np.ndarray, str]:
         mixture, k = mixture_with_k(gmm, n, args.traj, args.variant)
         res = relative.run(relative.setup(scen, n, "gmm", mixture=mixture), runs, seed)
         return run_means(res.md, scen.k_start), f"K = {k}"
+    if args.variant == "count":
+        s = relative.setup(scen, n, "gmm", mixture=mixture)
+        m_mean = mean_neighbours(args.results, scen, n)
+        m = int(round(m_mean))
+        weights, means, covs = mixture
+        draw = partial(
+            relative.draw_gmm_neighbours,
+            weights=weights,
+            means=means,
+            chols=np.linalg.cholesky(covs),
+            n_ngb=m,
+            min_distance=scen.robot.diameter,
+        )
+        s = s._replace(draw=draw, metadata={**s.metadata, "n_ngb": m})
+        res = relative.run(s, runs, seed)
+        return run_means(res.md, scen.k_start), f"{note}, {m} neighbours (uM-A: {m_mean:.2f})"
     traj = scen.trajectory
     states = kernel_states(seed, MODEL, n, traj.kind, n_runs=runs)
     ou_states = kernel_states(seed, "ablation-ou", MODEL, n, traj.kind, n_runs=runs)
