@@ -37,14 +37,15 @@ from flockpipe.summary import markdown_table
 MODEL = "mmc-recorded"
 
 
-def class_counts(xy: np.ndarray, n_ngb: int, r_r: float, r_a: float, n_classes: int):
-    """Transition counts (C, 3, 3) of one run's positions xy (S, N, 2) [m], steps 0 .. S-2.
+def class_counts(xy: np.ndarray, n_ngb: int, r_r: float, r_a: float, classes) -> list:
+    """Transition counts (C, 3, 3) per C in ``classes`` of one run's positions xy (S, N, 2) [m],
+    steps 0 .. S-2.
 
     counts[c, X, Y]: neighbour-steps of robots of class c at k (centroid-distance rank) whose
     neighbour j, among their N_ngb nearest at k and at k + 1, went from zone X to zone Y.
     """
     n_t, n, _ = xy.shape
-    counts = np.zeros((n_classes, 3, 3), dtype=np.int64)
+    counts = [np.zeros((c, 3, 3), dtype=np.int64) for c in classes]
     rows = np.arange(n)[:, None]
 
     def state(k):
@@ -55,35 +56,40 @@ def class_counts(xy: np.ndarray, n_ngb: int, r_r: float, r_a: float, n_classes: 
         zone = np.where(d < r_r, 0, np.where(d <= r_a, 1, 2))
         centre = np.linalg.norm(xy[k] - xy[k].mean(axis=0), axis=1)
         rank = np.argsort(np.argsort(centre, kind="stable"), kind="stable")
-        return near, zone, np.minimum(rank * n_classes // n, n_classes - 1)
+        return near, zone, rank
 
     near0, zone0, cls0 = state(0)
     for k in range(n_t - 1):
         near1, zone1, cls1 = state(k + 1)
         i, j = np.nonzero(near0 & near1)
-        np.add.at(counts, (cls0[i], zone0[i, j], zone1[i, j]), 1)
+        for c, out in zip(classes, counts, strict=True):
+            np.add.at(out, (np.minimum(cls0[i] * c // n, c - 1), zone0[i, j], zone1[i, j]), 1)
         near0, zone0, cls0 = near1, zone1, cls1
     return counts
 
 
-def class_probabilities(results: Path, scen, n: int, traj: str, n_classes: int) -> np.ndarray:
-    """(C, 4) recorded (p_R-F, p_F-R, p_F-A, p_A-F) per class from uM-A's trajectories at N."""
+def class_probabilities(results: Path, scen, n: int, traj: str, classes) -> list:
+    """Per C in ``classes``: (C, 4) recorded (p_R-F, p_F-R, p_F-A, p_A-F) per class from uM-A's
+    trajectories at N (one pass over them)."""
     poses = traj_array(read_table(results / "sim" / "mma" / traj / f"N{n}.traj.parquet", "traj"))
     D, eps = scen.controller.D, scen.eps
     n_ngb = n_neighbours(n, D, scen.sensing.range)
-    total = np.zeros((n_classes, 3, 3), dtype=np.int64)
+    totals = [np.zeros((c, 3, 3), dtype=np.int64) for c in classes]
     for r in range(poses.shape[0]):
-        total += class_counts(poses[r, scen.k_start :, :, :2], n_ngb, D - eps, D + eps, n_classes)
-    m = np.array([probabilities(c) for c in total])  # (C, 3, 3) p_X-Y
-    p = np.stack([m[:, 0, 1], m[:, 1, 0], m[:, 1, 2], m[:, 2, 1]], axis=1)
-    return np.where(np.isnan(p), canonical.UNVISITED_P, p)
+        run = class_counts(poses[r, scen.k_start :, :, :2], n_ngb, D - eps, D + eps, classes)
+        totals = [t + c for t, c in zip(totals, run, strict=True)]
+    out = []
+    for total in totals:
+        m = np.array([probabilities(c) for c in total])  # (C, 3, 3) p_X-Y
+        p = np.stack([m[:, 0, 1], m[:, 1, 0], m[:, 1, 2], m[:, 2, 1]], axis=1)
+        out.append(np.where(np.isnan(p), canonical.UNVISITED_P, p))
+    return out
 
 
-def variant_md(args, n: int, n_classes: int) -> tuple[np.ndarray, np.ndarray]:
-    """Per-run M_d of the class mixture at N (runs,) and the per-class probabilities (C, 4)."""
+def variant_md(args, n: int, n_classes: int, p: np.ndarray) -> np.ndarray:
+    """Per-run M_d (runs,) of the mixture of C = n_classes uM-C at N with probabilities p (C, 4)."""
     scen, meta = paper_scenario(args.results, MODEL, args.traj, n)
     seed, runs = int(meta["seed"]), args.runs or int(meta["runs"])
-    p = class_probabilities(args.results, scen, n, args.traj, n_classes)
     if n_classes == 1:
         table = read_table(args.results / "calibration" / "transitions.parquet", "transitions")
         np.testing.assert_allclose(p[0], recorded_chain_probabilities(table, n, args.traj))
@@ -93,7 +99,7 @@ def variant_md(args, n: int, n_classes: int) -> tuple[np.ndarray, np.ndarray]:
         model = MODEL if n_classes == 1 else f"{MODEL}-class{c}of{n_classes}"
         s = s._replace(metadata={**s.metadata, "model": model})
         md += run_means(canonical.run(s, runs, seed).md, scen.k_start) / n_classes
-    return md, p
+    return md
 
 
 def main() -> None:
@@ -108,8 +114,10 @@ def main() -> None:
     for n in args.n:
         reference = paper_md(args.results, "mma", args.traj, n)
         before = paper_md(args.results, MODEL, args.traj, n)
-        for c in args.classes:
-            after, p = variant_md(args, n, c)
+        scen, _ = paper_scenario(args.results, MODEL, args.traj, n)
+        probs = class_probabilities(args.results, scen, n, args.traj, args.classes)
+        for c, p in zip(args.classes, probs, strict=True):
+            after = variant_md(args, n, c, p)
             rows.append(
                 {
                     "N": n,
