@@ -32,6 +32,7 @@ rule summary:
         runs=run_summaries(),
         paper_claims=PAPER_STATS.format("claims"),
         paper_md=PAPER_MD,
+        why=os.path.join(workflow.basedir, "docs", "why-models-miss.md"),
     output:
         report(
             "results/summary.md",

@@ -7,6 +7,7 @@ import pandas as pd
 import flockpipe.paper_compare  # noqa: F401  (registers the paper_* table kinds)
 import flockpipe.speedups  # noqa: F401  (registers the speedups table kind)
 import flockpipe.stats  # noqa: F401  (registers the comparison table kind)
+from flockpipe.causes import claim_causes, conclusions_markdown
 from flockpipe.costmap import summary_section
 from flockpipe.io import read_table
 from flockpipe.jobs import job
@@ -21,6 +22,7 @@ def any_table(path):
 
 with job(sm.log[0]):
     p = sm.params
+    why = Path(sm.input.why).read_text()
     inp = Inputs(
         errors=read_table(sm.input.errors, "comparison"),
         kinematics=read_table(sm.input.kinematics, "comparison"),
@@ -38,7 +40,11 @@ with job(sm.log[0]):
             read_table(sm.input.cost_accuracy, "cost_accuracy"), traj=p.traj, k=p.k
         ),
         paper_claims=read_table(sm.input.paper_claims, "paper_claims"),
-        sections={"The paper's numbers beside ours": nested(Path(sm.input.paper_md).read_text())},
+        sections={
+            "The paper's numbers beside ours": nested(Path(sm.input.paper_md).read_text()),
+            "Why our numbers differ": conclusions_markdown(why),
+        },
+        causes=claim_causes(why),
         extra_tables={
             name: any_table(path) for name, path in zip(p.table_names, sm.input.tables, strict=True)
         },
