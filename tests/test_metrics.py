@@ -13,6 +13,8 @@ from flockpipe.metrics import (
     check_ks,
     flock_split,
     metrics_of_positions,
+    one_group_mean,
+    step_groups,
     summary_over_runs,
     time_mean,
 )
@@ -272,3 +274,64 @@ def test_flock_split_without_kept_steps():
     out = flock_split(_split_traj(), R_W, k_start=10)
     assert out["split_fraction"].tolist() == [0.0, 0.0]
     assert out["components"].tolist() == [3, 1]
+
+
+def test_step_groups_by_hand():
+    """Components at every step, one row per run and step in run and step order."""
+    out = step_groups(_split_traj(), R_W)
+    assert out.columns.tolist() == ["run", "step", "components"]
+    assert out["run"].tolist() == [3] * 4 + [7] * 4
+    assert out["step"].tolist() == [0, 1, 2, 3] * 2
+    assert out["components"].tolist() == [1, 1, 2, 3, 3, 3, 3, 1]
+
+
+def test_flock_split_from_given_groups_equals_its_own():
+    """flock_split reads the step_groups it is given instead of recomputing them."""
+    traj = _split_traj()
+    own = flock_split(traj, R_W, k_start=1)
+    pd.testing.assert_frame_equal(flock_split(traj, R_W, 1, step_groups(traj, R_W)), own)
+    groups = step_groups(traj, R_W).assign(components=1)  # every step one group
+    given_ = flock_split(traj, R_W, 1, groups)
+    assert given_["split_fraction"].tolist() == [0.0, 0.0]
+
+
+def _split_metrics():
+    """Metrics of _split_traj's runs 3 and 7, k = 1 and 2, steps 0..3: mc = 10 step + k,
+    md = run + step."""
+    rows = [
+        (run, step, k, 10.0 * step + k, float(run + step))
+        for run in (3, 7)
+        for step in range(4)
+        for k in (1, 2)
+    ]
+    return pd.DataFrame(rows, columns=["run", "step", "k", "mc", "md"])
+
+
+def test_one_group_mean_averages_the_one_group_steps_from_k_start():
+    """Run 3 is one group at steps 0 and 1, run 7 at step 3 only: from k_start = 1 the mean is
+    step 1's for run 3 and step 3's for run 7; from k_start = 0 run 3 averages steps 0 and 1."""
+    groups = step_groups(_split_traj(), R_W)
+    out = one_group_mean(_split_metrics(), groups, k_start=1)
+    assert out.columns.tolist() == ["run", "k", "mc_one_group", "md_one_group", "one_group_steps"]
+    assert out[["run", "k"]].values.tolist() == [[3, 1], [3, 2], [7, 1], [7, 2]]
+    np.testing.assert_allclose(out["mc_one_group"], [11, 12, 31, 32])
+    np.testing.assert_allclose(out["md_one_group"], [4, 4, 10, 10])
+    assert out["one_group_steps"].tolist() == [1, 1, 1, 1]
+    from_0 = one_group_mean(_split_metrics(), groups, k_start=0)
+    np.testing.assert_allclose(from_0["mc_one_group"], [6, 7, 31, 32])
+    assert from_0["one_group_steps"].tolist() == [2, 2, 1, 1]
+
+
+def test_one_group_mean_is_nan_without_a_one_group_step():
+    """From k_start = 2 run 3 is never one group: NaN, no step; run 7 keeps step 3."""
+    out = one_group_mean(_split_metrics(), step_groups(_split_traj(), R_W), k_start=2)
+    assert out["mc_one_group"].isna().tolist() == [True, True, False, False]
+    assert out["md_one_group"].isna().tolist() == [True, True, False, False]
+    assert out["one_group_steps"].tolist() == [0, 0, 1, 1]
+    np.testing.assert_allclose(out["md_one_group"].iloc[2:], [10, 10])
+
+
+def test_one_group_mean_refuses_steps_without_a_group_count():
+    groups = step_groups(_split_traj(), R_W)
+    with pytest.raises(ValueError, match="group counts"):
+        one_group_mean(_split_metrics(), groups[groups["step"] < 3], k_start=0)

@@ -186,33 +186,78 @@ def _components_per_step(poses, range2, out):
         out[s] = sensing_components(poses[s, :, 0], poses[s, :, 1], range2, parent)
 
 
-def flock_split(traj: pd.DataFrame, sensing_range: float, k_start: int = 0) -> pd.DataFrame:
+def step_groups(traj: pd.DataFrame, sensing_range: float) -> pd.DataFrame:
+    """Connected groups of the sensing graph (:func:`sensing_components`, robots linked within
+    the sensing range) at every recorded step: columns run, step, components, one row per run
+    and step, sorted by run and step."""
+    poses = traj_array(traj)
+    runs = np.sort(traj["run"].unique())
+    steps = np.sort(traj["step"].unique())
+    comp = np.empty(poses.shape[:2], np.int64)
+    for r in range(runs.size):
+        _components_per_step(np.ascontiguousarray(poses[r, :, :, :2]), sensing_range**2, comp[r])
+    return pd.DataFrame(
+        {
+            "run": np.repeat(runs, steps.size),
+            "step": np.tile(steps, runs.size),
+            "components": comp.ravel(),
+        }
+    )
+
+
+def flock_split(
+    traj: pd.DataFrame, sensing_range: float, k_start: int = 0, groups: pd.DataFrame | None = None
+) -> pd.DataFrame:
     """Per run: is the flock one group? Columns run, components_start, components,
     split_fraction, split.
 
     ``components_start`` and ``components``: connected components of the sensing graph
-    (:func:`sensing_components`, robots linked within the sensing range) at the first and the
+    (:func:`step_groups`, robots linked within the sensing range) at the first and the
     last step (a random placement can start split); ``split_fraction``: fraction of steps
     >= k_start with more than one; ``split``: components > 1 at the last step. M_c,k and M_d,k
     stay defined for a split flock (they use the k nearest robots, wherever they are), so this
-    flag is what tells a broken flock apart.
+    flag is what tells a broken flock apart. ``groups``: :func:`step_groups` of ``traj``, when
+    the caller has it already.
     """
-    poses = traj_array(traj)
-    steps = np.sort(traj["step"].unique())
-    keep = steps >= k_start
+    if groups is None:
+        groups = step_groups(traj, sensing_range)
     rows = []
-    for r, run in enumerate(np.sort(traj["run"].unique())):
-        comp = np.empty(poses.shape[1], np.int64)
-        _components_per_step(np.ascontiguousarray(poses[r, :, :, :2]), sensing_range**2, comp)
+    for run, g in groups.groupby("run", sort=True):
+        comp = g["components"].to_numpy()
+        kept = comp[g["step"].to_numpy() >= k_start]
         rows.append(
             (
                 int(run),
                 int(comp[0]),
                 int(comp[-1]),
-                float(np.mean(comp[keep] > 1)) if keep.any() else 0.0,
+                float(np.mean(kept > 1)) if kept.size else 0.0,
                 bool(comp[-1] > 1),
             )
         )
     return pd.DataFrame(
         rows, columns=["run", "components_start", "components", "split_fraction", "split"]
     )
+
+
+def one_group_mean(metrics: pd.DataFrame, groups: pd.DataFrame, k_start: int) -> pd.DataFrame:
+    """Eq. 5 over the one-group steps only: per run and k, the means of M_c,k and M_d,k over the
+    steps >= k_start at which the flock is one connected group (``groups``: :func:`step_groups`).
+
+    Columns run, k, mc_one_group, md_one_group (NaN where no such step), one_group_steps (how
+    many steps the means average). Beside :func:`time_mean`'s means over every step, they tell
+    whether the steps of a split flock move a run's eq. 5 means.
+    """
+    kept = metrics[metrics["step"] >= k_start]
+    cols = [c for c in ("mc", "md") if c in kept.columns]
+    merged = kept.merge(groups[["run", "step", "components"]], on=["run", "step"], how="left")
+    if merged["components"].isna().any():
+        raise ValueError("the metrics have steps that the group counts do not cover")
+    one = merged["components"] == 1
+    masked = merged[["run", "k"]].assign(
+        **{f"{c}_one_group": merged[c].where(one) for c in cols}, one_group_steps=one
+    )
+    out = masked.groupby(["run", "k"], as_index=False).agg(
+        **{f"{c}_one_group": (f"{c}_one_group", "mean") for c in cols},
+        one_group_steps=("one_group_steps", "sum"),
+    )
+    return out.astype({"one_group_steps": "int64"})
