@@ -158,3 +158,29 @@ rule cost_accuracy:
         k=MAIN_K,
     script:
         "../scripts/cost_accuracy.py"
+
+
+rule split_time:
+    """How long is each flock split? Per spatial model and N, the fraction of steps after
+    k_start at which the flock is in more than one group, and the eq. 5 means over every step
+    against those over the one-group steps (flockpipe.split_time), at the main trajectory and k.
+    """
+    input:
+        runs=run_summaries(SPATIAL_MODELS),
+    output:
+        table="results/stats/split_time.parquet",
+        csv=report(
+            "results/tables/split_time.csv",
+            caption="../report/split_time.rst",
+            category="Tables",
+        ),
+    log:
+        "logs/split_time/split_time.log",
+    conda:
+        CONDA_ENV
+    params:
+        traj=MAIN_TRAJ,
+        k=MAIN_K,
+        seed=SEED,
+    script:
+        "../scripts/split_time.py"

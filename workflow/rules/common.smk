@@ -203,6 +203,8 @@ def final_outputs():
         # statistics, cohesion, sensitivity, Table 3 (Sections 3.2, 6)
         "results/stats/model_errors.parquet",
         "results/stats/cohesion.parquet",
+        "results/stats/split_time.parquet",
+        "results/tables/split_time.csv",
         # the cost-accuracy map (Section 6)
         "results/stats/cost_accuracy.parquet",
         "results/tables/cost_accuracy.csv",
