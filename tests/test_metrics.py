@@ -322,6 +322,32 @@ def test_one_group_mean_averages_the_one_group_steps_from_k_start():
     assert from_0["one_group_steps"].tolist() == [2, 2, 1, 1]
 
 
+def test_one_group_mean_of_a_run_never_split_is_its_eq_5_mean_exactly():
+    """A run that is one group at every step gets time_mean's means bit for bit, beside a run
+    split at every other step (no rounding noise that a bootstrap interval of the difference
+    could read as a difference)."""
+    rng = np.random.default_rng(3)
+    steps = np.arange(200)
+    metrics = pd.DataFrame(
+        {
+            "run": np.repeat([0, 1], steps.size),
+            "step": np.tile(steps, 2),
+            "k": 3,
+            "mc": rng.normal(0.1, 0.05, 2 * steps.size),
+            "md": rng.integers(0, 13, 2 * steps.size) / 12,  # N = 4, k = 3: multiples of 1/12
+        }
+    )
+    groups = metrics[["run", "step"]].assign(components=1)
+    groups.loc[(groups["run"] == 0) & (groups["step"] % 2 == 1), "components"] = 2
+    out = one_group_mean(metrics, groups, k_start=50)
+    every = time_mean(metrics, 50)
+    assert out["one_group_steps"].tolist() == [75, 150]
+    assert out["md_one_group"].iloc[1] == every["md"].iloc[1]
+    assert out["mc_one_group"].iloc[1] == every["mc"].iloc[1]
+    kept = metrics[(metrics["run"] == 0) & (metrics["step"] >= 50) & (metrics["step"] % 2 == 0)]
+    assert out["md_one_group"].iloc[0] == pytest.approx(kept["md"].mean())
+
+
 def test_one_group_mean_is_nan_without_a_one_group_step():
     """From k_start = 2 run 3 is never one group: NaN, no step; run 7 keeps step 3."""
     out = one_group_mean(_split_metrics(), step_groups(_split_traj(), R_W), k_start=2)

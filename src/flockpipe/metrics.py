@@ -245,19 +245,18 @@ def one_group_mean(metrics: pd.DataFrame, groups: pd.DataFrame, k_start: int) ->
 
     Columns run, k, mc_one_group, md_one_group (NaN where no such step), one_group_steps (how
     many steps the means average). Beside :func:`time_mean`'s means over every step, they tell
-    whether the steps of a split flock move a run's eq. 5 means.
+    whether the steps of a split flock move a run's eq. 5 means; both come from
+    :func:`time_mean`, so a run that is one group at every step gets its all-step means exactly.
     """
     kept = metrics[metrics["step"] >= k_start]
-    cols = [c for c in ("mc", "md") if c in kept.columns]
     merged = kept.merge(groups[["run", "step", "components"]], on=["run", "step"], how="left")
     if merged["components"].isna().any():
         raise ValueError("the metrics have steps that the group counts do not cover")
-    one = merged["components"] == 1
-    masked = merged[["run", "k"]].assign(
-        **{f"{c}_one_group": merged[c].where(one) for c in cols}, one_group_steps=one
-    )
-    out = masked.groupby(["run", "k"], as_index=False).agg(
-        **{f"{c}_one_group": (f"{c}_one_group", "mean") for c in cols},
-        one_group_steps=("one_group_steps", "sum"),
-    )
-    return out.astype({"one_group_steps": "int64"})
+    one = merged[merged["components"] == 1].drop(columns="components")
+    cols = [c for c in ("mc", "md") if c in kept.columns]
+    out = kept[["run", "k"]].drop_duplicates().sort_values(["run", "k"], ignore_index=True)
+    means = time_mean(one, k_start).rename(columns={c: f"{c}_one_group" for c in cols})
+    steps = one.groupby(["run", "k"]).size().rename("one_group_steps").reset_index()
+    out = out.merge(means, on=["run", "k"], how="left").merge(steps, on=["run", "k"], how="left")
+    out["one_group_steps"] = out["one_group_steps"].fillna(0).astype("int64")
+    return out
