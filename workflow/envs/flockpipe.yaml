@@ -7,7 +7,7 @@ dependencies:
   - python=3.11
   - pip=24.2
   - numpy=2.1.3
-  - scipy=1.14.1
+  - scipy=1.15.2
   - scikit-learn=1.5.2
   - pandas=2.2.3
   - pyarrow=18.1.0
