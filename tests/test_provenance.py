@@ -55,7 +55,7 @@ SCENARIO_READERS = {
     "measure_speedups",
     "figure_snapshot",
 }
-# Rules whose results depend on the seed.
+# Rules whose results depend on the seed (split_time: its bootstrap intervals).
 STOCHASTIC = {
     "simulate_submicro",
     "calibrate_motor",
@@ -66,6 +66,7 @@ STOCHASTIC = {
     "simulate_mmc",
     "simulate_mmr",
     "measure_speedups",
+    "split_time",
 }
 PHYSICS = {"simulate_submicro", "calibrate_motor", "measure_speedups"}
 # config key -> (its changed value, the rules Snakemake reruns itself); None: no other value
@@ -133,7 +134,7 @@ EXPECTED: dict[str, tuple | str] = {
         [2],
         SCENARIO_READERS
         | {"calibration_effect", "figure_kinematics", "figure_mmc", "figure_mmr"}
-        | {"figure_models", "model_statistics", "summary", "cost_accuracy"},
+        | {"figure_models", "model_statistics", "summary", "cost_accuracy", "split_time"},
     ),
     "metrics.sensitivity.n_robots": "must be one of experiment.n_robots [4, 10] and exceed "
     "max(metrics.sensitivity.k) = 5",
