@@ -137,11 +137,21 @@ def test_the_summaries_of_a_model_without_group_counts_are_refused():
         split_table(SPLIT.drop(columns="split_fraction"), "eight", 3)
 
 
-def test_seeded_intervals_repeat_and_the_seed_matters():
-    x = np.array([0.1, 0.4, 0.2, 0.9, 0.3])
+def test_seeded_intervals_repeat_and_the_seed_and_stream_matter():
+    x = np.random.default_rng(0).normal(size=30)
     assert mean_interval(x, seed=1) == mean_interval(x, seed=1)
     assert mean_interval(x, seed=1) != mean_interval(x, seed=2)
+    assert mean_interval(x, 1, ("mma", 20, "mc")) != mean_interval(x, 1, ("mma", 20, "md"))
     assert all(np.isnan(mean_interval([0.5], seed=1)))
+
+
+def test_the_table_is_reproducible_and_follows_the_seed():
+    noisy = SPLIT.assign(mc_one_group=SPLIT["mc"] - np.linspace(0.01, 0.03, len(SPLIT)))
+    first, again = split_table(noisy, "eight", 3, 5), split_table(noisy, "eight", 3, 5)
+    pd.testing.assert_frame_equal(first, again)
+    other = split_table(noisy, "eight", 3, 6)
+    assert other["mc_diff_low"].iloc[0] != first["mc_diff_low"].iloc[0]
+    assert other["mc_diff"].iloc[0] == first["mc_diff"].iloc[0]
 
 
 def test_the_table_round_trips_its_schema(tmp_path):

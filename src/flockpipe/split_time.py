@@ -25,6 +25,7 @@ import pyarrow as pa
 from scipy.stats import bootstrap
 
 from flockpipe.io import register_schema
+from flockpipe.rng import seed_sequence
 
 METRICS = ("mc", "md")
 # Resamples of every bootstrap interval, its confidence level and the default seed of its rng.
@@ -51,9 +52,11 @@ SPLIT_TIME_COLUMNS: dict[str, pa.DataType] = {
 register_schema("split_time", SPLIT_TIME_COLUMNS)
 
 
-def mean_interval(values, seed: int = SEED) -> tuple[float, float]:
-    """Percentile bootstrap interval (CONFIDENCE, N_RESAMPLES resamples, a generator seeded
-    with ``seed``) of the mean of ``values`` (1-D; NaNs dropped); (nan, nan) below two values.
+def mean_interval(values, seed: int = SEED, stream: tuple = ()) -> tuple[float, float]:
+    """Percentile bootstrap interval (CONFIDENCE, N_RESAMPLES resamples) of the mean of
+    ``values`` (1-D; NaNs dropped); (nan, nan) below two values. The resamples draw from
+    ``np.random.default_rng`` of the stream ``("split_time", *stream)`` of ``seed``
+    (flockpipe.rng.seed_sequence), so each interval has its own stream of the root seed.
     """
     x = np.asarray(values, dtype=float)
     x = x[np.isfinite(x)]
@@ -65,19 +68,21 @@ def mean_interval(values, seed: int = SEED) -> tuple[float, float]:
         n_resamples=N_RESAMPLES,
         confidence_level=CONFIDENCE,
         method="percentile",
-        rng=np.random.default_rng(seed),
+        rng=np.random.default_rng(seed_sequence(seed, "split_time", *stream)),
     )
     return float(res.confidence_interval.low), float(res.confidence_interval.high)
 
 
-def _cell(g: pd.DataFrame, seed: int) -> dict:
+def _cell(g: pd.DataFrame, seed: int, model: str, n: int) -> dict:
     """One row of the table from the per-run rows of one model and N."""
     fraction = g["split_fraction"].to_numpy(dtype=float)
     row = {
         "runs": int(g["run"].nunique()),
         "split_fraction_mean": float(np.mean(fraction)),
     }
-    row["split_fraction_low"], row["split_fraction_high"] = mean_interval(fraction, seed)
+    row["split_fraction_low"], row["split_fraction_high"] = mean_interval(
+        fraction, seed, (model, n, "split_fraction")
+    )
     row["runs_one_group"] = int(np.isfinite(g["md_one_group"].to_numpy(dtype=float)).sum())
     for m in METRICS:
         every = g[m].to_numpy(dtype=float)
@@ -87,7 +92,7 @@ def _cell(g: pd.DataFrame, seed: int) -> dict:
         row[f"{m}_all"] = float(np.mean(every))
         row[f"{m}_one_group"] = float(np.mean(one[one_group])) if one_group.any() else np.nan
         row[f"{m}_diff"] = float(np.mean(paired)) if paired.size else np.nan
-        row[f"{m}_diff_low"], row[f"{m}_diff_high"] = mean_interval(paired, seed)
+        row[f"{m}_diff_low"], row[f"{m}_diff_high"] = mean_interval(paired, seed, (model, n, m))
     return row
 
 
@@ -96,8 +101,8 @@ def split_table(runs: pd.DataFrame, traj: str, k: int, seed: int = SEED) -> pd.D
     one row per model and N (columns SPLIT_TIME_COLUMNS), sorted by model and N.
 
     ``runs`` needs the columns model, traj, n, run, k, mc, md, split_fraction, mc_one_group and
-    md_one_group (the spatial models' summaries). Every interval draws from its own
-    ``np.random.default_rng(seed)``, so each cell is reproducible on its own.
+    md_one_group (the spatial models' summaries). Every interval draws from its own stream of
+    ``seed`` (:func:`mean_interval`), so each cell is reproducible on its own.
     """
     needed = ["split_fraction", *(f"{m}_one_group" for m in METRICS)]
     missing = [c for c in needed if c not in runs.columns]
@@ -105,7 +110,7 @@ def split_table(runs: pd.DataFrame, traj: str, k: int, seed: int = SEED) -> pd.D
         raise KeyError(f"split_table needs the spatial models' per-run columns, missing {missing}")
     rows = runs[(runs["traj"] == traj) & (runs["k"] == k)]
     out = [
-        {"model": model, "traj": traj, "n": int(n), "k": int(k), **_cell(g, seed)}
+        {"model": model, "traj": traj, "n": int(n), "k": int(k), **_cell(g, seed, model, int(n))}
         for (model, n), g in rows.groupby(["model", "n"], sort=True)
     ]
     table = pd.DataFrame(out, columns=list(SPLIT_TIME_COLUMNS))
