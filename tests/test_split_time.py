@@ -80,6 +80,9 @@ def test_a_difference_on_either_side_of_its_interval():
     text = split_markdown(table)
     assert text.startswith("## Split time")
     assert "beyond their 95 % interval in 1 of the 4" in text and "submicro N = 20 mc" in text
+    largest = table.iloc[1][["mc_diff", "mc_diff_low", "mc_diff_high"]]
+    assert "the largest difference, mc of submicro at N = 20, is " in text
+    assert f"is {largest.iloc[0]:.3g} [{largest.iloc[1]:.3g}, {largest.iloc[2]:.3g}])" in text
     assert "| mma | 20 | 6 | 0.3 [0.3, 0.3] | 6 |" in text
     none = split_markdown(split_table(inside, "eight", 3))
     assert "In none of the 2 model, N and metric cells" in none
@@ -158,3 +161,13 @@ def test_the_table_round_trips_its_schema(tmp_path):
     table = split_table(pd.concat([SPLIT, WHOLE]), "eight", 3)
     path = write_table(table, tmp_path / "split_time.parquet", "split_time", traj="eight", k=3)
     pd.testing.assert_frame_equal(read_table(path, "split_time"), table)
+
+
+def test_the_section_names_the_largest_difference():
+    """Of two differing cells (-0.02 m at N = 100, +0.03 m at N = 20) the sentence quotes the
+    larger in size."""
+    noise = np.array([0.01, -0.01, 0.01, -0.01, 0.01, -0.01])
+    larger = _runs("mma", 20, np.full(6, 0.3), MC, MD, MC + 0.03 + noise, MD)
+    text = split_markdown(split_table(pd.concat([SPLIT, larger]), "eight", 3))
+    assert "in 2 of the 4" in text
+    assert "the largest difference, mc of mma at N = 20, is 0.03 [" in text

@@ -156,11 +156,16 @@ def split_markdown(table: pd.DataFrame) -> str:
         )
     elif found:
         listed = ", ".join(f"{model} N = {n} {m}" for model, n, m in found)
+        indexed = table.set_index(["model", "n"])
+        model, n, m = max(found, key=lambda c: abs(indexed.loc[c[:2], f"{c[2]}_diff"]))
+        row = indexed.loc[(model, n)]
+        largest = _with_interval(*row[[f"{m}_diff", f"{m}_diff_low", f"{m}_diff_high"]])
         verdict = (
             f"The one-group means differ from the all-step means beyond their {pct} interval "
             f"in {len(found)} of the {cells} model, N and metric cells with an interval "
-            f"({listed}): there the steps of a split flock move the eq. 5 means, and a verdict "
-            "on those means can rest on the splits."
+            f"({listed}; the largest difference, {m} of {model} at N = {n}, is {largest}): "
+            "there the steps of a split flock move the eq. 5 means, and a verdict on those "
+            "means can rest on the splits where the difference is large against its tolerance."
         )
     else:
         verdict = (
