@@ -15,7 +15,7 @@ N_RUNS = 10
 RESAMPLES = 300  # bootstrap resamples of every test input (the workflow uses 2000)
 NS = (4, 10, 20)
 TIGHT = 0.01  # the half-width of a run set that decides (values mean +- TIGHT)
-RUN_COLUMNS = ["model", "traj", "n", "run", "k", "mc", "md", "mc_one", "md_one"]
+RUN_COLUMNS = ["model", "traj", "n", "run", "k", "mc", "md", "mc_robot", "md_robot"]
 TIMING_SPREAD = 0.01  # the relative spread of a speed-up given as one number
 
 
@@ -26,9 +26,9 @@ def spaced(mean, spread=TIGHT, n=N_RUNS):
 
 def block(model, n, k=3, traj="eight", **metrics):
     """The per-run rows of ``model`` at N = ``n`` and ``k``: each of ``metrics`` (mc, md,
-    mc_one, md_one) an array of per-run values, all of one length; the others NaN."""
+    mc_robot, md_robot) an array of per-run values, all of one length; the others NaN."""
     (length,) = {len(v) for v in metrics.values()}
-    cols = {c: np.full(length, np.nan) for c in ("mc", "md", "mc_one", "md_one")}
+    cols = {c: np.full(length, np.nan) for c in ("mc", "md", "mc_robot", "md_robot")}
     cols |= {c: np.asarray(v, dtype=float) for c, v in metrics.items()}
     return pd.DataFrame(
         {"model": model, "traj": traj, "n": n, "run": np.arange(length), "k": k, **cols}
@@ -206,14 +206,14 @@ def alternating(mean, spread, n=N_RUNS):
 
 def precision_inputs(own, rival, values=spaced, n_runs=N_RUNS, rivals=("submicro", "mma")):
     """uM-R (GMM)'s M_c and M_d over runs +- ``own`` at N = 4, 10, 20 against one robot of each
-    of ``rivals`` (mc_one, md_one) +- ``rival``, ``values`` making the runs; uM-C (recorded), which
-    has no robot to score, spread far wider and is not looked at."""
+    of ``rivals`` (mc_robot, md_robot) +- ``rival``, ``values`` making the runs; uM-C
+    (recorded), which has no robot to score, spread far wider and is not looked at."""
     blocks = []
     for n in NS:
         own_runs = {m: values(1.0 + i, own, n_runs) for i, m in enumerate(("mc", "md"))}
         blocks.append(block("mmr-gmm", n, **own_runs))
         for r in rivals:
-            one = {f"{m}_one": values(1.0 + i, rival, n_runs) for i, m in enumerate(("mc", "md"))}
+            one = {f"{m}_robot": values(1.0 + i, rival, n_runs) for i, m in enumerate(("mc", "md"))}
             blocks.append(
                 block(r, n, mc=spaced(1.0, 0.001, n_runs), md=spaced(2.0, 0.001, n_runs), **one)
             )

@@ -99,7 +99,7 @@ def every_model_inputs(**kw):
     rng = np.random.default_rng(1)
     spatial = runs["model"].isin(["submicro", "mma"])
     for m in ("mc", "md"):
-        runs[f"{m}_one"] = np.where(spatial, runs[m] + rng.normal(0, 0.01, len(runs)), np.nan)
+        runs[f"{m}_robot"] = np.where(spatial, runs[m] + rng.normal(0, 0.01, len(runs)), np.nan)
     errors = stats.model_errors(runs)
     table3 = {(m, n): float(v) for m, by_n in paper_speedups().items() for n, v in by_n.items()}
     table3 |= {("mma-nokin", n): v / 0.75 for (m, n), v in table3.items() if m == "mma"}
@@ -697,17 +697,17 @@ def test_mmr_is_compared_with_the_widest_robot():
 
 
 def test_precision_needs_one_robot_of_a_rival():
-    """Without the one-robot columns (mc_one, md_one) of sub-uM or uM-A, no case."""
+    """Without the one-robot columns (mc_robot, md_robot) of sub-uM or uM-A, no case."""
     runs = [block("mmr-gmm", n, mc=spaced(1.0, 0.5), md=spaced(1.0, 0.5)) for n in NS]
     runs += [block("mma", n, mc=spaced(1.0), md=spaced(1.0)) for n in NS]
     runs += [block("mmc-recorded", n, md=spaced(1.0)) for n in NS]
     assert verdict(inputs(runs), "mmr-precision") == (
         NOT_AVAILABLE,
-        "needs µM-R (GMM) and one robot of sub-µM or µM-A (mc_one, md_one)",
+        "needs µM-R (GMM) and one robot of sub-µM or µM-A (mc_robot, md_robot)",
     )
     without_columns = inputs(runs)
     without_columns = replace(
-        without_columns, runs=without_columns.runs.drop(columns=["mc_one", "md_one"])
+        without_columns, runs=without_columns.runs.drop(columns=["mc_robot", "md_robot"])
     )
     assert verdict(without_columns, "mmr-precision")[0] == NOT_AVAILABLE
 

@@ -407,11 +407,11 @@ def test_speedup_claims_not_available():
         (
             "mmr-precision",
             [block("mmr-gmm", 4, mc=spaced(1.0, 0.5), md=spaced(1.0, 0.5))],
-            "needs µM-R (GMM) and one robot of sub-µM or µM-A (mc_one, md_one)",
+            "needs µM-R (GMM) and one robot of sub-µM or µM-A (mc_robot, md_robot)",
         ),
         (
             "mmr-precision",
-            [block("mma", 4, mc_one=spaced(1.0), md_one=spaced(1.0))],
+            [block("mma", 4, mc_robot=spaced(1.0), md_robot=spaced(1.0))],
             "no per-run µM-R (GMM) results on M_c",
         ),
         (

@@ -203,10 +203,11 @@ def tidy_table(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def nested(markdown: str) -> str:
-    """A Markdown document made a section of the summary: its title (a leading '# ' line)
-    dropped, and every other heading one level deeper ('## ' -> '### ')."""
+    """A Markdown document (or section) made a section of the summary: its title (a leading
+    '# ' or '## ' line, which the summary's own heading replaces) dropped, and every other
+    heading one level deeper ('## ' -> '### ')."""
     lines = markdown.splitlines()
-    if lines and lines[0].startswith("# "):
+    if lines and (lines[0].startswith("# ") or lines[0].startswith("## ")):
         lines = lines[1:]
     return "\n".join("#" + line if line.startswith("#") else line for line in lines) + "\n"
 
@@ -655,7 +656,7 @@ def _precision(inp: Inputs) -> tuple[Finding, Finding]:
 
     Eq. 14 scores µM-R's one central robot; the rivals' per-run values average N robots and
     spread less for that alone. So µM-R is compared with the same score of one robot of sub-µM
-    and of µM-A (columns mc_one, md_one of the per-run summaries; µM-C has no robot to score):
+    and of µM-A (columns mc_robot, md_robot of the per-run summaries; µM-C has no robot to score):
     what is left is the randomisation of its neighbourhood, the cause the paper names.
     Direction: the std ratio's bootstrap interval above 1 against the widest rival, in most
     (N, metric) cases; magnitude ('significant'): a one-sided F-test p < alpha there.
@@ -667,7 +668,7 @@ def _precision(inp: Inputs) -> tuple[Finding, Finding]:
         their = {}
         for r in rivals:
             try:
-                their[r] = _run_values(inp, r, f"{metric}_one")
+                their[r] = _run_values(inp, r, f"{metric}_robot")
             except (Missing, KeyError):
                 continue
         for n, x in own.items():
@@ -689,7 +690,7 @@ def _precision(inp: Inputs) -> tuple[Finding, Finding]:
                 f"F-test p = {_fmt(p_f)}"
             )
     if not shown:
-        raise Missing("needs µM-R (GMM) and one robot of sub-µM or µM-A (mc_one, md_one)")
+        raise Missing("needs µM-R (GMM) and one robot of sub-µM or µM-A (mc_robot, md_robot)")
     text = "; ".join(shown)
     direction = Finding(
         _most(direction_flags),

@@ -33,6 +33,7 @@ rule summary:
         paper_claims=PAPER_STATS.format("claims"),
         paper_md=PAPER_MD,
         why=os.path.join(workflow.basedir, "docs", "why-models-miss.md"),
+        split_time="results/stats/split_time.parquet",
     output:
         report(
             "results/summary.md",

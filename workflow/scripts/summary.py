@@ -11,6 +11,7 @@ from flockpipe.causes import claim_causes, conclusions_markdown
 from flockpipe.costmap import summary_section
 from flockpipe.io import read_table
 from flockpipe.jobs import job
+from flockpipe.split_time import split_markdown
 from flockpipe.summary import Inputs, build_summary, nested
 
 sm = snakemake  # noqa: F821
@@ -43,6 +44,7 @@ with job(sm.log[0]):
         sections={
             "The paper's numbers beside ours": nested(Path(sm.input.paper_md).read_text()),
             "Why our numbers differ": conclusions_markdown(why),
+            "Split time": nested(split_markdown(read_table(sm.input.split_time, "split_time"))),
         },
         causes=claim_causes(why),
         extra_tables={
