@@ -15,6 +15,7 @@ each variant below, each changing ONE decision:
 - ``population: all N - 1``: the same trajectories, every pair of the flock;
 - ``noise-free sensing``: uM-A re-run from the same placements with the aggregated sensor's range
   and bearing sigmas 0 (the motor coefficient kept);
+- ``sensing sigmas x 0.5``: the same with both sigmas halved (a second level of the same decision);
 - ``k_nav = 0``: uM-A re-run with velocity feed-forward only (no navigational feedback, so a
   looser flock; docs/scenario.md, Controller).
 
@@ -33,7 +34,14 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from ablation_common import interval, recorded_poses, recorded_seed, rerun_mma, run_scenario
+from ablation_common import (
+    interval,
+    recorded_poses,
+    recorded_seed,
+    rerun_mma,
+    run_scenario,
+    with_interval,
+)
 from scipy.stats import spearmanr
 
 from flockpipe.calibration.transitions import TRANSITIONS, transition_counts
@@ -111,6 +119,12 @@ def probabilities(counts, returns, ix):
     return np.array(p + back)
 
 
+def quieter(scen, factor: float):
+    """The scenario with the aggregated sensor's range and bearing sigmas times ``factor``."""
+    se = scen.sensing
+    return scen.with_(range_noise=factor * se.range_noise, bearing_noise=factor * se.bearing_noise)
+
+
 def variant_poses(results, scen, n, runs, seed):
     """The poses each variant counts on: the run's trajectories, and the re-runs."""
     recorded = recorded_poses(results, "mma", n)
@@ -121,10 +135,8 @@ def variant_poses(results, scen, n, runs, seed):
         "default": (recorded, "nearest"),
         "population: within R_S": (recorded, "range"),
         "population: all N - 1": (recorded, "all"),
-        "noise-free sensing": (
-            rerun_mma(scen.with_(range_noise=0.0, bearing_noise=0.0), n, runs, seed),
-            "nearest",
-        ),
+        "noise-free sensing": (rerun_mma(quieter(scen, 0.0), n, runs, seed), "nearest"),
+        "sensing sigmas x 0.5": (rerun_mma(quieter(scen, 0.5), n, runs, seed), "nearest"),
         "k_nav = 0": (rerun_mma(scen.with_(k_nav=0.0), n, runs, seed), "nearest"),
     }
 
@@ -150,7 +162,8 @@ def variant_rows(name, n, per_run, n_resamples, seed) -> list[dict]:
     low, high = interval((runs,), lambda ix: probabilities(counts, returns, ix), n_resamples, seed)
 
     def ratio(ix):  # runs paired: the variants start from the default's placements
-        return (probabilities(counts, returns, ix) / probabilities(*base, ix))[:4]
+        with np.errstate(invalid="ignore", divide="ignore"):  # a zone never left: NaN
+            return (probabilities(counts, returns, ix) / probabilities(*base, ix))[:4]
 
     r_low, r_high = interval((runs,), ratio, n_resamples, seed)
     occ = ", ".join(f"{v:.3g}" for v in occupancy.mean(axis=0))
@@ -209,11 +222,55 @@ def main() -> None:
         for name in variants:
             rows += variant_rows(name, n, per_run, a.resamples, a.seed)
     out = pd.DataFrame(rows)
-    print(markdown_table(out))
+    print(f"95 % percentile intervals, {a.resamples} resamples over runs, seed {a.seed}\n")
+    print(compact_tables(out))
     print(trend_table(per_run, a.n, a.resamples, a.seed))
-    if a.out is not None:
+    if a.out is not None:  # every column, for the record
         a.out.mkdir(parents=True, exist_ok=True)
         out.to_csv(a.out / "table1_ablations.csv", index=False)
+
+
+def cell(row, column: str) -> str:
+    """``value [low, high]`` of ``column`` in a row of :func:`variant_rows`."""
+    return with_interval(row[column], row[f"{column} low"], row[f"{column} high"])
+
+
+def compact_tables(out: pd.DataFrame) -> str:
+    """Three Markdown tables: p with its interval and the paper's; each variant's p over the
+    default's (runs paired); the border returns and zone counts of each variant."""
+    out = out.assign(
+        **{"p low": out["low"], "p high": out["high"]},
+        transition=pd.Categorical(out["transition"], categories=list(TRANSITIONS), ordered=True),
+    )
+    key = ["transition", "N"]
+    p = out.assign(cell=out.apply(cell, axis=1, column="p")).pivot(
+        index=key, columns="variant", values="cell"
+    )
+    p["paper"] = out.groupby(key)["paper"].first()
+    p["default / paper"] = (
+        out[out["variant"] == "default"].set_index(key).apply(cell, axis=1, column="ours/paper")
+    )
+    ratio = out.assign(cell=out.apply(cell, axis=1, column="vs default")).pivot(
+        index=key, columns="variant", values="cell"
+    )
+    first = out[out["transition"] == TRANSITIONS[0]]
+    flicker = first.assign(
+        rfr=first.apply(cell, axis=1, column="return R-F-R"),
+        afa=first.apply(cell, axis=1, column="return A-F-A"),
+    )[["variant", "N", "rfr", "afa", "N_R, N_F, N_A"]].rename(
+        columns={"rfr": "R-F then back to R", "afa": "A-F then back to A"}
+    )
+    order = list(dict.fromkeys(out["variant"]))
+    return "\n".join(
+        [
+            "p_X-Y per variant:\n",
+            markdown_table(p[[*order, "paper", "default / paper"]].reset_index()),
+            "variant / default (paired over runs):\n",
+            markdown_table(ratio[order[1:]].reset_index()),
+            "fraction of transitions undone at the next step, population's zone counts:\n",
+            markdown_table(flicker),
+        ]
+    )
 
 
 def trend_table(per_run, ns, n_resamples, seed) -> str:
