@@ -33,11 +33,13 @@ def merged(base: dict, overlay: dict) -> dict:
 def run_scenario(results: Path, overlays=(), traj: str = PAPER_TRAJ) -> Scenario:
     """The scenario of the run in ``results``: config/config.yaml, then each of ``overlays``
     (the run's --configfile, e.g. config/test.yaml), with the run's motor table (uM-A's
-    coefficient and aggregated sensor sigmas, Section 3.2) applied."""
+    coefficient and aggregated sensor sigmas, Section 3.2) applied when ``mma.calibrate``."""
     cfg = yaml.safe_load(CONFIG.read_text())
     for path in overlays:
         cfg = merged(cfg, yaml.safe_load(Path(path).read_text()))
     scen = Scenario.from_config(cfg, traj=traj)
+    if not cfg["mma"]["calibrate"]:
+        return scen
     return calibrated_scenario(scen, results / "calibration" / "motor.parquet", "ablation")
 
 

@@ -1,6 +1,6 @@
 """Section 3.2's kinematics test: effect size, its interval and the power of 20 runs, per N.
 
-    python benchmarks/ablations/kinematics_power.py [--results results] [--resamples 10000]
+    python benchmarks/ablations/kinematics_power.py [--results results] [--resamples 2000]
         [--power-draws 2000] [--seed 2023] [--alpha 0.05]
 
 Reads the run's per-run eq. 5 means (``summary/mma.runs.parquet``, ``summary/mma-nokin``),
@@ -70,7 +70,7 @@ def per_run_mc(table: pd.DataFrame, traj: str, n: int, k: int) -> np.ndarray:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--results", type=Path, default=Path("results"))
-    ap.add_argument("--resamples", type=int, default=10000)
+    ap.add_argument("--resamples", type=int, default=2000)
     ap.add_argument("--power-draws", type=int, default=2000)
     ap.add_argument("--seed", type=int, default=2023)
     ap.add_argument("--alpha", type=float, default=0.05)

@@ -178,19 +178,18 @@ def main() -> None:
     rows = []
     for name, (vns, source, change, v_fixed) in variants.items():
         resp = [source[n][0] for n in vns]
-        speeds = [source[n][1] for n in vns]
+        speeds = [source[n][1] if v_fixed is None else 0 * source[n][1] + v_fixed for n in vns]
         fit_opts = {**opts, **change}
         gamma0 = fit_opts.pop("gamma0")
-        speed = float(np.concatenate(speeds).mean()) if v_fixed is None else v_fixed
+        speed = float(np.concatenate(speeds).mean())
         fit = fit_gamma(resp, speed, scen, k, gamma0, **fit_opts)
         gamma = fit[list(GAMMA_NAMES)].to_numpy()[0]
         if name == "default":
             np.testing.assert_allclose(gamma, table2[list(GAMMA_NAMES)].to_numpy()[0], atol=1e-9)
             best = gamma
         row = {"variant": name, "N_i": str(vns), "V [m/s]": speed}
-        if a.skip_bootstrap or v_fixed is not None:
-            bounds = None
-        else:
+        bounds = None
+        if not a.skip_bootstrap:
             bounds = gamma_bootstrap(
                 resp, speeds, scen, k, gamma0, n_resamples=a.resamples, seed=a.seed, **fit_opts
             )

@@ -286,13 +286,10 @@ def trend_table(per_run, ns, n_resamples, seed) -> str:
 
         samples = tuple(np.arange(per_run[(name, n)][0].shape[0]) for n in big)
         low, high = interval(samples, rho, n_resamples, seed, paired=False)
-        rows.append(
-            {"variant": name, "N": str(big), "rho p_A-F": rho(*samples), "low": low, "high": high}
-        )
+        value = with_interval(rho(*samples), float(low), float(high))
+        rows.append({"variant": name, "N": str(big), "rho p_A-F [interval]": value})
     paper = spearmanr(big, [PAPER_TABLE1[n][3] for n in big]).statistic
-    rows.append(
-        {"variant": "paper", "N": str(big), "rho p_A-F": paper, "low": np.nan, "high": np.nan}
-    )
+    rows.append({"variant": "paper", "N": str(big), "rho p_A-F [interval]": f"{paper:.3g}"})
     return markdown_table(pd.DataFrame(rows))
 
 
