@@ -1,4 +1,4 @@
-"""Shared helpers of the calibration side studies (Table 1, Table 2, Section 3.2) of docs/why-models-miss.md.
+"""Shared helpers of the calibration side studies (Table 1, Table 2, Section 3.2).
 
 Every interval of ``benchmarks/ablations`` is a percentile interval of scipy.stats.bootstrap over
 runs, with a stated number of resamples and a seeded ``numpy.random.default_rng``.
