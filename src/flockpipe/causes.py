@@ -20,6 +20,8 @@ EXPLAINED_BY: dict[str, tuple[str, ...]] = {
         "uM-C (recorded) falls short of uM-A at N = 100",
     ),
     "geometric-similar": ("uM-C (geometric) gives the same M_d at N = 40 and 100",),
+    "table1-trends": ("Table 1: p_A-F rises with N where the paper's falls",),
+    "kinematics-significant": ("Section 3.2: the kinematics p-values at N = 20 and 100",),
 }
 """Per claim, the titles of the sections of :data:`WHY_DOC` that explain its miss."""
 
