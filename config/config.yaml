@@ -106,7 +106,7 @@ analysis:
   tolerance:
     mc: 0.05
     md: 0.1
-  speedup_repeat: 1
+  speedup_repeat: 5
   speedup_min_time: 2.0
   speedup_max_steps: 2400
   snapshot_n_robots: 20

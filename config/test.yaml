@@ -40,8 +40,8 @@ mmr:
     d0: 0.5
     noise: 0.2
 
-# Table 3 and the GIFs at test size: timed runs repeated for 0.05 s instead of 2 s (nine
-# measure_speedups jobs, each alone on the machine), ten GIF frames instead of sixty.
+# Table 3 and the GIFs at test size: timed runs (at least 5) repeated for 0.05 s instead of 2 s
+# (nine measure_speedups jobs, each alone on the machine), ten GIF frames instead of sixty.
 analysis:
   speedup_min_time: 0.05
   gif_frames: 10

@@ -83,7 +83,8 @@ def test_time_one_run_times_the_run_not_the_setup():
     def run(prepared, n_runs, seed):
         assert n_runs == 1
 
-    warm, wall, cpu = time_one_run((setup, run), SCEN, 7, 0, repeat=5, record_traj=False)
-    assert wall < 0.05 and cpu < 0.05
+    warm, walls, cpus = time_one_run((setup, run), SCEN, 7, 0, repeat=5, record_traj=False)
+    assert len(walls) == len(cpus) == 5
+    assert max(walls) < 0.05 and max(cpus) < 0.05
     assert warm >= 0.2
     assert calls == [(5, 7, {"record_traj": False}), (SCEN.n_steps, 7, {"record_traj": False})]

@@ -1,6 +1,7 @@
 """Mann-Whitney tests, model errors and speed-ups on synthetic samples with known answers."""
 
 import math
+import time
 import warnings
 
 import numpy as np
@@ -9,7 +10,21 @@ import pytest
 from synthetic_runs import per_run_table
 
 from flockpipe import stats
-from flockpipe.speedups import paper_speedup, speedup, speedup_table, time_one_run
+from flockpipe.io import read_table, write_table
+from flockpipe.speedups import (
+    SPEEDUP_COLUMNS,
+    Timing,
+    interval_in_range,
+    interval_side,
+    kinematics_saving,
+    kinematics_saving_of,
+    paper_speedup,
+    speedup,
+    speedup_row,
+    speedup_table,
+    spread_cells,
+    time_one_run,
+)
 
 
 def test_identical_samples_give_a_large_p():
@@ -100,9 +115,9 @@ class FakeScenario:
         return FakeScenario(n_steps)
 
 
-def test_time_one_run_warms_up_then_repeats_until_min_time():
+def test_time_one_run_warms_up_then_keeps_every_repeat():
     """A warm-up run of warmup_steps, then runs with fresh seeds of one setup of the full
-    scenario, the options going to the setup."""
+    scenario, the options going to the setup; every timed run's wall and CPU seconds kept."""
     calls = []
 
     def setup(scen, n, **opts):
@@ -110,35 +125,137 @@ def test_time_one_run_warms_up_then_repeats_until_min_time():
 
     def run(prepared, runs, seed):
         calls.append((prepared, runs, seed))
+        time.sleep(0.01 * (seed - 7))  # the timed runs sleep 10, 20 and 30 ms
 
-    warm, best, cpu = time_one_run(
-        (setup, run), FakeScenario(), 4, 7, repeat=3, warmup_steps=5, flag=1
-    )
+    timing = time_one_run((setup, run), FakeScenario(), 4, 7, repeat=3, warmup_steps=5, flag=1)
     assert [c[0][0] for c in calls] == [5, 2400, 2400, 2400]
     assert [c[2] for c in calls] == [7, 8, 9, 10]
     assert all(c[0][1:] == (4, {"flag": 1}) and c[1] == 1 for c in calls)
-    assert warm >= 0 and best >= 0 and cpu >= 0
+    warm, walls, cpus = timing  # unpacks as (warm-up s, wall s of each run, CPU s of each run)
+    assert warm >= 0 and len(walls) == len(cpus) == 3
+    for wall, slept in zip(walls, (0.01, 0.02, 0.03), strict=True):
+        assert slept <= wall < slept + 0.1  # in the order they ran
+    assert max(cpus) < 0.005  # sleeping costs no CPU: the CPU clock, not the wall clock
     calls.clear()
-    time_one_run((setup, run), FakeScenario(), 4, 7, repeat=1, min_time=10.0, max_repeat=6)
-    assert len(calls) == 1 + 6  # fast runs repeat up to max_repeat while under min_time
+    timing = time_one_run((setup, run), FakeScenario(), 4, 7, repeat=1, min_time=10.0, max_repeat=6)
+    assert len(calls) == 1 + 6  # runs repeat up to max_repeat while under min_time
+    assert len(timing.wall_s) == len(timing.cpu_s) == 6  # and each of them is kept
 
 
-def test_speedup_table_has_ours_and_the_papers_side_by_side():
-    df = pd.DataFrame(
-        {
-            "model": ["mma", "mma", "meanfield"],
-            "n": [4, 10, 4],
-            "steps": 2400,
-            "warmup_s": 0.1,
-            "wall_s": [0.6, 1.2, 0.01],
-            "speedup": [200.0, 100.0, 12000.0],
-            "paper_speedup": [200.0, 67.0, np.nan],
-        }
-    )
-    tab = speedup_table(df)
+def test_speedup_row_reports_the_median_and_range_of_the_repeats():
+    timing = Timing(0.3, wall_s=(1.1, 2.5, 4.2, 3.9), cpu_s=(1.0, 2.0, 4.0, 3.0))
+    row = speedup_row("mma", 20, 2400, 0.05, timing)  # 120 s simulated: x 120, 60, 30, 40
+    assert row["speedup"] == pytest.approx(50.0)  # median of the speed-ups, not of the seconds
+    assert (row["speedup_lo"], row["speedup_hi"]) == pytest.approx((30.0, 120.0))
+    assert row["repeats"] == 4 and row["cpu_s"] == 2.5 and row["wall_s"] == pytest.approx(3.2)
+    assert row["cpu_repeats_s"] == [1.0, 2.0, 4.0, 3.0]
+    assert row["wall_repeats_s"] == [1.1, 2.5, 4.2, 3.9]
+    assert row["paper_speedup"] == 26 and row["warmup_s"] == 0.3
+    assert list(row) == list(SPEEDUP_COLUMNS)
+
+
+def speedup_rows():
+    rows = [
+        ("mma", 4, (0.5, 0.6, 0.7)),
+        ("mma", 10, (1.1, 1.2, 1.3)),
+        ("meanfield", 4, (0.01, 0.01)),
+    ]
+    return pd.DataFrame([speedup_row(m, n, 2400, 0.05, Timing(0.1, t, t)) for m, n, t in rows])
+
+
+def test_speedups_rows_round_trip_with_their_repeats(tmp_path):
+    df = speedup_rows()
+    write_table(df, tmp_path / "s.parquet", "speedups")
+    back = read_table(tmp_path / "s.parquet", "speedups")
+    assert list(back["cpu_repeats_s"][1]) == [1.1, 1.2, 1.3]
+    assert list(back["repeats"]) == [3, 3, 2]
+
+
+def test_speedup_table_has_ours_with_its_range_and_the_papers_side_by_side():
+    tab = speedup_table(speedup_rows())
     assert list(tab["N"]) == [4, 10]
-    assert tab.loc[0, "mma"] == 200 and tab.loc[1, "mma (paper)"] == 67
+    assert tab.loc[0, "mma"] == pytest.approx(120 / 0.6) and tab.loc[1, "mma (paper)"] == 67
+    assert tab.loc[0, "mma lo"] == pytest.approx(120 / 0.7)
+    assert tab.loc[0, "mma hi"] == pytest.approx(120 / 0.5)
+    assert tab.loc[1, "mma repeats"] == 3 and tab.loc[0, "meanfield repeats"] == 2
     assert tab.loc[0, "meanfield"] == 12000 and np.isnan(tab.loc[1, "meanfield"])
+
+
+def test_spread_cells_write_median_range_count_and_paper():
+    cells = spread_cells(speedup_rows())
+    assert list(cells.columns) == ["N", "mma", "meanfield"]
+    assert cells.loc[0, "mma"] == "x 200 (171.4–240, 3 runs; paper x 200)"
+    assert cells.loc[0, "meanfield"] == "x 12,000 (12,000–12,000, 2 runs)"  # no paper value
+    assert cells.loc[1, "meanfield"] == "–"  # not timed at N = 10
+
+
+# --- the kinematics saving (Section 3.2) with its bootstrap interval over repeats ------------
+
+
+def noisy(centre, spread, size, seed):
+    return centre * (1 + spread * np.random.default_rng(seed).uniform(-1, 1, size))
+
+
+def test_kinematics_saving_is_one_minus_the_ratio_of_medians_and_its_mean_over_n():
+    per_n, mean = kinematics_saving(
+        {4: [1.0, 1.0, 5.0], 10: [2.0, 2.0]}, {4: [0.8, 0.8, 0.1], 10: [1.0, 1.0], 20: [1.0]}
+    )
+    assert list(per_n["n"]) == [4, 10]  # only the N both were timed at
+    assert per_n["saving"].tolist() == pytest.approx([0.2, 0.5])  # medians: one outlier ignored
+    assert per_n["repeats_kin"].tolist() == [3, 2]
+    assert mean[0] == pytest.approx(0.35)
+    assert per_n.loc[1, "saving_lo"] == per_n.loc[1, "saving_hi"] == pytest.approx(0.5)
+
+
+def test_kinematics_saving_interval_is_seeded_and_needs_two_repeats():
+    kin = {n: noisy(1.0, 0.2, 9, n) for n in (4, 10)}
+    nokin = {n: noisy(0.75, 0.2, 9, n + 1) for n in (4, 10)}
+    a = kinematics_saving(kin, nokin, n_resamples=999, seed=3)
+    b = kinematics_saving(kin, nokin, n_resamples=999, seed=3)
+    c = kinematics_saving(kin, nokin, n_resamples=999, seed=4)
+    assert a[1] == b[1] and a[1] != c[1]
+    assert a[1][1] <= a[1][0] <= a[1][2]
+    one = kinematics_saving({4: [1.0]}, {4: [0.7, 0.8]})[1]
+    assert one[0] == pytest.approx(0.25) and np.isnan(one[1]) and np.isnan(one[2])
+
+
+@pytest.mark.parametrize(
+    "nokin, spread, side, in_range",
+    [
+        (0.75, 0.01, "above", "inside"),  # a saving of ~25 %, timed precisely
+        (1.0, 0.01, "below", "below"),  # no saving
+        (0.5, 0.01, "above", "above"),  # twice as fast: a saving of ~50 %
+        (0.85, 0.4, "straddles", "undecided"),  # ~15 % but noisy: undecided at these runs
+    ],
+)
+def test_kinematics_saving_interval_against_a_threshold(nokin, spread, side, in_range):
+    kin = {n: noisy(1.0, spread, 10, n) for n in (4, 10, 20)}
+    slow = {n: noisy(nokin, spread, 10, n + 100) for n in (4, 10, 20)}
+    _, (point, lo, hi) = kinematics_saving(kin, slow, n_resamples=1999, seed=0)
+    assert lo <= point <= hi
+    assert interval_side(lo, hi, 0.15) == side
+    assert interval_in_range(lo, hi, 0.15, 0.35) == in_range
+
+
+def test_kinematics_saving_of_reads_the_repeats_of_a_speedups_table():
+    rows = [
+        speedup_row(m, n, 2400, 0.05, Timing(0.1, t, t))
+        for m, t in (("mma", (1.0, 1.1, 0.9)), ("mma-nokin", (0.8, 0.7, 0.9)), ("submicro", (9.0,)))
+        for n in (4, 10)
+    ]
+    per_n, mean = kinematics_saving_of(pd.DataFrame(rows), n_resamples=999)
+    assert per_n["saving"].tolist() == pytest.approx([0.2, 0.2])
+    assert mean[0] == pytest.approx(0.2) and mean[1] < 0.2 < mean[2]
+
+
+def test_intervals_against_a_threshold_and_a_range():
+    assert interval_side(0.2, 0.3, 0.25) == "straddles"
+    assert interval_side(np.nan, np.nan, 0.25) == "straddles"
+    assert interval_in_range(0.16, 0.34, 0.15, 0.35) == "inside"
+    assert interval_in_range(0.1, 0.2, 0.15, 0.35) == "undecided"
+    assert interval_in_range(0.3, 0.4, 0.15, 0.35) == "undecided"
+    assert interval_in_range(0.0, 0.1, 0.15, 0.35) == "below"
+    assert interval_in_range(0.4, 0.5, 0.15, 0.35) == "above"
 
 
 # --- mann_whitney: missing values, single runs and constant samples --------------------------

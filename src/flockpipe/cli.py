@@ -530,7 +530,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     scen, _ = _motor_calibration(args, scen, "flockpipe bench")
     opts = _model_kwargs(args, scen, stages.setup)
     # at least --repeat runs and at least one second of runs (microsecond models: thousands)
-    warm, best, _ = time_one_run(
+    warm, walls, _ = time_one_run(
         stages,
         scen,
         args.n,
@@ -541,6 +541,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         record_traj=False,
         **opts,
     )
+    best = min(walls)
     print(f"model: {args.model}  N: {args.n}  steps: {scen.n_steps}  threads: 1")
     print(f"warm-up run (5 steps, includes JIT compilation): {warm:.3f} s")
     print(f"wall per run (best run, JIT excluded): {best:.6f} s")

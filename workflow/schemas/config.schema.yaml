@@ -269,7 +269,7 @@ properties:
         properties:
           mc: {type: number, exclusiveMinimum: 0, default: 0.05, description: "Tolerance on M_c [m]: a third of the ideal-range half-width eps."}
           md: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1, description: "Tolerance on M_d [-]: a tenth of its range."}
-      speedup_repeat: {type: integer, minimum: 1, default: 1, description: "Least number of timed runs per model and N in measure_speedups; the fastest is kept (Table 3)."}
+      speedup_repeat: {type: integer, minimum: 1, default: 5, description: "Least number of timed runs per model and N in measure_speedups; every run is kept, Table 3 reports their median speed-up and range."}
       speedup_max_steps: {type: integer, minimum: 10, default: 2400, description: "A timed run simulates min(this, experiment.n_steps) steps and its speed-up is (steps x T) / wall; 2400 is the paper's full 120 s run, fewer shortens measure_speedups (sub-uM at N = 100) at equal cost per step."}
       speedup_min_time: {type: number, minimum: 0, default: 2.0, description: "Timed runs are repeated (at most 100) until they took this long together [s], so millisecond runs are timed reliably."}
       snapshot_n_robots: {type: integer, minimum: 2, default: 20, description: "N of the snapshots of Figures 2 and 3 (the closest of experiment.n_robots is used)."}

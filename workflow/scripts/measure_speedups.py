@@ -1,4 +1,5 @@
-"""Table 3: time one run of one model at every N on one thread (JIT excluded, CPU seconds)."""
+"""Table 3: time runs of one model at every N on one thread (JIT excluded, CPU seconds), every
+repeat kept; the row reports the median speed-up and the range of the repeats."""
 
 import pandas as pd
 
@@ -7,7 +8,7 @@ from flockpipe.io import write_table
 from flockpipe.jobs import job
 from flockpipe.models.loader import model_stages
 from flockpipe.scenario import Scenario
-from flockpipe.speedups import SPEEDUP_COLUMNS, paper_speedup, speedup, time_one_run
+from flockpipe.speedups import SPEEDUP_COLUMNS, speedup_row, time_one_run
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0], threads=1) as log:
@@ -17,7 +18,7 @@ with job(sm.log[0], threads=1) as log:
     stages = model_stages(model)
     rows = []
     for n, call in sm.params.calls.items():
-        warm, wall, cpu = time_one_run(
+        timing = time_one_run(
             stages,
             scen,
             int(n),
@@ -28,25 +29,19 @@ with job(sm.log[0], threads=1) as log:
             **call["options"],
             **model_inputs(scen, int(n), **call["inputs"]),  # read before the timing
         )
-        rows.append(
-            {
-                "model": model,
-                "n": int(n),
-                "steps": scen.n_steps,
-                "warmup_s": warm,
-                "wall_s": wall,
-                "cpu_s": cpu,
-                "speedup": speedup(cpu, scen.n_steps, scen.dt),
-                "paper_speedup": paper_speedup(model, int(n)),
-            }
-        )
+        rows.append(speedup_row(model, int(n), scen.n_steps, scen.dt, timing))
+        r = rows[-1]
         log.info(
-            "%s N=%s: %.4f s wall, %.4f s CPU per run, speed-up %.3g (CPU)",
+            "%s N=%s: %d runs, median %.4f s wall, %.4f s CPU per run, speed-up %.3g "
+            "(CPU; repeats %.3g-%.3g)",
             model,
             n,
-            wall,
-            cpu,
-            rows[-1]["speedup"],
+            r["repeats"],
+            r["wall_s"],
+            r["cpu_s"],
+            r["speedup"],
+            r["speedup_lo"],
+            r["speedup_hi"],
         )
     table = pd.DataFrame(rows, columns=list(SPEEDUP_COLUMNS))
     write_table(

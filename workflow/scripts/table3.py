@@ -1,11 +1,13 @@
-"""Table 3: every model's speed-ups as one table, in CSV and Markdown beside the paper's."""
+"""Table 3: every model's speed-ups as one table, in CSV and Markdown beside the paper's, each
+the median over repeated runs with the range of the repeats."""
 
 import pandas as pd
 
 from flockpipe.io import read_table, write_table
 from flockpipe.jobs import job
-from flockpipe.speedups import SPEEDUP_COLUMNS, speedup_table
-from flockpipe.summary import table3_markdown
+from flockpipe.registry import label
+from flockpipe.speedups import SPEEDUP_COLUMNS, speedup_table, spread_cells
+from flockpipe.summary import markdown_table
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0]):
@@ -17,8 +19,11 @@ with job(sm.log[0]):
     )
     write_table(table, sm.output.speedups, "speedups", threads=1, jit="excluded (warm-up run)")
     speedup_table(table).to_csv(sm.output.csv, index=False)
+    cells = spread_cells(table) if len(table) else pd.DataFrame()
     with open(sm.output.md, "w") as fh:
         fh.write(
             "Table 3: speed-ups (simulated 120 s / CPU s of one run, one thread, JIT "
-            "excluded); the paper's values in parentheses.\n\n" + table3_markdown(table)
+            "excluded): the median over the timed runs, the least and the largest in "
+            "parentheses with their count, and the paper's value.\n\n"
+            + markdown_table(cells.rename(columns=lambda c: c if c == "N" else label(c)))
         )
