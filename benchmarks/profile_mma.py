@@ -5,7 +5,8 @@ robots as the kernel takes them: ``neighbours`` (neighbours within R_w with thei
 the k nearest: Verlet lists below CELL_LIST_MIN_N, the cell list above), ``metrics`` (+ M_c,k,
 M_d,k of eqs. 3-4), ``noise`` (+ the block's normal draws, two per reading), ``terms`` (+ the
 vectorised pass of noisy readings and flocking terms, eq. 2), ``controller`` (+ each robot's sum
-of its terms, one rotation into the body frame, wheel speeds and the differential-drive arc).
+of its terms, one rotation into the body frame, wheel speeds and the differential-drive arc;
+without kinematics, ``kin=False``, the holonomic move of uM-A without kinematics instead).
 The difference between consecutive stages is the cost of the stage added.
 """
 
@@ -40,10 +41,11 @@ STAGES = ("neighbours", "metrics", "noise", "terms", "controller")
 
 
 @functools.cache
-def _replay(level: int):
+def _replay(level: int, kin: bool = True):
     """The step replayed up to stage ``level``, compiled for that stage: the level is a
     constant of the compiled code (as a runtime flag it would leave every stage's code in the
-    loop, and the full replay of a 100-robot run would take 30 % longer than the run itself)."""
+    loop, and the full replay of a 100-robot run would take 30 % longer than the run itself);
+    so is ``kin``, the move with (differential drive) or without kinematics (holonomic)."""
 
     ref = (0.1, 0.1, 0.0, 0.0)  # a reference state (v_ref, p_ref) of the figure eight's size
 
@@ -91,7 +93,7 @@ def _replay(level: int):
                     _flocking_terms(dxs, dys, nrm, count, prm, tx, ty)
                 if level >= 4:
                     move_block(
-                        i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, True, ref, prm,
+                        i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, kin, ref, prm,
                         nx, ny, nth, ncth, nsth,
                     )  # fmt: skip
                     sink += nx[i0] + ny[i0] + nth[i0] + ncth[i0] + nsth[i0]
@@ -102,10 +104,12 @@ def _replay(level: int):
     return replay
 
 
-def stage_times(scenario: Scenario, poses: np.ndarray, use_cells: bool, repeat: int = 3):
+def stage_times(
+    scenario: Scenario, poses: np.ndarray, use_cells: bool, repeat: int = 3, kin: bool = True
+):
     """Best seconds of each cumulative stage on recorded poses (S+1, N, 3) of one run (their
     headings' cosines and sines computed beforehand, as the kernel keeps them), over
-    ``repeat`` rounds of all stages."""
+    ``repeat`` rounds of all stages; ``kin``: the move with kinematics (uM-A) or without."""
     frames = poses.transpose(0, 2, 1)
     frames = np.ascontiguousarray(
         np.concatenate([frames, np.cos(frames[:, 2:3]), np.sin(frames[:, 2:3])], axis=1)
@@ -114,13 +118,13 @@ def stage_times(scenario: Scenario, poses: np.ndarray, use_cells: bool, repeat: 
     fixed = (scenario.sensing.range**2, scenario.eps, kernel_params(scenario))
     state = kernel_states(1, "profile", n_runs=1)[0].copy()
     for level in range(len(STAGES)):  # compile every stage's replay before timing any
-        _replay(level)(frames[:2], use_cells, ks, state, *fixed)
+        _replay(level, kin)(frames[:2], use_cells, ks, state, *fixed)
     # rounds outside, stages inside: the machine's speed drifts over seconds, and a slow spell
     # then costs every stage of a round alike instead of one stage all its repeats
     out = dict.fromkeys(STAGES, math.inf)
     for _ in range(repeat):
         for level, name in enumerate(STAGES):
             t0 = time.perf_counter()
-            _replay(level)(frames, use_cells, ks, state, *fixed)
+            _replay(level, kin)(frames, use_cells, ks, state, *fixed)
             out[name] = min(out[name], time.perf_counter() - t0)
     return out
