@@ -104,12 +104,10 @@ def _replay(level: int, kin: bool = True):
     return replay
 
 
-def stage_times(
-    scenario: Scenario, poses: np.ndarray, use_cells: bool, repeat: int = 3, kin: bool = True
-):
-    """Best seconds of each cumulative stage on recorded poses (S+1, N, 3) of one run (their
-    headings' cosines and sines computed beforehand, as the kernel keeps them), over
-    ``repeat`` rounds of all stages; ``kin``: the move with kinematics (uM-A) or without."""
+def replayer(scenario: Scenario, poses: np.ndarray, use_cells: bool):
+    """A function ``(level, kin) -> CPU seconds`` of one replay of the step up to stage
+    ``level`` on recorded poses (S+1, N, 3) of one run (their headings' cosines and sines
+    computed beforehand, as the kernel keeps them), compiled before it is first timed."""
     frames = poses.transpose(0, 2, 1)
     frames = np.ascontiguousarray(
         np.concatenate([frames, np.cos(frames[:, 2:3]), np.sin(frames[:, 2:3])], axis=1)
@@ -117,14 +115,28 @@ def stage_times(
     ks = np.asarray(scenario.ks, dtype=np.int64)
     fixed = (scenario.sensing.range**2, scenario.eps, kernel_params(scenario))
     state = kernel_states(1, "profile", n_runs=1)[0].copy()
-    for level in range(len(STAGES)):  # compile every stage's replay before timing any
-        _replay(level, kin)(frames[:2], use_cells, ks, state, *fixed)
+
+    def replay(level: int, kin: bool = True) -> float:
+        step = _replay(level, kin)
+        step(frames[:2], use_cells, ks, state, *fixed)  # compiled (once), then timed
+        t0 = time.process_time()
+        step(frames, use_cells, ks, state, *fixed)
+        return time.process_time() - t0
+
+    return replay
+
+
+def stage_times(
+    scenario: Scenario, poses: np.ndarray, use_cells: bool, repeat: int = 3, kin: bool = True
+):
+    """Best CPU seconds of each cumulative stage on recorded poses (S+1, N, 3) of one run
+    (:func:`replayer`), over ``repeat`` rounds of all stages; ``kin``: the move with
+    kinematics (uM-A) or without."""
+    replay = replayer(scenario, poses, use_cells)
     # rounds outside, stages inside: the machine's speed drifts over seconds, and a slow spell
     # then costs every stage of a round alike instead of one stage all its repeats
     out = dict.fromkeys(STAGES, math.inf)
     for _ in range(repeat):
         for level, name in enumerate(STAGES):
-            t0 = time.perf_counter()
-            _replay(level, kin)(frames, use_cells, ks, state, *fixed)
-            out[name] = min(out[name], time.perf_counter() - t0)
+            out[name] = min(out[name], replay(level, kin))
     return out

@@ -17,7 +17,13 @@ Three measurements, all on one thread, the full 2400-step run of the figure eigh
    the sums of a step scale with them).
 3. **profile**: where the step's time goes with and without kinematics, the step replayed stage
    by stage on each model's own recorded poses (``benchmarks/profile_mma.py``; ``controller``
-   is the move: differential-drive arc with kinematics, holonomic step without).
+   is the move: differential-drive arc with kinematics, holonomic step without), best CPU
+   seconds of ``--profile-repeat`` rounds.
+4. **the move alone**: on the poses of uM-A's recorded run, the step replayed up to its flocking
+   terms, then with the move with kinematics, then with the move without, interleaved (order
+   rotated each round), ``--repeats`` rounds; the move's CPU seconds (full replay minus terms)
+   and the difference of the two moves, each the median over rounds with its bootstrap
+   interval.
 
 The machine's load average (1, 5, 15 min) is printed before and after. Tables are printed as
 Markdown and written as CSV under ``--out``.
@@ -38,6 +44,7 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
+from scipy import stats  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
@@ -132,6 +139,45 @@ def mechanism_and_profile(scen: Scenario, ns, seed: int, repeat: int):
     return pd.DataFrame(mech), prof.assign(share=prof["added_s"] / total)
 
 
+def _median_interval(x: np.ndarray, n_resamples: int, seed: int) -> tuple[float, float, float]:
+    """Median of ``x`` and its 95 % percentile bootstrap interval."""
+    res = stats.bootstrap(
+        (x,),
+        np.median,
+        n_resamples=n_resamples,
+        method="percentile",
+        rng=np.random.default_rng(seed),
+    )
+    return (
+        float(np.median(x)),
+        float(res.confidence_interval.low),
+        float(res.confidence_interval.high),
+    )
+
+
+def move_cost(scen: Scenario, ns, seed: int, rounds: int, n_resamples: int) -> pd.DataFrame:
+    """The move's CPU seconds per run with and without kinematics on the same poses (uM-A's),
+    from interleaved replays (measurement 4): one row per N and quantity (``move kin``, ``move
+    no kin``, ``no kin - kin``, and ``step kin``, the full replay), median and interval."""
+    order = [(3, True), (4, True), (4, False)]
+    rows = []
+    for n in ns:
+        replay = profile_mma.replayer(scen, recorded_poses(scen, KIN, n, seed), False)
+        t = {key: [] for key in order}
+        for r in range(rounds):
+            for key in order[r % 3 :] + order[: r % 3]:
+                t[key].append(replay(*key))
+        terms, kin, nokin = (np.asarray(t[key]) for key in order)
+        for what, x in (
+            ("step kin", kin),
+            ("move kin", kin - terms),
+            ("move no kin", nokin - terms),
+            ("no kin - kin", nokin - kin),
+        ):
+            rows.append((n, what, *_median_interval(x, n_resamples, seed), np.median(kin)))
+    return pd.DataFrame(rows, columns=["n", "what", "cpu_s", "lo", "hi", "step_kin_s"])
+
+
 def _pct(v: float) -> str:
     return f"{100 * v:+.1f} %"
 
@@ -156,13 +202,15 @@ def main(argv=None) -> int:
     load1, t1 = os.getloadavg(), time.perf_counter()
     table, (mean, noise) = savings(times, args.resamples, args.seed)
     mech, prof = mechanism_and_profile(scen, args.ns, args.seed, args.profile_repeat)
+    moves = move_cost(scen, args.ns, args.seed, args.repeats, args.resamples)
     load2 = os.getloadavg()
     times.to_csv(out / "times.csv", index=False)
     table.to_csv(out / "savings.csv", index=False)
     mech.to_csv(out / "readings.csv", index=False)
     prof.to_csv(out / "profile.csv", index=False)
+    moves.to_csv(out / "move.csv", index=False)
 
-    print(f"load average before timing {load0}, after {load1}, after profile {load2}")
+    print(f"load average before timing {load0}, after {load1}, after the rest {load2}")
     print(f"timing: {t1 - t0:.0f} s, {args.repeats} batches per model and N of >= {args.batch_s} s")
     med = times.groupby(["n", "model"])["cpu_s"].agg(["median", "min", "max", "count"])
     med = med.join(times.groupby(["n", "model"])["runs"].first())
@@ -184,9 +232,16 @@ def main(argv=None) -> int:
     print("\nreadings per robot and step (one recorded run)\n")
     print(markdown_table(wide.reset_index()))
     ctl = prof.pivot_table(index="n", columns=["model", "stage"], values="share")
-    moves = pd.DataFrame({m: ctl[(m, "controller")] for m in (KIN, NOKIN)})
+    shares = pd.DataFrame({m: ctl[(m, "controller")] for m in (KIN, NOKIN)})
     print("\nshare of the replayed step that is the move ('controller' stage)\n")
-    print(markdown_table(moves.reset_index()))
+    print(markdown_table(shares.reset_index()))
+    print("\nthe move alone, interleaved replays on uM-A's poses: CPU s per run, median over ")
+    print(f"{args.repeats} rounds (95 % bootstrap interval); share: of the full replay with kin\n")
+    shown = moves.assign(
+        interval=[f"{a:.3g} to {b:.3g}" for a, b in zip(moves["lo"], moves["hi"], strict=True)],
+        share=[_pct(c / s) for c, s in zip(moves["cpu_s"], moves["step_kin_s"], strict=True)],
+    )[["n", "what", "cpu_s", "interval", "share"]]
+    print(markdown_table(shown))
     print("\nstage seconds (replay, best of --profile-repeat)\n")
     print(
         markdown_table(
