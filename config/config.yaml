@@ -107,7 +107,7 @@ analysis:
   bootstrap:
     resamples: 2000
     seed: 2023
-  speedup_repeat: 1
+  speedup_repeat: 5
   speedup_min_time: 2.0
   speedup_max_steps: 2400
   snapshot_n_robots: 20

@@ -68,7 +68,9 @@ def speedups(values, paper=None):
                 "speedup_hi": np.nan if hi is None else float(hi),
             }
         )
-    return pd.DataFrame(rows, columns=[*SPEEDUP_COLUMNS, "speedup_lo", "speedup_hi"])
+    return pd.DataFrame(
+        rows, columns=list(dict.fromkeys([*SPEEDUP_COLUMNS, "speedup_lo", "speedup_hi"]))
+    )
 
 
 def comparisons(rows=()):

@@ -22,6 +22,7 @@ EXPLAINED_BY: dict[str, tuple[str, ...]] = {
     "geometric-similar": ("uM-C (geometric) gives the same M_d at N = 40 and 100",),
     "table1-trends": ("Table 1: p_A-F rises with N where the paper's falls",),
     "kinematics-significant": ("Section 3.2: the kinematics p-values at N = 20 and 100",),
+    "kinematics-cost": ("The kinematics cost",),
 }
 """Per claim, the titles of the sections of :data:`WHY_DOC` that explain its miss."""
 

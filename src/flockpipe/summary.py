@@ -40,6 +40,7 @@ from scipy.stats import f as f_distribution
 
 from flockpipe import uncertainty as unc
 from flockpipe.registry import MODELS, label
+from flockpipe.speedups import kinematics_saving_of
 from flockpipe.uncertainty import Decision, Interval
 
 REPRODUCED = "reproduced"
@@ -608,23 +609,47 @@ def _speed_ratios(inp: Inputs, fast: str, slow: str) -> dict[int, Interval]:
     return {int(n): unc.ratio_of_spreads(tuple(a.loc[n]), tuple(b.loc[n])) for n in common}
 
 
-def _saving(inp: Inputs) -> tuple[Finding, Finding]:
-    """Cost saved by omitting the kinematics, 1 - t(no kin) / t(kin) = 1 - s(kin) / s(no kin),
-    per N from the repeated timings, and its mean over N; the interval of the mean is the mean
-    of the per-N bounds (at least as wide as any pairing of the repeats)."""
-    ratios = _speed_ratios(inp, "mma", "mma-nokin")
-    saving = {n: Interval(1 - r.point, 1 - r.hi, 1 - r.lo) for n, r in ratios.items()}
-    mean = Interval(
-        float(np.mean([v.point for v in saving.values()])),
-        float(np.mean([v.lo for v in saving.values()])),
-        float(np.mean([v.hi for v in saving.values()])),
+def _has_repeats(speedups: pd.DataFrame, models: Sequence[str]) -> bool:
+    """Whether every row of ``models`` keeps the CPU seconds of each timed run."""
+    if "cpu_repeats_s" not in speedups:
+        return False
+    rows = speedups[speedups["model"].isin(models)]
+    return set(rows["model"]) == set(models) and all(
+        np.ndim(t) == 1 and len(t) > 0 for t in rows["cpu_repeats_s"]
     )
+
+
+def _saving(inp: Inputs) -> tuple[Finding, Finding]:
+    """Cost saved by omitting the kinematics, 1 - t(no kin) / t(kin), per N from the repeated
+    timings and its mean over N, each with its percentile bootstrap interval over the repeats
+    (:func:`flockpipe.speedups.kinematics_saving`); without the per-repeat times (a table of
+    single timings), the spread of the medians by their extremes."""
+    if _has_repeats(inp.speedups, ("mma", "mma-nokin")):
+        per_n_table, mean_t = kinematics_saving_of(
+            inp.speedups, n_resamples=inp.resamples, seed=inp.seed
+        )
+        saving = {
+            int(r.n): Interval(r.saving, r.saving_lo, r.saving_hi) for r in per_n_table.itertuples()
+        }
+        mean = Interval(*mean_t)
+        how = "median of the repeats [95 % bootstrap over repeats]"
+    else:
+        ratios = _speed_ratios(inp, "mma", "mma-nokin")
+        saving = {n: Interval(1 - r.point, 1 - r.hi, 1 - r.lo) for n, r in ratios.items()}
+        mean = Interval(
+            float(np.mean([v.point for v in saving.values()])),
+            float(np.mean([v.lo for v in saving.values()])),
+            float(np.mean([v.hi for v in saving.values()])),
+        )
+        how = "median [timing spread]"
+    if not saving:
+        raise Missing("needs the speed-ups of µM-A and µM-A (no kin) at a common N")
     per_n = ", ".join(f"N = {n}: {_pct_interval(v)}" for n, v in saving.items())
     interval = f"mean saving {_pct_interval(mean)}"
     direction = Finding(
         mean.above(0.0),
-        f"cost saved without kinematics, 1 - t(no kin)/t(kin), median [timing spread]: "
-        f"{per_n}; mean {_pct_interval(mean)}",
+        f"cost saved without kinematics, 1 - t(no kin)/t(kin), {how}: {per_n}; mean "
+        f"{_pct_interval(mean)}",
         f"omitting kinematics does not make µM-A cheaper on average: {interval}",
         interval,
     )
