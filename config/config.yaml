@@ -129,6 +129,7 @@ design:
   runs: null
   models: [submicro, submicro-kin, mma, mma-nokin, mmr-gmm]
   min_one_group: 0.95
+  resamples: 2000
   optimiser:
     model: mma
     bounds:

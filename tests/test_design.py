@@ -8,6 +8,7 @@ import pandas as pd
 import pytest
 
 from flockpipe import design
+from flockpipe import design_intervals as intervals
 from flockpipe.design import AGREEMENT_COLUMNS, BASE, GROUND_TRUTH
 
 CONTROLLER = {"D": 0.6, "z_min": 0.14, "k_u": 0.6, "k_w": 2.0, "k_mig": 2.0, "k_nav": 0.1}
@@ -198,28 +199,37 @@ def test_search_finds_the_best_cohesive_setting_and_runs_each_candidate_once():
     assert table.loc[~table["feasible"], "controller.k_nav"].gt(0.5).all()
 
 
-def runs(md, groups):
-    return pd.DataFrame({"mc": -np.asarray(md), "md": md, "groups": groups})
+def runs(md, groups, error=0.2):
+    return pd.DataFrame(
+        {"mc": -np.asarray(md), "md": md, "groups": groups, "centroid_error": error}
+    )
 
 
 def test_check_reports_the_difference_and_its_test():
     rng = np.random.default_rng(0)
-    default = runs(0.5 + 0.01 * rng.standard_normal(20), np.ones(20))
-    optimum = runs(0.6 + 0.01 * rng.standard_normal(20), np.ones(20))
+    default = runs(0.5 + 0.01 * rng.standard_normal(80), np.ones(80))
+    optimum = runs(0.6 + 0.01 * rng.standard_normal(80), np.ones(80), error=0.5)
     table = design.check(default, optimum, {"md": 0.12, "mc": -0.1, "one_group": 0.0})
     assert list(table.columns) == list(design.CHECK_COLUMNS)
+    assert list(table["metric"]) == list(design.CHECK_METRICS)
     md = table.set_index("metric").loc["md"]
     assert md["difference"] == pytest.approx(optimum["md"].mean() - default["md"].mean())
-    assert md["predicted_difference"] == 0.12 and md["p"] < 1e-6 and md["u"] == 400
-    ok, why = design.holds(table, alpha=0.05, min_one_group=0.95)
-    assert ok, why
+    assert md["predicted_difference"] == 0.12 and md["p"] < 1e-6 and md["u"] == 80 * 80
+    verdict, why = design.holds(table, alpha=0.05, min_one_group=0.95)
+    assert verdict == design.HOLDS, why
+    assert "80 of 80" in why and "centroid error 0.2 -> 0.5 (+0.3 m" in why  # the tracking cost
     # the same M_d gain, but the optimum's flock breaks apart in half the runs
-    broken = runs(optimum["md"], np.r_[np.ones(10), 2 * np.ones(10)])
-    ok, why = design.holds(design.check(default, broken, {}), 0.05, 0.95)
-    assert not ok and "one group in 50%" in why
+    broken = runs(optimum["md"], np.r_[np.ones(40), 2 * np.ones(40)])
+    verdict, why = design.holds(design.check(default, broken, {}), 0.05, 0.95)
+    assert verdict == design.DOES_NOT_HOLD and "40 of 80" in why and "not cohesive" in why
+    # one group in 20 of 20 runs: the Wilson interval (0.84, 1) cannot show 95 %
+    few = design.check(default.iloc[:20], optimum.iloc[:20], {})
+    assert few.set_index("metric").loc["one_group", "optimum_low"] == pytest.approx(0.839, abs=1e-3)
+    verdict, why = design.holds(few, 0.05, 0.95)
+    assert verdict == intervals.UNDECIDED and "undecided" in why
     # no gain at all
-    ok, why = design.holds(design.check(default, default, {}), 0.05, 0.95)
-    assert not ok and "not higher" in why
+    verdict, why = design.holds(design.check(default, default, {}), 0.05, 0.95)
+    assert verdict == design.DOES_NOT_HOLD and "+0 over the default" in why
 
 
 def test_study_table_puts_each_run_set_under_the_parameters_that_reach_it():

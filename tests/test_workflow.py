@@ -135,7 +135,14 @@ def test_design_target_runs_a_tiny_study_end_to_end(small_run):
     has p-values; the summary section and the figure exist; and `all` has nothing to redo."""
     from conftest import snakemake_on_small_run
 
-    from flockpipe.design import AGREEMENT_COLUMNS, BASE, CHECK_COLUMNS, study_settings
+    from flockpipe.design import (
+        BASE,
+        CHECK_COLUMNS,
+        CHECK_METRICS,
+        JUDGED_AGREEMENT_COLUMNS,
+        study_settings,
+    )
+    from flockpipe.design_intervals import UNDECIDED
 
     snakemake_on_small_run(small_run, "-j2", "design")
     paper = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
@@ -144,7 +151,10 @@ def test_design_target_runs_a_tiny_study_end_to_end(small_run):
     settings = set(study_settings(study["parameters"], paper["controller"]))
     scopes = [p["name"] for p in study["parameters"]] + ["all"]
     table = pd.read_csv(small_run / "results/design/agreement.csv", keep_default_na=False)
-    assert list(table.columns) == list(AGREEMENT_COLUMNS)
+    assert list(table.columns) == list(JUDGED_AGREEMENT_COLUMNS)
+    assert (table["resamples"] == paper["design"]["resamples"]).all()
+    assert table["same_best_fraction"].between(0, 1).all()
+    assert set(table["same_best_verdict"]) <= {"same", "different", UNDECIDED}
     expected = {("mma", s) for s in scopes}
     expected |= {("mmr-gmm", "controller.k_u"), ("mmr-gmm", "all")}  # k_nav does not reach it
     assert set(study["models"]) == {"submicro", "mma", "mmr-gmm"}
@@ -162,7 +172,7 @@ def test_design_target_runs_a_tiny_study_end_to_end(small_run):
     assert (table.loc[table["model"] == "mma", "speedup"] > 1).all()  # uM-A is cheaper
     check = pd.read_csv(small_run / "results/design/check.csv")
     assert list(check.columns) == list(CHECK_COLUMNS)
-    assert list(check["metric"]) == ["mc", "md", "one_group"] and check["p"].between(0, 1).all()
+    assert list(check["metric"]) == list(CHECK_METRICS) and check["p"].between(0, 1).all()
     assert (check["runs"] == cfg["experiment"]["repetitions"]["submicro"]).all()
     evaluations = read_table(small_run / "results/design/optimiser/mma.parquet", "design_optimiser")
     assert evaluations["chosen"].sum() == 1 and evaluations["default"].iloc[0]

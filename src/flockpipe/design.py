@@ -34,6 +34,7 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 
+from flockpipe import design_intervals as intervals
 from flockpipe.gain_sweep import centroid_error, groups_at
 from flockpipe.io import register_schema, traj_array
 from flockpipe.metrics import time_mean
@@ -113,7 +114,15 @@ AGREEMENT_COLUMNS = (
     "model", "scope", "settings", "spearman_md", "spearman_mc", "best", "best_ref",
     "same_best", "cpu_s", "cpu_s_ref", "speedup", "range_se", "ref_range_se",
 )  # fmt: skip
-"""Columns of :func:`agreement`'s table (results/design/agreement.csv)."""
+"""Columns of :func:`agreement`'s table."""
+JUDGED_AGREEMENT_COLUMNS = (
+    *AGREEMENT_COLUMNS[:8],
+    "spearman_md_low", "spearman_md_high", "rho_critical", "ranking",
+    "same_best_fraction", "same_best_verdict", "resamples",
+    *AGREEMENT_COLUMNS[8:],
+)  # fmt: skip
+"""Columns of :func:`judged_agreement`'s table (results/design/agreement.csv): the agreement
+with its bootstrap intervals and verdicts after ``same_best``."""
 
 
 # --- settings ------------------------------------------------------------------------------------
@@ -300,7 +309,7 @@ def spearman(a: Sequence[float], b: Sequence[float]) -> float:
         return float("nan")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return float(spearmanr(x, y).statistic)
+        return round(float(spearmanr(x, y).statistic), 12)  # rho = 1 is 1, not 1 - 1e-16
 
 
 def cohesive(rows: pd.DataFrame, min_one_group: float) -> pd.Series:
@@ -329,13 +338,49 @@ def range_in_standard_errors(rows: pd.DataFrame) -> float:
     return spread / se if se > 0 else float("nan")
 
 
+def agreement_pairs(
+    response_table: pd.DataFrame, reference: str = GROUND_TRUTH
+) -> list[tuple[str, str, pd.DataFrame, pd.DataFrame]]:
+    """(model, scope, the model's rows, the reference's rows) of every comparison of
+    :func:`agreement`: each cheaper model, in the order of the hierarchy, per parameter and
+    over every setting (scope :data:`SCOPE_ALL`), on the settings both ran, wherever that is
+    two settings or more (a parameter that does not reach a model, :func:`reaches`, gives it
+    none but the config's). The rows are response rows, one per setting, in the same order."""
+    scopes = [*dict.fromkeys(response_table["parameter"]), SCOPE_ALL]
+    order = {name: (record.level, i) for i, (name, record) in enumerate(MODELS.items())}
+    models = sorted(set(response_table["model"]) - {reference}, key=lambda m: order[m])
+    out = []
+    for model in models:
+        for scope in scopes:
+            in_scope = response_table[
+                response_table["parameter"] == scope if scope != SCOPE_ALL else slice(None)
+            ]
+            own = in_scope[in_scope["model"] == model].drop_duplicates("setting")
+            ref = in_scope[in_scope["model"] == reference].drop_duplicates("setting")
+            shared = own["setting"][own["setting"].isin(ref["setting"])]
+            if len(shared) < 2:  # the parameter does not reach the model: one setting at most
+                continue
+            own = own.set_index("setting").loc[shared].reset_index()
+            ref = ref.set_index("setting").loc[shared].reset_index()
+            out.append((model, scope, own, ref))
+    return out
+
+
+def agreement_scopes(
+    response_table: pd.DataFrame, reference: str = GROUND_TRUTH
+) -> list[tuple[str, str, list[str]]]:
+    """(model, scope, settings) of each row of :func:`agreement`, the settings in its order."""
+    return [
+        (model, scope, list(own["setting"]))
+        for model, scope, own, _ in agreement_pairs(response_table, reference)
+    ]
+
+
 def agreement(
     response_table: pd.DataFrame, min_one_group: float, reference: str = GROUND_TRUTH
 ) -> pd.DataFrame:
-    """Each cheaper model against ``reference`` on the settings both ran, per parameter and
-    over every setting (scope :data:`SCOPE_ALL`), wherever that is two settings or more (a
-    parameter that does not reach a model, :func:`reaches`, gives it none but the config's),
-    in the order of the hierarchy, :data:`AGREEMENT_COLUMNS`:
+    """Each cheaper model against ``reference`` on the settings both ran
+    (:func:`agreement_pairs`), :data:`AGREEMENT_COLUMNS`:
 
     - ``spearman_md``, ``spearman_mc``: Spearman's rank correlation of the model's mean M_d
       (M_c) per setting with the reference's, in [-1, 1]: 1 ranks the settings as the ground
@@ -348,44 +393,53 @@ def agreement(
       over the settings in units of its mean standard error (std / sqrt(runs)): below about 2,
       that model hardly tells the settings apart, and its ranking of them, its best setting
       included, is mostly noise.
+
+    How sure the rank correlation and the best setting are at these runs is
+    :func:`flockpipe.design_intervals.bootstrap_agreement`'s (:func:`judged_agreement`).
     """
-    scopes = [*dict.fromkeys(response_table["parameter"]), SCOPE_ALL]
-    order = {name: (record.level, i) for i, (name, record) in enumerate(MODELS.items())}
-    models = sorted(set(response_table["model"]) - {reference}, key=lambda m: order[m])
     rows = []
-    for model in models:
-        for scope in scopes:
-            in_scope = response_table[
-                response_table["parameter"] == scope if scope != SCOPE_ALL else slice(None)
-            ]
-            own = in_scope[in_scope["model"] == model].drop_duplicates("setting")
-            ref = in_scope[in_scope["model"] == reference].drop_duplicates("setting")
-            pair = own.merge(ref, on="setting", suffixes=("", "_ref"))
-            if len(pair) < 2:  # the parameter does not reach the model: one setting at most
-                continue
-            own_rows = own[own["setting"].isin(pair["setting"])]
-            ref_rows = ref[ref["setting"].isin(pair["setting"])]
-            best = best_setting(own_rows, min_one_group)
-            best_ref = best_setting(ref_rows, min_one_group)
-            cpu, cpu_ref = pair["cpu_s"].sum(), pair["cpu_s_ref"].sum()
-            rows.append(
-                {
-                    "model": model,
-                    "scope": scope,
-                    "settings": len(pair),
-                    "spearman_md": spearman(pair["md_mean"], pair["md_mean_ref"]),
-                    "spearman_mc": spearman(pair["mc_mean"], pair["mc_mean_ref"]),
-                    "best": best or "",
-                    "best_ref": best_ref or "",
-                    "same_best": best is not None and best == best_ref,
-                    "cpu_s": float(cpu),
-                    "cpu_s_ref": float(cpu_ref),
-                    "speedup": float(cpu_ref / cpu) if cpu > 0 else float("nan"),
-                    "range_se": range_in_standard_errors(own_rows),
-                    "ref_range_se": range_in_standard_errors(ref_rows),
-                }
-            )
+    for model, scope, own, ref in agreement_pairs(response_table, reference):
+        best = best_setting(own, min_one_group)
+        best_ref = best_setting(ref, min_one_group)
+        cpu, cpu_ref = own["cpu_s"].sum(), ref["cpu_s"].sum()
+        rows.append(
+            {
+                "model": model,
+                "scope": scope,
+                "settings": len(own),
+                "spearman_md": spearman(own["md_mean"], ref["md_mean"]),
+                "spearman_mc": spearman(own["mc_mean"], ref["mc_mean"]),
+                "best": best or "",
+                "best_ref": best_ref or "",
+                "same_best": best is not None and best == best_ref,
+                "cpu_s": float(cpu),
+                "cpu_s_ref": float(cpu_ref),
+                "speedup": float(cpu_ref / cpu) if cpu > 0 else float("nan"),
+                "range_se": range_in_standard_errors(own),
+                "ref_range_se": range_in_standard_errors(ref),
+            }
+        )
     return pd.DataFrame(rows, columns=list(AGREEMENT_COLUMNS))
+
+
+def judged_agreement(
+    response_table: pd.DataFrame,
+    study: pd.DataFrame,
+    min_one_group: float,
+    resamples: int,
+    alpha: float,
+    seed: int,
+    reference: str = GROUND_TRUTH,
+) -> pd.DataFrame:
+    """:func:`agreement` with, per row, the bootstrap intervals and verdicts of
+    :func:`flockpipe.design_intervals.bootstrap_agreement` on ``study``'s runs
+    (:data:`JUDGED_AGREEMENT_COLUMNS`)."""
+    table = agreement(response_table, min_one_group, reference)
+    scopes = agreement_scopes(response_table, reference)
+    judged = intervals.bootstrap_agreement(
+        study, scopes, min_one_group, resamples, alpha, seed, reference
+    )
+    return table.merge(judged, on=["model", "scope"], how="left")[list(JUDGED_AGREEMENT_COLUMNS)]
 
 
 # --- the optimiser and its check in the ground truth ---------------------------------------------
@@ -482,27 +536,37 @@ def chosen_gains(evaluations: pd.DataFrame, which: str) -> dict[str, float]:
 
 CHECK_COLUMNS = (
     "metric", "runs", "default_mean", "default_std", "optimum_mean", "optimum_std",
-    "difference", "predicted_difference", "u", "p",
+    "difference", "predicted_difference", "u", "p", "optimum_low", "optimum_high",
 )  # fmt: skip
 """Columns of :func:`check`'s table (results/design/check.csv)."""
+CHECK_METRICS = ("mc", "md", "centroid_error", "one_group")
+"""The rows of :func:`check`'s table: M_c [m], M_d, the centroid's mean distance to p_ref [m]
+(the tracking the optimiser does not score) and the one-group indicator."""
 
 
 def check(
-    default: pd.DataFrame, optimum: pd.DataFrame, predicted: Mapping[str, float]
+    default: pd.DataFrame,
+    optimum: pd.DataFrame,
+    predicted: Mapping[str, float],
+    confidence: float = 0.95,
 ) -> pd.DataFrame:
-    """The optimiser's setting against the config's in the ground truth: per metric (M_c, M_d,
-    and ``one_group``, 1 for a run that is one group at the last step), the means and standard
-    deviations over runs, ``difference`` (optimum - default), the optimised model's
-    ``predicted_difference``, and the two-sided Mann-Whitney U test of the two sets of runs
-    (:func:`flockpipe.stats.mann_whitney`). ``default`` and ``optimum``: run tables
-    (:data:`RUN_COLUMNS`)."""
+    """The optimiser's setting against the config's in the ground truth: per metric of
+    :data:`CHECK_METRICS` (``one_group`` is 1 for a run that is one group at the last step),
+    the means and standard deviations over runs, ``difference`` (optimum - default), the
+    optimised model's ``predicted_difference``, and the two-sided Mann-Whitney U test of the
+    two sets of runs (:func:`flockpipe.stats.mann_whitney`); on the ``one_group`` row,
+    ``optimum_low`` and ``optimum_high``, the Wilson interval at ``confidence`` of the optimum's
+    one-group fraction (:func:`flockpipe.design_intervals.cohesion_interval`). ``default`` and
+    ``optimum``: run tables (:data:`RUN_COLUMNS`)."""
     rows = []
-    for metric in ("mc", "md", "one_group"):
+    for metric in CHECK_METRICS:
         if metric == "one_group":
             a = (default["groups"] == 1).astype(float).to_numpy()
             b = (optimum["groups"] == 1).astype(float).to_numpy()
+            low, high = intervals.cohesion_interval(int(b.sum()), b.size, confidence)
         else:
             a, b = default[metric].to_numpy(float), optimum[metric].to_numpy(float)
+            low = high = float("nan")
         u, p = mann_whitney(b, a)
         rows.append(
             {
@@ -516,49 +580,67 @@ def check(
                 "predicted_difference": float(predicted.get(metric, float("nan"))),
                 "u": u,
                 "p": p,
+                "optimum_low": low,
+                "optimum_high": high,
             }
         )
     return pd.DataFrame(rows, columns=list(CHECK_COLUMNS))
 
 
 def predicted_differences(evaluations: pd.DataFrame) -> dict[str, float]:
-    """Optimum - default of M_c, M_d and the one-group fraction in the optimised model."""
+    """Optimum - default of M_c, M_d, the centroid error and the one-group fraction in the
+    optimised model."""
     best = evaluations[evaluations["chosen"]].iloc[0]
     base = evaluations[evaluations["default"]].iloc[0]
     return {
         "mc": float(best["mc"] - base["mc"]),
         "md": float(best["md"] - base["md"]),
+        "centroid_error": float(best["centroid_error"] - base["centroid_error"]),
         "one_group": float(best["one_group_fraction"] - base["one_group_fraction"]),
     }
 
 
-def holds(check_table: pd.DataFrame, alpha: float, min_one_group: float) -> tuple[bool, str]:
-    """Does the design found in the cheap model hold in the ground truth? True when, in
-    sub-uM, the optimum's M_d is larger than the default's with p < ``alpha`` and the optimum is
-    cohesive (one-group fraction >= ``min_one_group``); with the reason in words."""
-    md = check_table.set_index("metric").loc["md"]
-    cohesion = check_table.set_index("metric").loc["one_group", "optimum_mean"]
+HOLDS, DOES_NOT_HOLD = "holds", "does not hold"
+"""Verdicts of :func:`holds` besides :data:`flockpipe.design_intervals.UNDECIDED`."""
+
+
+def holds(check_table: pd.DataFrame, alpha: float, min_one_group: float) -> tuple[str, str]:
+    """Does the design found in the cheap model hold in the ground truth? (verdict, the reason
+    in words, the tracking cost included).
+
+    :data:`HOLDS` when, in sub-uM, the optimum's M_d is larger than the default's with p <
+    ``alpha`` and the optimum is cohesive: the Wilson interval of its one-group fraction
+    (``optimum_low``, ``optimum_high`` of :func:`check`) lies at or above ``min_one_group``.
+    :data:`DOES_NOT_HOLD` when M_d is not larger at p < alpha, or the interval lies below
+    ``min_one_group``; :data:`~flockpipe.design_intervals.UNDECIDED` when M_d is larger but
+    the interval straddles ``min_one_group`` (too few runs to tell whether the flock holds
+    together often enough)."""
+    rows = check_table.set_index("metric")
+    md, cohesion = rows.loc["md"], rows.loc["one_group"]
     better = md["difference"] > 0 and md["p"] < alpha
-    together = cohesion >= min_one_group - 1e-12
-    reasons = []
-    if not better:
-        direction = "higher" if md["difference"] > 0 else "not higher"
-        reasons.append(
-            f"its M_d in the ground truth is {direction} than the default's "
-            f"({md['difference']:+.3g}, p = {md['p']:.3g}, alpha = {alpha:g})"
-        )
-    if not together:
-        reasons.append(
-            f"it is one group in {cohesion:.0%} of the ground truth's runs, below "
-            f"{min_one_group:.0%}"
-        )
-    if not reasons:
-        return True, (
-            f"M_d {md['difference']:+.3g} over the default in the ground truth "
-            f"(p = {md['p']:.3g}), "
-            f"one group in {cohesion:.0%} of the runs"
-        )
-    return False, "; ".join(reasons)
+    together = intervals.interval_verdict(
+        cohesion["optimum_low"], cohesion["optimum_high"], min_one_group,
+        intervals.COHESIVE, intervals.NOT_COHESIVE,
+    )  # fmt: skip
+    one_group = round(cohesion["optimum_mean"] * cohesion["runs"])
+    groups = (
+        f"one group in {one_group:.0f} of {cohesion['runs']:.0f} runs (Wilson interval "
+        f"{cohesion['optimum_low']:.2f} to {cohesion['optimum_high']:.2f}, threshold "
+        f"{min_one_group:g}: {together})"
+    )
+    gain = f"M_d {md['difference']:+.3g} over the default (p = {md['p']:.3g}, alpha = {alpha:g})"
+    costs = [
+        f"{name} {rows.loc[metric, 'default_mean']:.3g} -> {rows.loc[metric, 'optimum_mean']:.3g}"
+        f" ({rows.loc[metric, 'difference']:+.3g}{unit}, p = {rows.loc[metric, 'p']:.2g})"
+        for metric, name, unit in (("centroid_error", "centroid error", " m"), ("mc", "M_c", " m"))
+        if metric in rows.index and np.isfinite(rows.loc[metric, "default_mean"])
+    ]
+    why = f"{gain}; {groups}" + (f"; at a tracking cost of {', '.join(costs)}" if costs else "")
+    if not better or together == intervals.NOT_COHESIVE:
+        return DOES_NOT_HOLD, why
+    if together == intervals.UNDECIDED:
+        return intervals.UNDECIDED, why
+    return HOLDS, why
 
 
 # --- the summary section -------------------------------------------------------------------------
@@ -579,7 +661,7 @@ def summary_section(
     studied, the agreement table, the optimiser's result and its check in sub-uM.
 
     ``context``: n_robots, trajectory, k, alpha, min_one_group, optimiser_model, check_model,
-    runs (a text: the runs of each model)."""
+    runs (a text: the runs of each model), resamples (of the bootstrap intervals)."""
     from flockpipe.summary import markdown_table
 
     c = context
@@ -590,7 +672,14 @@ def summary_section(
         f"setting is cohesive when at least {c['min_one_group']:.0%} of its runs are one group "
         "at the last step. Spearman: rank correlation of a model's mean score per setting with "
         "sub-uM's; best: the cohesive setting of largest M_d; range_se, ref_range_se: the "
-        "spread of the model's and of sub-uM's scores in units of their standard error "
+        "spread of the model's and of sub-uM's scores in units of their standard error. "
+        f"Intervals: percentile bootstrap over runs ({c['resamples']} resamples, each model's "
+        f"runs drawn with replacement, the same draw at all its settings), at "
+        f"{1 - c['alpha']:.0%}; ranking: rho's interval against rho_critical, the smallest rho "
+        f"a one-sided rank test at {c['alpha']:g} accepts for that many settings; "
+        "same_best_fraction: the resamples in which both choose the same setting "
+        f"(same at {1 - c['alpha']:.0%} or more, different at {c['alpha']:.0%} or less); "
+        f'"{intervals.UNDECIDED}" where the interval straddles the threshold '
         "(docs/design-study.md).\n"
     )
     view = agreement_table.assign(
@@ -608,14 +697,17 @@ def summary_section(
     out.append(f"### Optimiser ({label(c['optimiser_model'])}, differential evolution)\n")
     out.append(
         f"{len(evaluations)} candidates, {feasible} cohesive. Chosen: {setting} (M_d "
-        f"{best['md']:.3f}, one group in {best['one_group_fraction']:.0%} of the runs) against "
-        f"the config's {default} (M_d {base['md']:.3f}, "
-        f"{base['one_group_fraction']:.0%}).\n"
+        f"{best['md']:.3f}, one group in {best['one_group_fraction']:.0%} of the runs, centroid "
+        f"{best['centroid_error']:.2f} m from p_ref) against the config's {default} (M_d "
+        f"{base['md']:.3f}, {base['one_group_fraction']:.0%}, {base['centroid_error']:.2f} m).\n"
     )
-    ok, why = holds(check_table, c["alpha"], c["min_one_group"])
+    verdict, why = holds(check_table, c["alpha"], c["min_one_group"])
     out.append(f"### The optimum in {label(c['check_model'])} (Mann-Whitney U, two-sided)\n")
+    out.append(
+        "optimum_low, optimum_high: the Wilson interval, at "
+        f"{1 - c['alpha']:.0%}, of the optimum's fraction of runs one group at the last step.\n"
+    )
     out.append(markdown_table(check_table))
-    verdict = "holds" if ok else "does not hold"
     cheap, truth = label(c["optimiser_model"]), label(c["check_model"])
     out.append(f"**The design found in {cheap} {verdict} in {truth}**: {why}.\n")
     return "\n".join(out)

@@ -114,10 +114,12 @@ rule design_check:
 
 
 rule design_agreement:
-    """Each cheaper model against sub-uM (Spearman, best setting, CPU seconds), the optimum
-    against the default in sub-uM (Mann-Whitney U), and the summary section of both."""
+    """Each cheaper model against sub-uM (Spearman, best setting, CPU seconds, with bootstrap
+    intervals over runs), the optimum against the default in sub-uM (Mann-Whitney U, a Wilson
+    interval on cohesion), and the summary section of both."""
     input:
         response="results/design/response.parquet",
+        runs="results/design/runs.parquet",
         optimiser=DESIGN_OPTIMISER,
         default=DESIGN_CHECKS[0],
         optimum=DESIGN_CHECKS[1],
@@ -136,7 +138,10 @@ rule design_agreement:
     params:
         min_one_group=DESIGN["min_one_group"],
         alpha=config["analysis"]["alpha"],
+        resamples=DESIGN["resamples"],
+        seed=SEED,
         context={
+            "resamples": DESIGN["resamples"],
             "n_robots": DESIGN["n_robots"],
             "trajectory": DESIGN["trajectory"],
             "k": DESIGN_K,

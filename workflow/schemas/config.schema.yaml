@@ -295,7 +295,7 @@ properties:
     type: object
     additionalProperties: false
     description: "A controller parameter study through the model hierarchy: the optional `design` target, not part of `all` (docs/design-study.md)."
-    required: [parameters, n_robots, trajectory, runs, models, min_one_group, optimiser]
+    required: [parameters, n_robots, trajectory, runs, models, min_one_group, resamples, optimiser]
     properties:
       parameters:
         type: array
@@ -328,6 +328,7 @@ properties:
         default: [submicro, submicro-kin, mma, mma-nokin, mmr-gmm]
         description: "Models run at each setting; must include submicro, the ground truth. uM-R runs only the parameters that reach its central robot (D, z_min, k_u, k_w: it has no migration term)."
       min_one_group: {type: number, minimum: 0, maximum: 1, default: 0.95, description: "Cohesion constraint: a setting is cohesive in a model when at least this fraction of its runs is one connected group (robots linked within the sensing range) at the last step, the first criterion of the gain sweep (docs/gain-sweep.md)."}
+      resamples: {type: integer, minimum: 100, maximum: 1000000, default: 2000, description: "Bootstrap resamples of the agreement's intervals: each model's runs drawn with replacement (the same draw at all its settings) and Spearman's rho and the best setting recomputed; percentile intervals at 1 - analysis.alpha, seeded from the config seed."}
       optimiser:
         type: object
         additionalProperties: false
