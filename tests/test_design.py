@@ -249,3 +249,45 @@ def test_study_table_puts_each_run_set_under_the_parameters_that_reach_it():
     assert list(resp.columns) == list(design.RESPONSE_COLUMNS)
     assert resp.loc[resp["model"] == "submicro", "cpu_s"].eq(2.0).all()
     assert len(resp) == 5 + 3
+
+
+def test_one_run_more_or_less_on_the_edge_of_cohesion_is_judged_the_same_way():
+    """One group in 18 and in 19 of 20 sub-uM runs, with the same M_d gain: the point estimate
+    put the two on either side of 95 % ("does not hold" against "holds"), though one run of 20
+    is within the noise of the other; both Wilson intervals straddle 0.95, so both are
+    undecided at these runs."""
+    rng = np.random.default_rng(1)
+    default = runs(0.54 + 0.006 * rng.standard_normal(20), np.ones(20))
+    gain = 0.64 + 0.05 * rng.standard_normal(20)
+    verdicts = set()
+    for splits in (1, 2):
+        optimum = runs(gain, np.r_[np.ones(20 - splits), 2 * np.ones(splits)])
+        verdict, why = design.holds(design.check(default, optimum, {}), 0.05, 0.95)
+        verdicts.add(verdict)
+        assert f"{20 - splits} of 20" in why
+    assert verdicts == {intervals.UNDECIDED}
+
+
+def test_the_optimiser_gives_the_same_candidates_under_one_and_two_threads(scenario):
+    """uM-A's kernel runs its runs in parallel when numba has several threads (a job alone
+    on the machine and one of `-j2` can differ there); every run owns its stream, so the
+    search must not depend on it."""
+    import numba
+
+    scen = scenario.with_(n_steps=80, k_start=20)
+    bounds = [
+        {"name": "controller.k_u", "low": 0.3, "high": 1.0},
+        {"name": "controller.k_nav", "low": 0.0, "high": 0.3},
+    ]
+    default = {"controller.k_u": 0.6, "controller.k_nav": 0.1}
+    tables = []
+    before = numba.get_num_threads()
+    try:
+        for threads in (1, min(2, numba.config.NUMBA_NUM_THREADS)):
+            numba.set_num_threads(threads)
+            evaluate = design.evaluator("mma", scen, 8, 4, 5)
+            tables.append(design.search(evaluate, bounds, default, 0.95, 2, 1, seed=9))
+    finally:
+        numba.set_num_threads(before)
+    pd.testing.assert_frame_equal(tables[0], tables[1])
+    assert len(tables[0]) > 1
