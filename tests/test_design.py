@@ -217,7 +217,7 @@ def test_check_reports_the_difference_and_its_test():
     assert md["predicted_difference"] == 0.12 and md["p"] < 1e-6 and md["u"] == 80 * 80
     verdict, why = design.holds(table, alpha=0.05, min_one_group=0.95)
     assert verdict == design.HOLDS, why
-    assert "80 of 80" in why and "centroid error 0.2 -> 0.5 (+0.3 m" in why  # the tracking cost
+    assert "80 of 80" in why and "tracking: centroid error 0.2 -> 0.5 (+0.3 m" in why
     # the same M_d gain, but the optimum's flock breaks apart in half the runs
     broken = runs(optimum["md"], np.r_[np.ones(40), 2 * np.ones(40)])
     verdict, why = design.holds(design.check(default, broken, {}), 0.05, 0.95)

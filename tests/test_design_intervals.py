@@ -144,3 +144,13 @@ def test_judged_agreement_puts_intervals_beside_the_point_estimates():
     assert unlike["ranking"] == di.RANKS_UNLIKE and unlike["same_best_verdict"] == di.DIFFERENT
     again = design.judged_agreement(response, runs, 0.95, 300, 0.05, 2023).set_index("model")
     pd.testing.assert_frame_equal(out, again)  # seeded
+
+
+def test_resamples_without_a_ranking_are_left_out_of_the_interval():
+    """Two runs a setting, the model's two runs equal at its first two settings and its scores
+    discrete: some resamples leave all its means equal (no rho); the interval comes from the
+    others instead of being lost."""
+    own = (np.array([[0.5, 0.5], [0.5, 0.5], [0.5, 0.6]]), None)
+    ref = (matrix([0.5, 0.6, 0.7], 0.005, runs=2, seed=2), None)
+    low, high, _ = di.resampled_agreement(own, ref, 0.95, 400, 0.95, 1)
+    assert np.isfinite(low) and np.isfinite(high) and low <= high <= 1

@@ -635,7 +635,7 @@ def holds(check_table: pd.DataFrame, alpha: float, min_one_group: float) -> tupl
         for metric, name, unit in (("centroid_error", "centroid error", " m"), ("mc", "M_c", " m"))
         if metric in rows.index and np.isfinite(rows.loc[metric, "default_mean"])
     ]
-    why = f"{gain}; {groups}" + (f"; at a tracking cost of {', '.join(costs)}" if costs else "")
+    why = f"{gain}; {groups}" + (f"; tracking: {', '.join(costs)}" if costs else "")
     if not better or together == intervals.NOT_COHESIVE:
         return DOES_NOT_HOLD, why
     if together == intervals.UNDECIDED:

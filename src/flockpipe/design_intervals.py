@@ -21,6 +21,7 @@ from __future__ import annotations
 import functools
 import itertools
 import math
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
@@ -176,8 +177,10 @@ def resampled_agreement(
     ``own``, ``ref``: :func:`run_matrices` of the model and the reference. Each resample draws
     a model's runs with replacement, the same draw at each of its settings (run r starts from
     one placement at every setting, so its settings stay paired), the model's and the
-    reference's independently (``scipy.stats.bootstrap``, unpaired samples of run indices)."""
-    from scipy.stats import bootstrap
+    reference's independently (``scipy.stats.bootstrap``, unpaired samples of run indices). A
+    resample in which either model's means are all equal has no rho (a model with few runs of
+    discrete scores, uM-R at test size): the interval is then the percentiles of the others."""
+    from scipy.stats import DegenerateDataWarning, bootstrap
 
     (md_a, one_a), (md_b, one_b) = own, ref
 
@@ -191,24 +194,27 @@ def resampled_agreement(
         same = (best_a == best_b) & (best_a >= 0)
         return np.stack([_rank_correlation(mean_a, mean_b), same.astype(float)])
 
-    result = bootstrap(
-        (np.arange(md_a.shape[1]), np.arange(md_b.shape[1])),
-        statistic,
-        n_resamples=resamples,
-        confidence_level=confidence,
-        method="percentile",
-        vectorized=True,
-        rng=np.random.default_rng(seed),
-    )
-    rho = result.bootstrap_distribution[0]
-    if np.isnan(rho).any():  # a resample whose means are constant ranks nothing
-        low = high = float("nan")
-    else:
-        low, high = (
-            float(result.confidence_interval.low[0]),
-            float(result.confidence_interval.high[0]),
+    with warnings.catch_warnings():  # resamples without a rho are handled below
+        warnings.simplefilter("ignore", DegenerateDataWarning)
+        result = bootstrap(
+            (np.arange(md_a.shape[1]), np.arange(md_b.shape[1])),
+            statistic,
+            n_resamples=resamples,
+            confidence_level=confidence,
+            method="percentile",
+            vectorized=True,
+            rng=np.random.default_rng(seed),
         )
-    return low, high, float(result.bootstrap_distribution[1].mean())
+    rho = result.bootstrap_distribution[0]
+    finite = rho[np.isfinite(rho)]
+    if finite.size == rho.size:
+        low, high = result.confidence_interval.low[0], result.confidence_interval.high[0]
+    elif finite.size:  # resamples whose means are all equal rank nothing: left out
+        tail = 50 * (1 - confidence)
+        low, high = np.percentile(finite, [tail, 100 - tail])
+    else:
+        low = high = np.nan
+    return float(low), float(high), float(result.bootstrap_distribution[1].mean())
 
 
 def bootstrap_agreement(
