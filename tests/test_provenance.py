@@ -209,6 +209,7 @@ EXPECTED: dict[str, tuple | str] = {
         {"design_study", "design_agreement", "figure_design"},
     ),
     "design.min_one_group": (0.9, {"design_optimise", "design_agreement", "figure_design"}),
+    "design.resamples": (500, {"design_agreement"}),
     "design.optimiser.model": (
         "mma-nokin",
         {"design_optimise", "design_check", "design_agreement"},
