@@ -154,3 +154,35 @@ def test_resamples_without_a_ranking_are_left_out_of_the_interval():
     ref = (matrix([0.5, 0.6, 0.7], 0.005, runs=2, seed=2), None)
     low, high, _ = di.resampled_agreement(own, ref, 0.95, 400, 0.95, 1)
     assert np.isfinite(low) and np.isfinite(high) and low <= high <= 1
+
+
+def test_summary_section_states_the_verdicts_with_their_uncertainty():
+    runs_table, cost = study({GROUND_TRUTH: (MEANS, 0.005), "mma": (MEANS, 0.005)})
+    agreement = design.judged_agreement(
+        design.response(runs_table, cost), runs_table, 0.95, 200, 0.05, 1
+    )
+    rng = np.random.default_rng(4)
+    default = pd.DataFrame(
+        {"mc": -0.13, "md": 0.54 + 0.01 * rng.standard_normal(20), "groups": 1.0,
+         "centroid_error": 0.58}
+    )  # fmt: skip
+    optimum = default.assign(md=default["md"] + 0.1, groups=[1.0] * 19 + [2.0], centroid_error=0.67)
+    evaluations = pd.DataFrame(
+        {
+            "evaluation": [0, 1], "mc": [-0.13, -0.11], "md": [0.58, 0.70],
+            "one_group_fraction": [1.0, 0.95], "centroid_error": [0.23, 0.81],
+            "feasible": True, "chosen": [False, True], "default": [True, False],
+            "controller.k_u": [0.6, 0.33], "controller.k_nav": [0.1, 0.02],
+        }
+    )  # fmt: skip
+    check = design.check(default, optimum, design.predicted_differences(evaluations))
+    context = {
+        "n_robots": 20, "trajectory": "eight", "k": 3, "alpha": 0.05, "min_one_group": 0.95,
+        "optimiser_model": "mma", "check_model": GROUND_TRUTH, "runs": "20 runs",
+        "resamples": 200,
+    }  # fmt: skip
+    text = design.summary_section(agreement, check, evaluations, context)
+    assert "ranks alike" in text and "200 resamples" in text
+    assert f"**Whether the design found in µM-A holds in sub-µM is {di.UNDECIDED}**" in text
+    assert "19 of 20 runs" in text and "centroid error 0.58 -> 0.67 (+0.09 m" in text
+    assert "centroid 0.81 m from p_ref" in text

@@ -709,7 +709,11 @@ def summary_section(
     )
     out.append(markdown_table(check_table))
     cheap, truth = label(c["optimiser_model"]), label(c["check_model"])
-    out.append(f"**The design found in {cheap} {verdict} in {truth}**: {why}.\n")
+    if verdict == intervals.UNDECIDED:
+        headline = f"Whether the design found in {cheap} holds in {truth} is {verdict}"
+    else:
+        headline = f"The design found in {cheap} {verdict} in {truth}"
+    out.append(f"**{headline}**: {why}.\n")
     return "\n".join(out)
 
 
