@@ -13,9 +13,13 @@ model would have picked the same controller as sub-uM, and at what cost:
   and the cohesion of the flock (connected groups at the first and the last step, the
   centroid's distance to p_ref), and the CPU seconds of the simulation;
 - :func:`response` summarises the runs per model and setting, :func:`agreement` compares each
-  cheaper model's responses with sub-uM's (Spearman rank correlation, best setting, cost);
+  cheaper model's responses with sub-uM's (Spearman rank correlation, best setting, cost),
+  :func:`judged_agreement` adds their bootstrap intervals over runs and verdicts
+  (:mod:`flockpipe.design_intervals`);
 - :func:`search` maximises M_d under the cohesion constraint with SciPy's differential
-  evolution, and :func:`check` compares in sub-uM the best setting it found with the config's.
+  evolution, :func:`check` compares in sub-uM the best setting it found with the config's, and
+  :func:`holds` judges it (the one-group fraction by its Wilson interval: holds, does not hold,
+  or undecided at these runs).
 
 The design score is M_d (eq. 4, the fraction of the k nearest neighbours within D +- eps,
 higher is better), the quantity the gain sweep maximised (docs/gain-sweep.md); a setting is
