@@ -301,9 +301,12 @@ def artifacts(tmp_path):
     write_table(kinematics({4: 1e-4, 10: 0.2}), paths.kinematics, "comparison")
     speed = pd.DataFrame(
         {"model": ["mma", "mma"], "n": [4, 10], "steps": 2400, "warmup_s": 0.1, "wall_s": 1.0,
-         "cpu_s": 1.0, "speedup": [400.0, 67.0], "paper_speedup": [200.0, 67.0]}
+         "cpu_s": 1.0, "speedup": [400.0, 67.0], "paper_speedup": [200.0, 67.0],
+         "speedup_lo": [390.0, 60.0], "speedup_hi": [410.0, 70.0], "repeats": 5,
+         "wall_repeats_s": [[1.0] * 5] * 2, "cpu_repeats_s": [[1.0] * 5] * 2}
     )  # fmt: skip
-    speed = speed.astype({"n": "int32", "steps": "int32"})[list(SPEEDUP_COLUMNS)]
+    speed = speed.astype({"n": "int32", "steps": "int32", "repeats": "int32"})
+    speed = speed[list(SPEEDUP_COLUMNS)]
     write_table(speed, paths.speedups, "speedups")
     return paths
 

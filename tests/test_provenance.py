@@ -100,7 +100,7 @@ EXPECTED: dict[str, tuple | str] = {
         0.66,
         SCENARIO_READERS
         | {"extract_transitions", "figure_potential", "figure_zones", "fit_gmm"}
-        | {"lattice_geometry"},
+        | {"lattice_geometry", "summarise_runs"},
     ),
     "controller.z_min": (0.15, SCENARIO_READERS | {"figure_potential"}),
     **{f"controller.{k}": ("x1.1", SCENARIO_READERS) for k in ("k_u", "k_w", "k_mig")},
@@ -128,13 +128,15 @@ EXPECTED: dict[str, tuple | str] = {
     "experiment.repetitions.perturbation": (4, {"perturbation_mma"}),
     "metrics.eps": (
         0.165,
-        SCENARIO_READERS | {"extract_transitions", "figure_potential", "figure_zones"},
+        SCENARIO_READERS
+        | {"extract_transitions", "figure_potential", "figure_zones", "summarise_runs"},
     ),
     "metrics.k": (
         [2],
         SCENARIO_READERS
         | {"calibration_effect", "figure_kinematics", "figure_mmc", "figure_mmr"}
-        | {"figure_models", "model_statistics", "summary", "cost_accuracy", "split_time"},
+        | {"figure_models", "model_statistics", "summary", "cost_accuracy", "split_time"}
+        | {"summarise_runs"},
     ),
     "metrics.sensitivity.n_robots": "must be one of experiment.n_robots [4, 10] and exceed "
     "max(metrics.sensitivity.k) = 5",
