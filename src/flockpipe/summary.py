@@ -1267,12 +1267,13 @@ GLANCE_COLUMNS = ("claim", "section", "verdict", "cause", "interval", "at ½ / 2
 
 
 def _one_line_cause(inp: Inputs, claim: Claim, v: Verdict) -> str:
-    """The cause column: '–' when reproduced, else the measured explanation of the miss
-    (docs/why-models-miss.md) where there is one, else the computed cause."""
+    """The cause column: '–' when reproduced; for a miss (differs, not reproduced), the measured
+    explanation (docs/why-models-miss.md) where there is one; else the computed cause (an
+    undecided verdict names the interval that straddles)."""
     if v.status == REPRODUCED:
         return "–"
     explained = (inp.causes or {}).get(claim.name)
-    return explained if explained and v.status not in (NOT_AVAILABLE, NOT_COMPARABLE) else v.cause
+    return explained if explained and v.status in (DIFFERS, NOT_REPRODUCED) else v.cause
 
 
 def judged(inp: Inputs, claim_list: Sequence[Claim]) -> pd.DataFrame:
