@@ -125,7 +125,10 @@ def comparison_markdown(
         "over the four transitions.\n",
         trends_markdown(trends),
         f"\n## {TABLE2.name} (Section {TABLE2.section}): Gamma\n",
-        "No interval: it needs refits on resampled perturbation runs.\n",
+        "No interval here: it needs refits on resampled perturbation runs (measured: 0.25 CPU s "
+        "a refit, about 50 CPU s for 200 resamples; "
+        "`flockpipe.calibration.sysid_bootstrap.gamma_bootstrap`), which `all` does not run yet; "
+        "docs/why-models-miss.md gives such intervals on a side run.\n",
         table2_markdown(table2),
         f"\n## {KINEMATICS_P.name} (Section {KINEMATICS_P.section}): uM-A with vs without "
         "kinematics, M_c\n",
