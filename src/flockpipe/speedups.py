@@ -20,11 +20,11 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 import pyarrow as pa
-from scipy import stats
 
 from flockpipe.io import register_schema
 from flockpipe.registry import paper_speedups
 from flockpipe.scenario import Scenario
+from flockpipe.uncertainty import bootstrap_interval
 
 # Table 3 of the paper (paper_numbers.TABLE3) per registry model: speed-ups per N (Intel
 # i9-11900, one thread; sub-uM in Webots).
@@ -207,21 +207,11 @@ def _mean_saving(*samples, axis=-1):
 def _interval(samples: Sequence[np.ndarray], statistic, n_resamples, seed, confidence):
     """(point, lo, hi): ``statistic`` of ``samples`` and its percentile bootstrap interval,
     each sample resampled on its own (repeats are not paired); NaN bounds where a sample has
-    fewer than two repeats."""
-    point = float(statistic(*samples))
-    if min(len(s) for s in samples) < 2:
-        return point, float("nan"), float("nan")
-    res = stats.bootstrap(
-        tuple(samples),
-        statistic,
-        n_resamples=n_resamples,
-        method="percentile",
-        confidence_level=confidence,
-        vectorized=True,
-        paired=False,
-        rng=np.random.default_rng(seed),
+    fewer than two repeats (:func:`flockpipe.uncertainty.bootstrap_interval`)."""
+    iv = bootstrap_interval(
+        samples, statistic, seed=seed, resamples=n_resamples, confidence=confidence
     )
-    return point, float(res.confidence_interval.low), float(res.confidence_interval.high)
+    return iv.point, iv.lo, iv.hi
 
 
 def kinematics_saving(

@@ -88,6 +88,7 @@ def bootstrap_interval(
     *,
     seed: int,
     resamples: int,
+    confidence: float = CONFIDENCE,
 ) -> Interval:
     """``statistic(*samples)`` and its percentile bootstrap interval, each sample resampled with
     replacement on its own (independent runs of different models or N).
@@ -110,7 +111,7 @@ def bootstrap_interval(
         n_resamples=resamples,
         vectorized=True,
         method="percentile",
-        confidence_level=CONFIDENCE,
+        confidence_level=confidence,
         rng=np.random.default_rng(seed),
     )
     lo, hi = float(res.confidence_interval.low), float(res.confidence_interval.high)
