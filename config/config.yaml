@@ -107,6 +107,10 @@ analysis:
   bootstrap:
     resamples: 2000
     seed: 2023
+  gamma_resamples: 200
+  kinematics_timing:
+    repeats: 12
+    batch_s: 0.25
   speedup_repeat: 5
   speedup_min_time: 2.0
   speedup_max_steps: 2400

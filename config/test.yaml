@@ -41,9 +41,15 @@ mmr:
     noise: 0.2
 
 # Table 3 and the GIFs at test size: timed runs (at least 5) repeated for 0.05 s instead of 2 s
-# (nine measure_speedups jobs, each alone on the machine), ten GIF frames instead of sixty.
+# (nine measure_speedups jobs, each alone on the machine), ten GIF frames instead of sixty;
+# Table 2's interval from 20 refits instead of 200; the kinematics cost from 4 batches of 0.02 s
+# instead of 12 of 0.25 s.
 analysis:
   speedup_min_time: 0.05
+  gamma_resamples: 20
+  kinematics_timing:
+    repeats: 4
+    batch_s: 0.02
   gif_frames: 10
   bootstrap:
     resamples: 999

@@ -11,7 +11,9 @@ import pandas as pd
 import pytest
 from scipy.stats import bootstrap, spearmanr
 
+import flockpipe.calibration.sysid_bootstrap  # noqa: F401  (registers gamma_interval)
 from flockpipe import paper_compare as pc
+from flockpipe import paper_markdown
 from flockpipe.calibration.sysid import GAMMA_NAMES
 from flockpipe.calibration.transitions import TRANSITIONS, ZONES
 from flockpipe.io import read_table, write_table
@@ -241,6 +243,39 @@ def test_table2_ratio_per_gamma_with_an_empty_interval():
     assert table[["ratio_lo", "ratio_hi"]].isna().all().all()
 
 
+def gamma_interval(low, high):
+    """A gamma_interval table: every Gamma 0.5 with the given bounds."""
+    return pd.DataFrame(
+        {"gamma": list(GAMMA_NAMES), "estimate": 0.5, "low": low, "high": high,
+         "std": 0.1, "n_resamples": 20, "confidence_level": 0.95, "seed": 0}
+    )  # fmt: skip
+
+
+def test_table2_ratio_interval_is_the_refits_interval_over_the_papers_value():
+    gamma = pd.DataFrame([{name: 0.5 for name in GAMMA_NAMES}])
+    table = pc.table2_comparison(gamma, gamma_interval(0.1, 0.5)).set_index("gamma")
+    for name in GAMMA_NAMES:
+        paper = TABLE2.values[name]
+        assert table.loc[name, "ratio_lo"] == pytest.approx(0.1 / paper)
+        assert table.loc[name, "ratio_hi"] == pytest.approx(0.5 / paper)
+    # Gamma_R-F 0.91 and Gamma_A-F 0.74 lie above 0.5, Gamma_F-R 0.09 and F-A 0.03 below 0.1:
+    # no ratio interval holds 1; with bounds 0.02-0.95 every one does
+    note = paper_markdown.table2_note(table.reset_index(), 20)
+    assert note.endswith("within it for: none.")
+    wide = pc.table2_comparison(gamma, gamma_interval(0.02, 0.95))
+    held = "Gamma_R-F, Gamma_F-R, Gamma_F-A, Gamma_A-F."
+    assert paper_markdown.table2_note(wide, 20).endswith(held)
+    narrow = pc.table2_comparison(gamma, gamma_interval(0.1, 0.8))
+    assert paper_markdown.table2_note(narrow, 20).endswith("for: Gamma_A-F.")
+    assert paper_markdown.table2_note(pc.table2_comparison(gamma), None).startswith("No interval")
+
+
+def test_table2_refuses_an_interval_table_without_every_gamma():
+    gamma = pd.DataFrame([{name: 0.5 for name in GAMMA_NAMES}])
+    with pytest.raises(ValueError, match="gamma_af"):
+        pc.table2_comparison(gamma, gamma_interval(0.4, 0.8).iloc[:3])
+
+
 def kinematics(ps):
     rows = [
         {c: np.nan for c in COMPARISON_COLUMNS}
@@ -289,6 +324,7 @@ def artifacts(tmp_path):
     paths = SimpleNamespace(
         runs=str(tmp_path / "transition_runs.parquet"),
         gamma=str(tmp_path / "gamma.parquet"),
+        gamma_interval=str(tmp_path / "gamma_interval.parquet"),
         kinematics=str(tmp_path / "kinematics_test.parquet"),
         speedups=str(tmp_path / "speedups.parquet"),
     )
@@ -298,6 +334,7 @@ def artifacts(tmp_path):
     gamma |= dict(speed=0.1, loss=0.0, calls=1, converged=True, init="paper", md_mode="exact",
                   message="")  # fmt: skip
     write_table(pd.DataFrame([gamma]), paths.gamma, "gamma")
+    write_table(gamma_interval(0.4, 0.8), paths.gamma_interval, "gamma_interval")
     write_table(kinematics({4: 1e-4, 10: 0.2}), paths.kinematics, "comparison")
     speed = pd.DataFrame(
         {"model": ["mma", "mma"], "n": [4, 10], "steps": 2400, "warmup_s": 0.1, "wall_s": 1.0,
@@ -320,7 +357,9 @@ def test_compare_paper_script_writes_every_table(tmp_path):
         input=artifacts(tmp_path),
         output=SimpleNamespace(**out),
         log=[str(tmp_path / "log.txt")],
-        params=SimpleNamespace(traj="eight", alpha=0.05, n_resamples=199, seed=7),
+        params=SimpleNamespace(
+            traj="eight", alpha=0.05, n_resamples=199, seed=7, gamma_resamples=20
+        ),
     )
     runpy.run_path(str(ROOT / "workflow/scripts/compare_paper.py"), init_globals={"snakemake": sm})
     for key in keys:
@@ -333,6 +372,9 @@ def test_compare_paper_script_writes_every_table(tmp_path):
     for heading in (*headings, "Mann-Whitney p-values (Section 3.2)"):
         assert f"## {heading}" in text
     assert "| < 0.001 |" in text and "<NA>" not in text and "199 resamples, seed 7" in text
+    assert "bootstrap of 20 refits of eq. 13" in text
+    table2 = read_table(out["table2"], "paper_table2")
+    assert np.isfinite(table2[["ratio_lo", "ratio_hi"]].to_numpy()).all()
 
 
 def test_comparison_markdown_marks_approximate_and_missing_values():

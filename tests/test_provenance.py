@@ -50,9 +50,11 @@ SCENARIO_READERS = {
     "simulate_mma_uncalibrated",
     "perturbation_mma",
     "fit_gamma",
+    "gamma_interval",
     "simulate_mmc",
     "simulate_mmr",
     "measure_speedups",
+    "kinematics_cost",
     "figure_snapshot",
 }
 # Rules whose results depend on the seed (split_time: its bootstrap intervals).
@@ -66,6 +68,7 @@ STOCHASTIC = {
     "simulate_mmc",
     "simulate_mmr",
     "measure_speedups",
+    "kinematics_cost",
     "split_time",
 }
 PHYSICS = {"simulate_submicro", "calibrate_motor", "measure_speedups"}
@@ -163,13 +166,17 @@ EXPECTED: dict[str, tuple | str] = {
         [4, 10, 8],
         {"all", "simulate_mma", "simulate_mmc", "extract_transitions", "figure_mmc"},
     ),
-    "mmc.R_p": (0.154, {"figure_zones", "fit_gamma", "measure_speedups", "simulate_mmc"}),
-    "mmc.init": ("area", {"fit_gamma", "measure_speedups", "simulate_mmc"}),
-    "mmc.sysid.n_robots": ([4], {"fit_gamma"}),
+    "mmc.R_p": (
+        0.154,
+        {"figure_zones", "fit_gamma", "gamma_interval", "measure_speedups", "simulate_mmc"},
+    ),
+    "mmc.init": ("area", {"fit_gamma", "gamma_interval", "measure_speedups", "simulate_mmc"}),
+    # the fit N are the inputs of both: a new N is a new perturbation job
+    "mmc.sysid.n_robots": ([4], {"fit_gamma", "gamma_interval"}),
     "mmc.sysid.n_eval": ([4], {"fit_gamma"}),
-    "mmc.sysid.max_calls": (201, {"fit_gamma"}),
-    "mmc.sysid.tolerance": (0.0011, {"fit_gamma"}),
-    "mmc.sysid.gamma0": ([0.4, 0.5, 0.5, 0.5], {"fit_gamma"}),
+    "mmc.sysid.max_calls": (201, {"fit_gamma", "gamma_interval"}),
+    "mmc.sysid.tolerance": (0.0011, {"fit_gamma", "gamma_interval"}),
+    "mmc.sysid.gamma0": ([0.4, 0.5, 0.5, 0.5], {"fit_gamma", "gamma_interval"}),
     "mmr.pdf.bin_width": (0.055, {"neighbour_pdfs"}),
     **{f"mmr.gmm.{k}": ("+1", {"fit_gmm"}) for k in ("n_init", "max_iter", "subsample")},
     "mmr.gmm.silhouette_sample": (501, {"fit_gmm"}),
@@ -179,9 +186,12 @@ EXPECTED: dict[str, tuple | str] = {
     "analysis.tolerance": (0.25, {"summary"}),
     "analysis.speedup_repeat": (2, {"measure_speedups"}),
     "analysis.speedup_min_time": (2.2, {"measure_speedups"}),
-    "analysis.speedup_max_steps": (2401, {"measure_speedups"}),
+    "analysis.speedup_max_steps": (2401, {"measure_speedups", "kinematics_cost"}),
+    "analysis.gamma_resamples": (21, {"gamma_interval", "compare_paper"}),
+    "analysis.kinematics_timing.repeats": (5, {"kinematics_cost"}),
+    "analysis.kinematics_timing.batch_s": (0.03, {"kinematics_cost"}),
     "analysis.bootstrap.resamples": (1000, {"summary", "compare_paper"}),
-    "analysis.bootstrap.seed": (2024, {"summary", "compare_paper"}),
+    "analysis.bootstrap.seed": (2024, {"summary", "compare_paper", "gamma_interval"}),
     "analysis.snapshot_n_robots": (4, {"figure_snapshot", "figure_zones"}),
     "analysis.gif_frames": (61, {"figure_snapshot"}),
     "analysis.gif_fps": (11, {"figure_snapshot"}),
@@ -364,6 +374,8 @@ def rule_scripts() -> dict[str, str]:
 
 def job_model(output: str) -> tuple[str, ...]:
     """The registry model a job runs, from its output path (results/sim/MODEL/..., etc.)."""
+    if output == "results/speedups/kinematics_cost.parquet":
+        return ("mma", "mma-nokin")  # uM-A with and without kinematics, timed in one job
     found = re.match(r"results/(?:sim|speedups|scale)/([\w-]+)", output)
     model = found.group(1).removesuffix("-uncal") if found else None
     return (model,) if model in MODELS else ()

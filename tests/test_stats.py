@@ -16,12 +16,14 @@ from flockpipe.speedups import (
     SPEEDUP_COLUMNS,
     Timing,
     kinematics_saving,
+    kinematics_saving_interleaved,
     kinematics_saving_of,
     paper_speedup,
     speedup,
     speedup_row,
     speedup_table,
     spread_cells,
+    time_interleaved,
     time_one_run,
 )
 from flockpipe.uncertainty import Interval
@@ -246,6 +248,56 @@ def test_kinematics_saving_of_reads_the_repeats_of_a_speedups_table():
     per_n, mean = kinematics_saving_of(pd.DataFrame(rows), n_resamples=999)
     assert per_n["saving"].tolist() == pytest.approx([0.2, 0.2])
     assert mean[0] == pytest.approx(0.2) and mean[1] < 0.2 < mean[2]
+
+
+def interleaved_table(kin, nokin):
+    """A kinematics_timing table: per N, the CPU seconds per run of each batch of each model."""
+    rows = [
+        {"model": m, "n": n, "batch": b, "order": 0, "runs": 3, "cpu_s": t, "wall_s": t}
+        for m, times in (("mma", kin), ("mma-nokin", nokin))
+        for n, ts in times.items()
+        for b, t in enumerate(ts)
+    ]
+    return pd.DataFrame(rows)
+
+
+def test_kinematics_saving_interleaved_reads_the_batches():
+    kin = {n: noisy(1.0, 0.1, 8, n) for n in (4, 10)}
+    nokin = {n: noisy(0.75, 0.1, 8, n + 1) for n in (4, 10)}
+    got = kinematics_saving_interleaved(interleaved_table(kin, nokin), n_resamples=999, seed=1)
+    want = kinematics_saving(kin, nokin, n_resamples=999, seed=1)
+    pd.testing.assert_frame_equal(got[0], want[0])
+    assert got[1] == want[1]
+
+
+class Recorder:
+    """Stages of a fake model that note every run (its name, seed and steps) in ``log``."""
+
+    def __init__(self, name, log):
+        self.name, self.log = name, log
+
+    def setup(self, scenario, n_robots, **options):
+        return (scenario.n_steps, options)
+
+    def run(self, state, runs, seed):
+        self.log.append((self.name, seed, state[0], state[1]))
+
+
+def test_time_interleaved_alternates_the_models_on_the_same_seeds():
+    scen = FakeScenario(40)
+    log = []
+    calls = {m: ((Recorder(m, log).setup, Recorder(m, log).run), {"k": m}) for m in "AB"}
+    table = time_interleaved(calls, scen, 7, seed=10, repeats=4, batch_s=1e-9)
+    assert len(table) == 8 and set(table["n"]) == {7} and (table["runs"] == 1).all()
+    assert table["model"].tolist() == ["A", "B", "B", "A", "A", "B", "B", "A"]
+    assert table["order"].tolist() == list(range(8)) and (table["cpu_s"] >= 0).all()
+    timed_runs = [entry for entry in log if entry[2] == 40]
+    warmups = [entry for entry in log if entry[2] == 5]
+    assert [w[0] for w in warmups] == ["A", "B"]  # one short JIT run each, before any timing
+    # the probe (seed 10) of each, then one run per batch, batch b on seed 11 + b for both
+    seeds = {m: [s for name, s, _, _ in timed_runs if name == m] for m in "AB"}
+    assert seeds["A"] == seeds["B"] == [10, 11, 12, 13, 14]
+    assert all(opts == {"k": name} for name, _, _, opts in log)
 
 
 # --- mann_whitney: missing values, single runs and constant samples --------------------------

@@ -638,6 +638,25 @@ def test_the_saving_is_undecided_within_the_timings_spread(kin, cause):
     assert verdict(saving_inputs(kin), "kinematics-cost") == (UNDECIDED, cause)
 
 
+def test_the_saving_is_judged_from_the_interleaved_batches_where_they_exist():
+    """Table 3's separate jobs say omitting kinematics costs 10 % more; the batches of one job,
+    A B alternating, say it saves 25 % +- 1 %: the batches decide, and the evidence says so."""
+    inp = saving_inputs(1100.0)
+    rows = [
+        {"model": m, "n": n, "batch": b, "order": 0, "runs": 4, "cpu_s": t * (1 + 0.01 * (-1) ** b),
+         "wall_s": t}
+        for n in (4, 10)
+        for m, t in (("mma", 1.0), ("mma-nokin", 0.75))
+        for b in range(6)
+    ]  # fmt: skip
+    inp = replace(inp, kinematics_timing=pd.DataFrame(rows))
+    assert verdict(inp, "kinematics-cost") == (REPRODUCED, "–")
+    assert judge(inp, "kinematics-cost").interval.startswith("mean saving 25 % [")
+    assert "one job, alternating batches" in judge(inp, "kinematics-cost").evidence
+    one_batch = replace(inp, kinematics_timing=pd.DataFrame(rows).query("batch == 0"))
+    assert verdict(one_batch, "kinematics-cost")[0] == NOT_REPRODUCED  # falls back to Table 3
+
+
 def test_the_saving_needs_both_timings():
     assert verdict(inputs(speed={("mma", 4): 1.0}), "kinematics-cost") == (
         NOT_AVAILABLE,
@@ -967,7 +986,7 @@ def test_summary_markdown_has_every_section():
     assert "`snakemake -j2 design`" in text and "results/design/summary.md" in text
     assert "| meanfield | mean field | available |" in text
     assert "| mma | µM-A | available |" in text
-    assert "x 200 |" in text  # uM-A at N = 4 in Table 3
+    assert "| 4 | x 200 (198–202) |" in text  # uM-A at N = 4 in Table 3
     assert "bootstrap: 300 resamples, seed 2023" in text
     tables = markdown_tables(text)
     assert len(tables) == 8  # conclusions, beyond, models, 3.2, Table 3, Table 1, 6, errors
@@ -1026,8 +1045,11 @@ def test_markdown_table_formats_numbers():
 
 
 def test_table3_markdown_puts_the_paper_beside_ours():
-    df = speedups({("mma", 4): 240.0}, paper={("mma", 4): 200.0})
+    df = speedups({("mma", 4): (240.0, None, None)}, paper={("mma", 4): 200.0})
     assert "| 4 | x 240 (paper x 200) |" in summary.table3_markdown(df)
+    spread = speedups({("mma", 4): (240.0, 230.0, 250.0)}, paper={("mma", 4): 200.0})
+    spread["repeats"] = 5
+    assert "| 4 | x 240 (230–250, 5 runs; paper x 200) |" in summary.table3_markdown(spread)
 
 
 def test_pipes_inside_cells_are_escaped():

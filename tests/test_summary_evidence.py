@@ -134,15 +134,16 @@ def test_table3_without_speedups():
 def test_table3_rows_columns_and_missing_cells():
     """One row per N (sorted), one column per model in order of appearance, headed by its label
     (its id when it has none); an N a model was not timed at is a dash, and the model's later N
-    are still filled in. The cells are the median speed-ups."""
-    speed = {("mma", 20): 50.0, ("mma", 4): (100.0, 10.0, 1000.0)}
-    speed |= {("custom", 10): 5.0, ("custom", 20): 2.5}
-    text = summary.table3_markdown(speedups(speed))
+    are still filled in. The cells are the median speed-ups with the range of the repeats."""
+    speed = {("mma", 20): (50.0, None, None), ("mma", 4): (100.0, 10.0, 1000.0)}
+    speed |= {("custom", 10): (5.0, 4.0, 6.0), ("custom", 20): (2.5, None, None)}
+    table = speedups(speed).assign(repeats=[3, 5, 7, 1])
+    text = summary.table3_markdown(table)
     assert text == (
         "| N | µM-A | custom |\n"
         "|---|---|---|\n"
-        "| 4 | x 100 | – |\n"
-        "| 10 | – | x 5 |\n"
+        "| 4 | x 100 (10–1000, 5 runs) | – |\n"
+        "| 10 | – | x 5 (4–6, 7 runs) |\n"
         "| 20 | x 50 | x 2.5 |\n"
     )
 

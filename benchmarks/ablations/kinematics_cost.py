@@ -6,12 +6,12 @@ flips sign from one single-run timing to the next, timing noise or structure?
 Three measurements, all on one thread, the full 2400-step run of the figure eight:
 
 1. **timing**: uM-A with (A, ``mma``) and without (B, ``mma-nokin``) kinematics timed
-   interleaved, A B A B ..., ``--repeats`` batches of each at every N. A batch is one setup run
-   as often as fills ``--batch-s`` seconds (the same count for A and B at one N, the same fresh
-   seeds), and its process CPU seconds per run are kept. The saving 1 - t(B) / t(A) per N and
-   its mean over N come with the seeded percentile bootstrap interval over batches of
-   :func:`flockpipe.speedups.kinematics_saving`. The noise floor is the same 'saving' of A
-   against A: its even against its odd batches, interleaved with B alike.
+   interleaved, A B B A A B ... (rule kinematics_cost's timing), ``--repeats`` batches of each at
+   every N. A batch is one setup run as often as fills ``--batch-s`` seconds (the same count for
+   A and B at one N, the same fresh seeds), and its process CPU seconds per run are kept. The
+   saving 1 - t(B) / t(A) per N and its mean over N come with the seeded percentile bootstrap
+   interval over batches of :func:`flockpipe.speedups.kinematics_saving`. The noise floor is the
+   same 'saving' of A against A: its even against its odd batches, interleaved with B alike.
 2. **mechanism**: what each run does, from one recorded run per model and N (seed ``--seed``):
    readings per robot and step (neighbours within R_w; the noise draws, the flocking terms and
    the sums of a step scale with them).
@@ -36,7 +36,6 @@ import os
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
-import math  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -54,7 +53,7 @@ import profile_mma  # noqa: E402
 
 from flockpipe.models.loader import model_stages  # noqa: E402
 from flockpipe.scenario import Scenario  # noqa: E402
-from flockpipe.speedups import kinematics_saving, timed  # noqa: E402
+from flockpipe.speedups import kinematics_saving, time_interleaved  # noqa: E402
 from flockpipe.summary import markdown_table  # noqa: E402
 
 KIN, NOKIN = "mma", "mma-nokin"
@@ -62,25 +61,12 @@ NS = (4, 10, 20, 40, 100)
 
 
 def interleaved_times(scen: Scenario, ns, repeats: int, batch_s: float, seed: int) -> pd.DataFrame:
-    """CPU and wall seconds per run of every batch, A and B alternating (columns n, model,
-    batch, order, runs, cpu_s, wall_s; ``order`` is the position in the whole sequence)."""
-    stages = {m: model_stages(m) for m in (KIN, NOKIN)}
-    rows, order = [], 0
-    for n in ns:
-        prepared = {}
-        for m, (setup, run) in stages.items():
-            run(setup(scen.with_(n_steps=5), n, record_traj=False), 1, seed)  # JIT
-            prepared[m] = setup(scen, n, record_traj=False)
-        probe = max(timed(stages[m][1], prepared[m], 1, seed)[1] for m in stages)
-        runs = max(1, math.ceil(batch_s / max(probe, 1e-6)))
-        for b in range(repeats):
-            seeds = [seed + 1 + b * runs + j for j in range(runs)]
-            for m in (KIN, NOKIN):
-                run = stages[m][1]
-                wall, cpu = timed(lambda: [run(prepared[m], 1, s) for s in seeds])  # noqa: B023
-                rows.append((n, m, b, order, runs, cpu / runs, wall / runs))
-                order += 1
-    return pd.DataFrame(rows, columns=["n", "model", "batch", "order", "runs", "cpu_s", "wall_s"])
+    """CPU and wall seconds per run of every batch, A and B alternating at each N in turn
+    (:func:`flockpipe.speedups.time_interleaved`, as rule kinematics_cost times them; columns
+    model, n, batch, order, runs, cpu_s, wall_s)."""
+    calls = {m: (model_stages(m), {"record_traj": False}) for m in (KIN, NOKIN)}
+    tables = [time_interleaved(calls, scen, n, seed, repeats, batch_s) for n in ns]
+    return pd.concat(tables, ignore_index=True)
 
 
 def savings(times: pd.DataFrame, n_resamples: int, seed: int) -> tuple[pd.DataFrame, tuple]:

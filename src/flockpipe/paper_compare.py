@@ -437,26 +437,40 @@ def table1_claims(trends: pd.DataFrame) -> pd.DataFrame:
 
 
 def table2_comparison(
-    gamma: pd.DataFrame, paper: Mapping[str, float] = TABLE2.values
+    gamma: pd.DataFrame,
+    interval: pd.DataFrame | None = None,
+    paper: Mapping[str, float] = TABLE2.values,
 ) -> pd.DataFrame:
     """Table 2: our Gamma_X-Y (the first row of a ``gamma`` table), the paper's, ours / paper's.
 
-    ``ratio_lo`` and ``ratio_hi`` are NaN: an interval needs the fit refitted on resampled
-    perturbation runs, a cost not paid here; the columns are kept so that it can be filled.
+    ``interval`` is the ``gamma_interval`` table of the same fit (columns gamma, low, high: the
+    percentile interval of refits on resampled perturbation runs,
+    :func:`flockpipe.calibration.sysid_bootstrap.gamma_bootstrap`); the ratio's interval is
+    (low, high) over the paper's value. Without it ``ratio_lo`` and ``ratio_hi`` are NaN.
     """
     row = gamma.iloc[0]
-    rows = [
-        {
-            "gamma": name,
-            "transition": t,
-            "ours": float(row[name]),
-            "paper": float(paper[name]),
-            "ratio": float(row[name]) / float(paper[name]),
-            "ratio_lo": np.nan,
-            "ratio_hi": np.nan,
-        }
-        for name, t in zip(GAMMA_NAMES, TRANSITIONS, strict=True)
-    ]
+    bounds = (
+        interval.set_index("gamma")[["low", "high"]]
+        if interval is not None
+        else pd.DataFrame(np.nan, index=list(GAMMA_NAMES), columns=["low", "high"])
+    )
+    missing = set(GAMMA_NAMES) - set(bounds.index)
+    if missing:
+        raise ValueError(f"the Gamma interval table lacks {sorted(missing)}")
+    rows = []
+    for name, t in zip(GAMMA_NAMES, TRANSITIONS, strict=True):
+        theirs = float(paper[name])
+        rows.append(
+            {
+                "gamma": name,
+                "transition": t,
+                "ours": float(row[name]),
+                "paper": theirs,
+                "ratio": float(row[name]) / theirs,
+                "ratio_lo": float(bounds.loc[name, "low"]) / theirs,
+                "ratio_hi": float(bounds.loc[name, "high"]) / theirs,
+            }
+        )
     return _typed(rows, "paper_table2")
 
 

@@ -57,8 +57,10 @@ def trends_markdown(trends: pd.DataFrame) -> str:
 
 
 def table2_markdown(table: pd.DataFrame) -> str:
-    """Table 2: Gamma, ours beside the paper's, and the ratio."""
-    return markdown_table(table[["gamma", "transition", "ours", "paper", "ratio"]])
+    """Table 2: Gamma, ours beside the paper's, the ratio and its interval."""
+    out = table[["gamma", "transition", "ours", "paper", "ratio"]].copy()
+    out["ratio interval"] = _intervals(table, "ratio")
+    return markdown_table(out)
 
 
 def _yes_no(v) -> str:
@@ -95,6 +97,21 @@ def table3_markdown(table: pd.DataFrame) -> str:
     return markdown_table(out.rename(columns={"label": "model", "n": "N"}))
 
 
+def table2_note(table2: pd.DataFrame, resamples: int | None) -> str:
+    """How Table 2's ratio interval was made, and which of the paper's values it holds."""
+    if resamples is None or not np.isfinite(table2["ratio_lo"]).all():
+        return "No interval: Table 2 was not refitted on resampled perturbation runs."
+    rows = zip(table2["transition"], table2["ratio_lo"], table2["ratio_hi"], strict=True)
+    inside = [f"Gamma_{t}" for t, lo, hi in rows if lo <= 1.0 <= hi]
+    held = ", ".join(inside) if inside else "none"
+    return (
+        f"Ratio interval: {CONFIDENCE:.0%} percentile bootstrap of {resamples} refits of eq. 13, "
+        "the perturbation runs of each fit N resampled with replacement and V of eq. 8 "
+        "recomputed from them (`flockpipe.calibration.sysid_bootstrap.gamma_bootstrap`). "
+        f"The paper's value (ratio 1) lies within it for: {held}."
+    )
+
+
 def comparison_markdown(
     table1: pd.DataFrame,
     trends: pd.DataFrame,
@@ -104,8 +121,10 @@ def comparison_markdown(
     alpha: float,
     n_resamples: int,
     seed: int,
+    gamma_resamples: int | None = None,
 ) -> str:
-    """The four comparisons side by side, each under the paper's table and section."""
+    """The four comparisons side by side, each under the paper's table and section;
+    ``gamma_resamples`` is the number of refits behind Table 2's interval (None: none)."""
     boot = (
         f"Intervals: {CONFIDENCE:.0%} percentile bootstrap over runs ({n_resamples} resamples, "
         f"seed {seed}), the runs of each N resampled independently."
@@ -125,10 +144,7 @@ def comparison_markdown(
         "over the four transitions.\n",
         trends_markdown(trends),
         f"\n## {TABLE2.name} (Section {TABLE2.section}): Gamma\n",
-        "No interval here: it needs refits on resampled perturbation runs (measured: 0.25 CPU s "
-        "a refit, about 50 CPU s for 200 resamples; "
-        "`flockpipe.calibration.sysid_bootstrap.gamma_bootstrap`), which `all` does not run yet; "
-        "docs/why-models-miss.md gives such intervals on a side run.\n",
+        f"{table2_note(table2, gamma_resamples)}\n",
         table2_markdown(table2),
         f"\n## {KINEMATICS_P.name} (Section {KINEMATICS_P.section}): uM-A with vs without "
         "kinematics, M_c\n",

@@ -104,6 +104,63 @@ def time_one_run(
     return Timing(warm, tuple(walls), tuple(cpus))
 
 
+KINEMATICS_TIMING_COLUMNS: dict[str, pa.DataType] = {
+    "model": pa.string(),
+    "n": pa.int32(),
+    "batch": pa.int32(),
+    "order": pa.int32(),
+    "runs": pa.int32(),
+    "cpu_s": pa.float64(),
+    "wall_s": pa.float64(),
+}
+register_schema("kinematics_timing", KINEMATICS_TIMING_COLUMNS)
+
+
+def _batch(run: Callable, state, seeds: Sequence[int]) -> None:
+    """One run of a prepared model per seed (results dropped)."""
+    for s in seeds:
+        run(state, 1, s)
+
+
+def time_interleaved(
+    calls: Mapping[str, tuple[tuple[Callable, Callable], dict]],
+    scenario: Scenario,
+    n_robots: int,
+    seed: int,
+    repeats: int,
+    batch_s: float,
+    warmup_steps: int = 5,
+) -> pd.DataFrame:
+    """Models timed in alternating batches at one N, so that a drift of the machine falls on
+    every model alike (Section 3.2's cost saved by omitting the kinematics).
+
+    ``calls[model]`` is (stages, options): the model's (setup, run) and the keywords of its
+    setup (calibration inputs included), as :func:`time_one_run` takes them. Each model is
+    warmed up (JIT) and set up once; one probe run of each sets the runs per batch, the same
+    for every model: as many as fill ``batch_s`` CPU seconds for the slowest. Then
+    ``repeats`` rounds, each one batch of every model on the same fresh seeds, the order of
+    the models reversed every other round (A B, B A, ...) so that neither always runs first.
+    Returns one row per batch (columns of :data:`KINEMATICS_TIMING_COLUMNS`: ``cpu_s`` and
+    ``wall_s`` per run, ``order`` the batch's place in the whole sequence).
+    """
+    prepared = {}
+    for model, ((setup, run), options) in calls.items():
+        run(setup(scenario.with_(n_steps=warmup_steps), n_robots, **options), 1, seed)
+        prepared[model] = (run, setup(scenario, n_robots, **options))
+    probe = max(timed(run, state, 1, seed)[1] for run, state in prepared.values())
+    runs = max(1, int(np.ceil(batch_s / max(probe, 1e-6))))
+    models = list(prepared)
+    rows = []
+    for batch in range(int(repeats)):
+        seeds = [seed + 1 + batch * runs + j for j in range(runs)]
+        for model in models if batch % 2 == 0 else models[::-1]:
+            run, state = prepared[model]
+            wall, cpu = timed(_batch, run, state, seeds)
+            rows.append((model, int(n_robots), batch, len(rows), runs, cpu / runs, wall / runs))
+    table = pd.DataFrame(rows, columns=list(KINEMATICS_TIMING_COLUMNS))
+    return table.astype({c: "int32" for c in ("n", "batch", "order", "runs")})
+
+
 def speedup(wall_s: float, steps: int, dt: float) -> float:
     """Simulated time over wall-clock time: steps * T / wall (Table 3)."""
     return steps * dt / wall_s if wall_s > 0 else float("inf")
@@ -166,14 +223,17 @@ def _number(v: float) -> str:
 
 
 def _spread_cell(row: pd.Series) -> str:
-    """'x median (lo–hi, r runs; paper x theirs)' of one speedups row (no paper part without
-    the paper's value)."""
+    """'x median (lo–hi, r runs; paper x theirs)' of one speedups row; a row without a spread
+    (timed once) gives 'x median (paper x theirs)', and no paper part without the paper's value."""
     paper = row["paper_speedup"]
-    theirs = f"; paper x {_number(paper)}" if np.isfinite(paper) else ""
-    return (
-        f"x {_number(row['speedup'])} ({_number(row['speedup_lo'])}–"
-        f"{_number(row['speedup_hi'])}, {int(row['repeats'])} runs{theirs})"
-    )
+    parts = []
+    if np.isfinite(row["speedup_lo"]) and np.isfinite(row["speedup_hi"]):
+        runs = f", {int(row['repeats'])} runs" if np.isfinite(row.get("repeats", np.nan)) else ""
+        parts.append(f"{_number(row['speedup_lo'])}–{_number(row['speedup_hi'])}{runs}")
+    if np.isfinite(paper):
+        parts.append(f"paper x {_number(paper)}")
+    spread = f" ({'; '.join(parts)})" if parts else ""
+    return f"x {_number(row['speedup'])}{spread}"
 
 
 def spread_cells(speedups: pd.DataFrame) -> pd.DataFrame:
@@ -245,6 +305,19 @@ def kinematics_saving(
         return per_n, (float("nan"),) * 3
     flat = [s for n in ns for s in samples[n]]
     return per_n, _interval(flat, _mean_saving, n_resamples, seed, confidence)
+
+
+def kinematics_saving_interleaved(
+    timing: pd.DataFrame, kin: str = "mma", nokin: str = "mma-nokin", **options
+) -> tuple[pd.DataFrame, tuple[float, float, float]]:
+    """:func:`kinematics_saving` from a ``kinematics_timing`` table (:func:`time_interleaved`):
+    every batch's CPU seconds per run of models ``kin`` and ``nokin``; ``options`` go to it."""
+
+    def batches(model: str) -> dict[int, np.ndarray]:
+        rows = timing[timing["model"] == model].sort_values("batch")
+        return {int(n): g["cpu_s"].to_numpy(float) for n, g in rows.groupby("n")}
+
+    return kinematics_saving(batches(kin), batches(nokin), **options)
 
 
 def kinematics_saving_of(

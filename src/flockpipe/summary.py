@@ -40,7 +40,11 @@ from scipy.stats import f as f_distribution
 
 from flockpipe import uncertainty as unc
 from flockpipe.registry import MODELS, label
-from flockpipe.speedups import kinematics_saving_of
+from flockpipe.speedups import (
+    kinematics_saving_interleaved,
+    kinematics_saving_of,
+    spread_cells,
+)
 from flockpipe.uncertainty import Decision, Interval
 
 REPRODUCED = "reproduced"
@@ -108,6 +112,10 @@ class Inputs:
     causes: Mapping[str, str] | None = None
     """Per claim name, the one-line conclusion of the ablation that explains its miss
     (docs/why-models-miss.md), quoted in the cause column."""
+    kinematics_timing: pd.DataFrame = field(default_factory=pd.DataFrame)
+    """uM-A with and without kinematics timed in alternating batches in one job (the
+    ``kinematics_timing`` artifact of rule kinematics_cost); empty: the saving is judged from
+    Table 3's separate timings."""
 
     def scaled(self, factor: float) -> Inputs:
         """The same inputs judged at ``factor`` times the tolerance."""
@@ -214,25 +222,12 @@ def nested(markdown: str) -> str:
 
 
 def table3_markdown(speedups: pd.DataFrame) -> str:
-    """Table 3 as Markdown: one row per N, each cell 'x ours (paper x theirs)'."""
+    """Table 3 as Markdown: one row per N, one column per model headed by its label, each cell
+    'x median (lo–hi, r runs; paper x theirs)' (:func:`flockpipe.speedups.spread_cells`)."""
     if speedups.empty:
         return "_(no speed-ups measured)_\n"
-    models = list(dict.fromkeys(speedups["model"]))
-    out = pd.DataFrame({"N": sorted(speedups["n"].unique())})
-    for m in models:
-        sub = speedups[speedups["model"] == m].set_index("n")
-        cells = []
-        for n in out["N"]:
-            if n not in sub.index:
-                cells.append("–")
-                continue
-            ours, paper = sub.loc[n, "speedup"], sub.loc[n, "paper_speedup"]
-            cell = _x(ours)
-            if np.isfinite(paper):
-                cell += f" (paper {_x(paper)})"
-            cells.append(cell)
-        out[label(m)] = cells
-    return markdown_table(out)
+    cells = spread_cells(speedups)
+    return markdown_table(cells.rename(columns={m: label(m) for m in cells.columns[1:]}))
 
 
 # --- claims, findings and verdicts -----------------------------------------------------------
@@ -609,6 +604,15 @@ def _speed_ratios(inp: Inputs, fast: str, slow: str) -> dict[int, Interval]:
     return {int(n): unc.ratio_of_spreads(tuple(a.loc[n]), tuple(b.loc[n])) for n in common}
 
 
+def _has_batches(timing: pd.DataFrame, models: Sequence[str]) -> bool:
+    """Whether an interleaved timing table holds at least two batches of each of ``models``
+    at a common N."""
+    if timing.empty or "cpu_s" not in timing:
+        return False
+    counts = timing.groupby(["n", "model"]).size().unstack("model")
+    return set(models) <= set(counts.columns) and bool((counts[list(models)] >= 2).all(1).any())
+
+
 def _has_repeats(speedups: pd.DataFrame, models: Sequence[str]) -> bool:
     """Whether every row of ``models`` keeps the CPU seconds of each timed run."""
     if "cpu_repeats_s" not in speedups:
@@ -620,19 +624,26 @@ def _has_repeats(speedups: pd.DataFrame, models: Sequence[str]) -> bool:
 
 
 def _saving(inp: Inputs) -> tuple[Finding, Finding]:
-    """Cost saved by omitting the kinematics, 1 - t(no kin) / t(kin), per N from the repeated
-    timings and its mean over N, each with its percentile bootstrap interval over the repeats
-    (:func:`flockpipe.speedups.kinematics_saving`); without the per-repeat times (a table of
-    single timings), the spread of the medians by their extremes."""
-    if _has_repeats(inp.speedups, ("mma", "mma-nokin")):
-        per_n_table, mean_t = kinematics_saving_of(
-            inp.speedups, n_resamples=inp.resamples, seed=inp.seed
-        )
+    """Cost saved by omitting the kinematics, 1 - t(no kin) / t(kin), per N and its mean over
+    N, each with its percentile bootstrap interval (:func:`flockpipe.speedups.kinematics_saving`):
+    over the alternating batches of one job where rule kinematics_cost ran (drift of the
+    machine between jobs falls on both models alike), else over the repeats of Table 3's
+    separate jobs; without either (a table of single timings), the spread of the medians by
+    their extremes."""
+    boot = {"n_resamples": inp.resamples, "seed": inp.seed}
+    if _has_batches(inp.kinematics_timing, ("mma", "mma-nokin")):
+        per_n_table, mean_t = kinematics_saving_interleaved(inp.kinematics_timing, **boot)
+        how = "one job, alternating batches: median of the batches [95 % bootstrap over batches]"
+    elif _has_repeats(inp.speedups, ("mma", "mma-nokin")):
+        per_n_table, mean_t = kinematics_saving_of(inp.speedups, **boot)
+        how = "median of the repeats [95 % bootstrap over repeats]"
+    else:
+        per_n_table = None
+    if per_n_table is not None:
         saving = {
             int(r.n): Interval(r.saving, r.saving_lo, r.saving_hi) for r in per_n_table.itertuples()
         }
         mean = Interval(*mean_t)
-        how = "median of the repeats [95 % bootstrap over repeats]"
     else:
         ratios = _speed_ratios(inp, "mma", "mma-nokin")
         saving = {n: Interval(1 - r.point, 1 - r.hi, 1 - r.lo) for n, r in ratios.items()}

@@ -83,6 +83,43 @@ rule measure_speedups:
         "../scripts/measure_speedups.py"
 
 
+rule kinematics_cost:
+    """Section 3.2's cost saved by omitting the kinematics: uM-A with and without kinematics
+    timed in alternating batches in one job at every N, one thread, JIT excluded, so that the
+    machine's drift between jobs falls on both models alike (the rule takes every core, so the
+    scheduler runs it alone)."""
+    input:
+        calibration=sorted(
+            {
+                p
+                for m in KINEMATICS_PAIR
+                for call in SPEEDUP_CALLS[m].values()
+                for p in call["inputs"].values()
+            }
+        ),
+    output:
+        "results/speedups/kinematics_cost.parquet",
+    log:
+        "logs/kinematics_cost/kinematics_cost.log",
+    benchmark:
+        "benchmarks/kinematics_cost/kinematics_cost.tsv"
+    conda:
+        CONDA_ENV
+    threads: lambda wildcards: workflow.cores
+    resources:
+        mem_mb=4000,
+        runtime=20,
+    params:
+        scenario=SCENARIO,
+        seed=SEED,
+        calls={m: SPEEDUP_CALLS[m] for m in KINEMATICS_PAIR},
+        repeats=ANALYSIS["kinematics_timing"]["repeats"],
+        batch_s=ANALYSIS["kinematics_timing"]["batch_s"],
+        max_steps=ANALYSIS["speedup_max_steps"],
+    script:
+        "../scripts/kinematics_cost.py"
+
+
 rule table3:
     """Table 3 from every model's speed-ups, with the paper's values beside ours."""
     input:

@@ -46,6 +46,8 @@ def sim_call(model, n):
 
 
 SPEEDUP_CALLS = {m: {n: sim_call(m, n) for n in N_ROBOTS} for m in MODELS}
+# uM-A with and without kinematics (Section 3.2), timed against each other in rule kinematics_cost.
+KINEMATICS_PAIR = RULE_MODELS["kinematics_cost"]
 
 
 def paper_number(fig):

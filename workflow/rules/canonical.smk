@@ -14,6 +14,17 @@ MMC_CALIBRATION = {
 # Perturbation experiments of the system identification, one pair of tables per N.
 PERT_METRICS = "results/calibration/perturbation/N{n}.metrics.parquet"
 PERT_SPEED = "results/calibration/perturbation/N{n}.speed.parquet"
+# What eq. 13's fit reads, for Table 2 and for its interval alike.
+SYSID_FIT = {
+    "scenario": SCENARIO,
+    "traj": MMC_TRAJ,
+    "k": min(config["metrics"]["k"]),
+    "gamma0": SYSID["gamma0"],
+    "max_calls": SYSID["max_calls"],
+    "tolerance": SYSID["tolerance"],
+    "init": config["mmc"]["init"],
+    "R_p": config["mmc"]["R_p"],
+}
 
 
 rule extract_transitions:
@@ -99,16 +110,34 @@ rule fit_gamma:
         mem_mb=2000,
         runtime=15,
     params:
-        scenario=SCENARIO,
-        traj=MMC_TRAJ,
-        k=min(config["metrics"]["k"]),
-        gamma0=SYSID["gamma0"],
-        max_calls=SYSID["max_calls"],
-        tolerance=SYSID["tolerance"],
-        init=config["mmc"]["init"],
-        R_p=config["mmc"]["R_p"],
+        **SYSID_FIT,
     script:
         "../scripts/fit_gamma.py"
+
+
+rule gamma_interval:
+    """Table 2's 95 % percentile interval: Gamma refitted (eq. 13) on the fit N's perturbation
+    runs resampled within each N, V of eq. 8 recomputed from the resampled runs."""
+    input:
+        metrics=rules.fit_gamma.input.metrics,
+        speed=rules.fit_gamma.input.speed,
+        gamma=rules.fit_gamma.output.gamma,
+    output:
+        "results/calibration/gamma_interval.parquet",
+    log:
+        "logs/gamma_interval/gamma_interval.log",
+    conda:
+        CONDA_ENV
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    params:
+        **SYSID_FIT,
+        n_resamples=config["analysis"]["gamma_resamples"],
+        seed=config["analysis"]["bootstrap"]["seed"],
+    script:
+        "../scripts/gamma_interval.py"
 
 
 rule simulate_mmc:

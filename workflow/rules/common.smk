@@ -73,10 +73,15 @@ def lazy(wildcards):
     return [model_module(model)] if model in MODELS else []
 
 
+# Rules without a `model` wildcard that run registry models by name: rule -> those models.
+RULE_MODELS = {"kinematics_cost": ("mma", "mma-nokin")}
+
+
 def add_code_fingerprints(rules):
     """Add a `code` param to each of the rules that run a script, the fingerprint of the
     library modules its script imports, transitively (flockpipe.provenance). Scripts that run
-    a registry model by name depend on that model's module too, through the `model` wildcard.
+    a registry model by name depend on that model's module too, through the `model` wildcard
+    or RULE_MODELS.
     """
     for rule_ in rules:
         if not rule_.script:
@@ -87,7 +92,8 @@ def add_code_fingerprints(rules):
                 code=lambda wc, script=script: code_fingerprint(script, lazy(wc))
             )
         else:
-            rule_.set_params(code=code_fingerprint(script))
+            named = [model_module(m) for m in RULE_MODELS.get(rule_.name, ())]
+            rule_.set_params(code=code_fingerprint(script, named))
 
 
 wildcard_constraints:

@@ -11,6 +11,7 @@ rule compare_paper:
     input:
         runs="results/calibration/transition_runs.parquet",
         gamma="results/calibration/gamma.parquet",
+        gamma_interval=rules.gamma_interval.output[0],
         kinematics="results/stats/kinematics_test.parquet",
         speedups="results/speedups.parquet",
     output:
@@ -37,6 +38,7 @@ rule compare_paper:
         traj=MMC_TRAJ,
         alpha=ANALYSIS["alpha"],
         n_resamples=ANALYSIS["bootstrap"]["resamples"],
+        gamma_resamples=ANALYSIS["gamma_resamples"],
         seed=ANALYSIS["bootstrap"]["seed"],
     script:
         "../scripts/compare_paper.py"

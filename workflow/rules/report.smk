@@ -27,6 +27,7 @@ rule summary:
         kinematics="results/stats/kinematics_test.parquet",
         sensitivity="results/stats/sensitivity.parquet",
         speedups="results/speedups.parquet",
+        kinematics_timing=rules.kinematics_cost.output[0],
         cost_accuracy="results/stats/cost_accuracy.parquet",
         tables=list(SUMMARY_TABLES.values()),
         runs=run_summaries(),

@@ -258,7 +258,7 @@ properties:
     type: object
     additionalProperties: false
     description: "Statistics, speed-ups, figures and the summary's criteria (Sections 3.2 and 6, Table 3)."
-    required: [alpha, tolerance, bootstrap, speedup_repeat, speedup_min_time, speedup_max_steps, snapshot_n_robots, gif_frames, gif_fps]
+    required: [alpha, tolerance, bootstrap, gamma_resamples, kinematics_timing, speedup_repeat, speedup_min_time, speedup_max_steps, snapshot_n_robots, gif_frames, gif_fps]
     properties:
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: "Significance level of the two-sided Mann-Whitney U tests (Section 3.2)."}
       tolerance: {type: number, exclusiveMinimum: 0, default: 0.2, description: "A model 'matches' its reference in results/summary.md when its relative error (model - reference) / |reference| is within +- this at every N, the bootstrap interval over runs included; the same for M_c and M_d and for every match claim. 0.2 reads the paper's 'quantitatively accurate' as the reference's value to its leading digit (docs/conclusions.md); the summary also gives every verdict at half and at twice it."}
@@ -270,6 +270,15 @@ properties:
         properties:
           resamples: {type: integer, minimum: 100, default: 2000, description: "Resamples of each interval (scipy.stats.bootstrap's n_resamples)."}
           seed: {type: integer, minimum: 0, default: 2023, description: "Seed of the resampling, numpy.random.default_rng(seed) (the summary offsets it by N)."}
+      gamma_resamples: {type: integer, minimum: 10, default: 200, description: "Refits of Gamma (eq. 13) on perturbation runs resampled within each N, behind Table 2's 95 % percentile interval (rule gamma_interval; one refit costs what rule fit_gamma's fit costs, about 0.25 CPU s at the paper's settings), seeded from analysis.bootstrap.seed."}
+      kinematics_timing:
+        type: object
+        additionalProperties: false
+        required: [repeats, batch_s]
+        description: "Section 3.2's cost saved by omitting uM-A's kinematics, timed in one job (rule kinematics_cost): uM-A with and without kinematics in alternating batches, A B A B, at every N, so that drift of the machine between jobs falls on both alike."
+        properties:
+          repeats: {type: integer, minimum: 2, default: 12, description: "Batches of each model at every N; the saving's interval is a bootstrap over them."}
+          batch_s: {type: number, exclusiveMinimum: 0, default: 0.25, description: "A batch repeats one run (fresh seeds, the same for both models) as often as fills this many CPU seconds [s], so millisecond runs are timed reliably."}
       speedup_repeat: {type: integer, minimum: 1, default: 5, description: "Least number of timed runs per model and N in measure_speedups; every run is kept, Table 3 reports their median speed-up and range."}
       speedup_max_steps: {type: integer, minimum: 10, default: 2400, description: "A timed run simulates min(this, experiment.n_steps) steps and its speed-up is (steps x T) / wall; 2400 is the paper's full 120 s run, fewer shortens measure_speedups (sub-uM at N = 100) at equal cost per step."}
       speedup_min_time: {type: number, minimum: 0, default: 2.0, description: "Timed runs are repeated (at most 100) until they took this long together [s], so millisecond runs are timed reliably."}

@@ -1,5 +1,6 @@
 """The paper's Tables 1-3 and Section 3.2 p-values beside ours, with bootstrap intervals."""
 
+import flockpipe.calibration.sysid_bootstrap  # noqa: F401  (registers gamma_interval)
 import flockpipe.speedups  # noqa: F401  (registers the speedups table kind)
 import flockpipe.stats  # noqa: F401  (registers the comparison table kind)
 from flockpipe import paper_compare as pc
@@ -20,8 +21,14 @@ with job(sm.log[0]) as log:
         "trends": (trends, {**boot, "alpha": p.alpha}),
         "claims": (pc.table1_claims(trends), {**boot, "alpha": p.alpha}),
         "table2": (
-            pc.table2_comparison(read_table(sm.input.gamma, "gamma")),
-            {"sources": [str(sm.input.gamma)]},
+            pc.table2_comparison(
+                read_table(sm.input.gamma, "gamma"),
+                read_table(sm.input.gamma_interval, "gamma_interval"),
+            ),
+            {
+                "sources": [str(sm.input.gamma), str(sm.input.gamma_interval)],
+                "gamma_resamples": p.gamma_resamples,
+            },
         ),
         "pvalues": (
             pc.pvalue_comparison(read_table(sm.input.kinematics, "comparison"), p.alpha),
@@ -43,5 +50,6 @@ with job(sm.log[0]) as log:
                 p.alpha,
                 p.n_resamples,
                 p.seed,
+                p.gamma_resamples,
             )
         )

@@ -1,14 +1,15 @@
 """Table 2: Gamma of uM-C geometric by Nelder-Mead on the perturbation experiments (eq. 13)."""
 
-import pandas as pd
+import numpy as np
 
 from flockpipe.calibration.sysid import (
     GAMMA_NAMES,
     evaluate_gamma,
     fit_gamma,
+    read_perturbations,
     response_from_metrics,
 )
-from flockpipe.io import read_checked, read_table, write_table
+from flockpipe.io import read_checked, write_table
 from flockpipe.jobs import job
 from flockpipe.provenance import shared_params
 from flockpipe.scenario import Scenario
@@ -16,13 +17,12 @@ from flockpipe.scenario import Scenario
 sm = snakemake  # noqa: F821
 
 
-def responses(paths, k, own, metas):
+def responses(paths, k, own):
     """Eq. 13's measured responses of the perturbation runs in ``paths`` (their metadata is
-    checked against ``own`` and appended to ``metas``)."""
+    checked against ``own``), for the evaluation at the unseen N."""
     out = []
     for path in paths:
         metrics, meta = read_checked(path, "metrics", own, sm.output.gamma)
-        metas.append(meta)
         out.append(response_from_metrics(metrics, int(meta["n"]), k))
     return out
 
@@ -30,9 +30,11 @@ def responses(paths, k, own, metas):
 with job(sm.log[0], sm.threads) as log:
     p = sm.params
     scen = Scenario.from_config(sm.params.scenario, traj=p.traj)
-    own, metas = scen.flat_params(), []
-    fit = responses(sm.input.metrics, p.k, own, metas)
-    speed = pd.concat([read_table(s, "speed") for s in sm.input.speed])["speed"].mean()
+    own = scen.flat_params()
+    fit, speeds, metas = read_perturbations(
+        sm.input.metrics, sm.input.speed, p.k, own, sm.output.gamma
+    )
+    speed = float(np.concatenate(speeds).mean())
     gamma = fit_gamma(fit, speed, scen, p.k, p.gamma0, p.max_calls, p.tolerance, p.init, R_p=p.R_p)
     log.info("Gamma %s", gamma.to_dict("records"))
     write_table(
@@ -50,6 +52,6 @@ with job(sm.log[0], sm.threads) as log:
         sm.output.csv, index=False
     )
     evaluation = evaluate_gamma(
-        gamma, {"fit": fit, "eval": responses(sm.input.eval, p.k, own, [])}, scen, p.k, R_p=p.R_p
+        gamma, {"fit": fit, "eval": responses(sm.input.eval, p.k, own)}, scen, p.k, R_p=p.R_p
     )
     evaluation.to_csv(sm.output.eval, index=False)

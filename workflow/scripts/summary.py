@@ -28,6 +28,7 @@ with job(sm.log[0]):
         errors=read_table(sm.input.errors, "comparison"),
         kinematics=read_table(sm.input.kinematics, "comparison"),
         speedups=read_table(sm.input.speedups, "speedups"),
+        kinematics_timing=read_table(sm.input.kinematics_timing, "kinematics_timing"),
         sensitivity=read_table(sm.input.sensitivity, "comparison"),
         models=list(p.models),
         runs=pd.concat([read_table(path, "summary") for path in sm.input.runs], ignore_index=True),

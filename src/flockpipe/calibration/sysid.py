@@ -18,7 +18,7 @@ import pyarrow as pa
 from scipy.optimize import minimize
 
 from flockpipe.geometry import chain_start, geometric_probabilities
-from flockpipe.io import register_schema
+from flockpipe.io import read_checked, read_table, register_schema
 from flockpipe.models.meanfield import expected_curves
 from flockpipe.scenario import Scenario
 
@@ -80,6 +80,31 @@ def response_from_metrics(metrics: pd.DataFrame, n_robots: int, k: int) -> Respo
     sub = metrics[metrics["k"] == k].sort_values(["run", "step"])
     n_runs = sub["run"].nunique()
     return Response(n_robots, sub["md"].to_numpy(dtype=np.float64).reshape(n_runs, -1))
+
+
+def read_perturbations(
+    metric_paths, speed_paths, k: int, own: dict, consumer
+) -> tuple[list[Response], list[np.ndarray], list[dict]]:
+    """The perturbation experiments of Section 4.2.2 as eq. 13 reads them, one N per path.
+
+    Per pair of ``metric_paths[i]`` (kind metrics, its parameters checked against ``own``, the
+    flat parameters of the job that writes ``consumer``) and ``speed_paths[i]`` (kind speed):
+    the :class:`Response` (L, S+1) of M_d,k, the per-run mean speeds (L,) [m/s] in the same run
+    order, and the metrics' metadata. V of eq. 8 is the mean of every run's speed.
+    """
+    responses, speeds, metas = [], [], []
+    for metrics_path, speed_path in zip(metric_paths, speed_paths, strict=True):
+        metrics, meta = read_checked(metrics_path, "metrics", own, consumer)
+        speed = read_table(speed_path, "speed").sort_values("run")
+        responses.append(response_from_metrics(metrics, int(meta["n"]), k))
+        if speed.shape[0] != responses[-1].md.shape[0]:
+            raise ValueError(
+                f"{speed_path}: {speed.shape[0]} runs of speed but {responses[-1].md.shape[0]} "
+                f"runs of M_d in {metrics_path}"
+            )
+        speeds.append(speed["speed"].to_numpy(dtype=np.float64))
+        metas.append(meta)
+    return responses, speeds, metas
 
 
 def candidate_md(
