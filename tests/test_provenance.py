@@ -115,7 +115,8 @@ EXPECTED: dict[str, tuple | str] = {
     "experiment.n_robots": (
         [10],
         {"all", "calibrate_motor", "calibration_effect", "figure_gmm", "figure_neighbour_pdf"}
-        | {"gmm_table", "lattice_geometry", "measure_speedups", "neighbour_pdfs", "summarise_runs"},
+        | {"gmm_table", "lattice_geometry", "measure_speedups", "neighbour_pdfs", "summarise_runs"}
+        | {"kinematics_cost"},
     ),
     "experiment.n_steps": (401, SCENARIO_READERS),
     "experiment.k_start": (
