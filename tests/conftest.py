@@ -21,6 +21,9 @@ ROOT = Path(__file__).resolve().parents[1]
 # Property tests assert behaviour, never speed: no per-example deadline (hypothesis' 200 ms
 # default fails examples that the first numba compilation, or a busy machine, slows down).
 settings.register_profile("flockpipe", deadline=None)
+# ``pytest --hypothesis-profile=many``: a hundred times the default examples, for a search of
+# rare failures once in a while (a test that fails there on correct code depends on the draw).
+settings.register_profile("many", parent=settings.get_profile("flockpipe"), max_examples=10_000)
 settings.load_profile("flockpipe")
 
 

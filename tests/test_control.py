@@ -42,8 +42,16 @@ def test_flocking_term_is_u_of_z_over_z_times_r(z, b):
     rx, ry = z * math.cos(b), z * math.sin(b)
     tx, ty = flocking_term(rx, ry, z, D, ZMIN)
     g = action(z, D, ZMIN) / z
-    scale = abs(g) * z + 1e-300
-    assert abs(tx - g * rx) <= 1e-14 * scale and abs(ty - g * ry) <= 1e-14 * scale
+    # u = 1 - (D / z_c)^7 is a difference of two terms, so the float error of either form is
+    # a few roundings of each term, not of u, which vanishes at z = D. One form rounds
+    # z_c^7 and D^7 (six roundings each), their difference, the product p7 z and the
+    # quotient; the other D / z_c, its seventh power (r^7 carries seven times the error of r
+    # plus four products), 1 - r^7 and the quotient by z. Both then multiply by r_x (or r_y).
+    # Each error of either is then at most about 16 eps (1 + (D / z_c)^7) |r_x| / z: an
+    # absolute part (the 1 of u) plus a part relative to (D / z_c)^7.
+    term = (1.0 + (D / max(z, ZMIN)) ** 7) / z
+    tol = 32 * np.finfo(float).eps * term
+    assert abs(tx - g * rx) <= tol * abs(rx) and abs(ty - g * ry) <= tol * abs(ry)
 
 
 @given(st.floats(min_value=0.15, max_value=0.599))
