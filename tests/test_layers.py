@@ -1,23 +1,21 @@
-"""The floors of the library: low-level modules never import the models, the calibrations or
-the analysis above them, the models import no calibration (they take numbers), and no modules
-import each other in a circle (imports inside functions included)."""
+"""The floors of the library, read from the table of docs/design.md ("The floors of the
+library"): every module of src/flockpipe is placed on one floor, none imports a module on a
+higher floor (imports inside functions included), and no modules import each other in a circle.
+
+A module is placed by naming it in backticks in the table's modules column (``models/base`` for
+src/flockpipe/models/base.py); a package's ``__init__`` is placed by its modules, and may import
+nothing of flockpipe."""
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
 
-PACKAGE = Path(__file__).resolve().parents[1] / "src" / "flockpipe"
-
-# Modules every other builds on: numbers, tables, files, the scenario, the model records.
-FLOOR = [
-    "rng", "trig", "indexing", "geometry", "kinematics", "control", "sensing", "neighbours",
-    "metrics", "io", "provenance", "scenario", "registry", "jobs",
-]  # fmt: skip
-ABOVE = tuple(
-    f"flockpipe.{m}"
-    for m in ("models", "calibration", "stats", "summary", "plots", "cli", "speedups", "gain_sweep")
-)
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "src" / "flockpipe"
+DESIGN = ROOT / "docs" / "design.md"
+SECTION = "## The floors of the library"
 
 
 def module_name(path: Path) -> str:
@@ -39,18 +37,64 @@ def imports(path: Path) -> set[str]:
     return {n for n in found if n in known and n != "flockpipe"}
 
 
-@pytest.mark.parametrize("name", FLOOR)
-def test_floor_modules_import_nothing_above_them(name):
-    path = PACKAGE / f"{name}.py"
-    upward = {m for m in imports(path) if m.startswith(ABOVE)}
-    assert not upward, f"flockpipe.{name} imports {sorted(upward)}"
+def floors(text: str) -> dict[str, int]:
+    """Module -> floor from the floors table of the design notes: rows ``| N. title | `a`, `b`
+    | ... |``, each backticked name of the second column a module of floor N."""
+    section = text.split(SECTION, 1)[1].split("\n## ", 1)[0]
+    placed: dict[str, int] = {}
+    for line in section.splitlines():
+        row = re.match(r"\|\s*(\d+)\.[^|]*\|([^|]*)\|", line)
+        if row is None:
+            continue
+        for name in re.findall(r"`([^`]+)`", row.group(2)):
+            module = "flockpipe." + name.replace("/", ".")
+            if module in placed:
+                raise ValueError(f"{name} is placed twice (floors {placed[module]}, {row[1]})")
+            placed[module] = int(row.group(1))
+    return placed
 
 
-@pytest.mark.parametrize("path", sorted((PACKAGE / "models").glob("*.py")), ids=lambda p: p.stem)
-def test_models_read_no_calibration_and_no_analysis(path):
-    above = tuple(a for a in ABOVE if a != "flockpipe.models")
-    upward = {m for m in imports(path) if m.startswith(above)}
-    assert not upward, f"{module_name(path)} imports {sorted(upward)}"
+FLOORS = floors(DESIGN.read_text())
+MODULES = sorted(p for p in PACKAGE.rglob("*.py") if p.name != "__init__.py")
+
+
+def upward(name: str, imported: set[str], placed: dict[str, int]) -> dict[str, int]:
+    """The modules of ``imported`` on a higher floor than module ``name``'s, with their floors."""
+    own = placed[name]
+    return {m: placed[m] for m in imported if placed.get(m, own) > own}
+
+
+def test_the_table_is_read():
+    assert FLOORS["flockpipe.rng"] == 1 and FLOORS["flockpipe.models.base"] == 4
+    assert len(set(FLOORS.values())) >= 5
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: module_name(p))
+def test_every_module_is_placed_and_imports_nothing_above_it(path):
+    name = module_name(path)
+    assert name in FLOORS, f"{name} is on no floor of the table in {DESIGN.name} ({SECTION})"
+    up = upward(name, imports(path), FLOORS)
+    assert not up, f"{name} (floor {FLOORS[name]}) imports from higher floors: {up}"
+
+
+def test_the_table_names_no_module_that_is_gone():
+    assert set(FLOORS) <= {module_name(p) for p in MODULES}
+
+
+@pytest.mark.parametrize("path", sorted(PACKAGE.rglob("__init__.py")), ids=str)
+def test_package_inits_import_nothing_of_the_library(path):
+    assert not imports(path), f"{module_name(path)} imports {sorted(imports(path))}"
+
+
+def test_an_upward_import_inside_a_function_is_caught(tmp_path):
+    """The walker sees an import inside a function, and a module of floor 3 that imports one
+    of floor 4 there is refused."""
+    src = tmp_path / "probe.py"
+    src.write_text("import flockpipe.io\ndef f():\n    from flockpipe.models.base import Result\n")
+    found = imports(src)
+    assert found == {"flockpipe.io", "flockpipe.models.base"}
+    placed = {**FLOORS, "flockpipe.probe": FLOORS["flockpipe.io"]}
+    assert upward("flockpipe.probe", found, placed) == {"flockpipe.models.base": 4}
 
 
 def test_no_import_circle():
@@ -69,10 +113,3 @@ def test_no_import_circle():
     for node in sorted(graph):
         if node not in state:
             visit(node, [])
-
-
-def test_the_walker_sees_imports_inside_functions(tmp_path):
-    """The floor and model tests rely on imports inside functions being found."""
-    src = tmp_path / "probe.py"
-    src.write_text("import flockpipe.io\ndef f():\n    from flockpipe.models.base import Result\n")
-    assert imports(src) == {"flockpipe.io", "flockpipe.models.base"}

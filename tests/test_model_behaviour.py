@@ -11,9 +11,9 @@ import pytest
 from flockpipe.calibration.motor import apply_motor_calibration
 from flockpipe.metrics import flock_split
 from flockpipe.models import absolute, submicro
-from flockpipe.models.base import traj_frame
 from flockpipe.rng import kernel_states
 from flockpipe.sensing import aggregated_reading, noisy_rotation
+from flockpipe.trajectories import traj_frame
 
 # --- realised sensor noise of uM-A -------------------------------------------------------------
 
@@ -76,7 +76,7 @@ def test_um_a_kernel_realises_the_sensor_sigmas(scenario):
     poses0 = np.zeros((runs, 2, 3))
     poses0[:, 1, :2] = z * math.cos(b), z * math.sin(b)
     states = kernel_states(13, "kernel-noise", n_runs=runs)
-    _, _, poses = absolute.run_arrays(scen, poses0, states, False, True, [1])
+    _, _, poses = absolute.run_arrays(scen, poses0, states, kinematics=False, ks=[1])
     force = (poses[:, 1, :, :2] - poses[:, 0, :, :2]) / (c.k_u * scen.dt)  # (R, 2, 2)
     norm = np.hypot(force[..., 0], force[..., 1])
     assert (c.k_u * norm).max() < scen.robot.max_wheel_speed  # not capped: F is exact
@@ -130,7 +130,7 @@ def test_lone_robot_told_to_drive_straight_covers_g_v_t(scenario, kinematics, sp
     t = scen.n_steps * scen.dt
     pose0 = np.array([[[0.3, -0.2, math.pi / 4 if kinematics else 2.0]]])
     states = kernel_states(1, "straight", n_runs=1)
-    _, _, poses = absolute.run_arrays(scen, pose0, states, kinematics, True, [])
+    _, _, poses = absolute.run_arrays(scen, pose0, states, kinematics=kinematics, ks=[])
     moved = poses[0, :, 0, :2] - pose0[0, 0, :2]
     dist = np.hypot(moved[:, 0], moved[:, 1])
     np.testing.assert_allclose(dist, gain * v * scen.dt * np.arange(scen.n_steps + 1), rtol=1e-9)
@@ -146,7 +146,9 @@ def test_differential_drive_turns_before_it_covers_v_t(scenario):
     pose0 = np.array([[[0.0, 0.0, math.pi / 4 + 1.5]]])
     states = kernel_states(1, "straight", n_runs=1)
     ends = {
-        kin: np.hypot(*absolute.run_arrays(scen, pose0, states, kin, True, [])[2][0, -1, 0, :2])
+        kin: np.hypot(
+            *absolute.run_arrays(scen, pose0, states, kinematics=kin, ks=[])[2][0, -1, 0, :2]
+        )
         for kin in (True, False)
     }
     vt = 0.3 * scen.n_steps * scen.dt
@@ -189,7 +191,7 @@ def test_motor_gain_below_one_slows_the_flock(scenario, kinematics):
     net = {}
     for gain in (0.5, 1.0, 1.5):
         scen = apply_motor_calibration(base, _table(gain, scenario))
-        _, _, poses = absolute.run_arrays(scen, poses0, states, kinematics, True, [3])
+        _, _, poses = absolute.run_arrays(scen, poses0, states, kinematics=kinematics, ks=[3])
         centre = poses[:, :, :, :2].mean(axis=2)
         net[gain] = centre[:, -1] - centre[:, 0]  # (R, 2)
     dist = {g: np.hypot(d[:, 0], d[:, 1]) for g, d in net.items()}
@@ -266,7 +268,7 @@ def test_flock_of_ten_stays_one_group_um_a(scenario, traj, kinematics, start):
     scen = scenario.with_(kind=traj, n_steps=400)
     states = kernel_states(1, "cohesion", traj, n_runs=5)
     poses0 = _starts(start, 1, 5)
-    _, _, poses = absolute.run_arrays(scen, poses0, states, kinematics, True, [3])
+    _, _, poses = absolute.run_arrays(scen, poses0, states, kinematics=kinematics, ks=[3])
     _check_flock(poses, scen, start)
 
 

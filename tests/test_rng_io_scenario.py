@@ -559,7 +559,7 @@ def test_traj_array_inverts_traj_frame_in_double_precision(tmp_path):
     """traj_array of a trajectory table, read back from Parquet and with its rows shuffled, is
     the (runs, steps + 1, N, 3) array it was made from, as float64 (the stored float32 values
     exactly), so that distances are taken in double precision."""
-    from flockpipe.models.base import traj_frame
+    from flockpipe.trajectories import traj_frame
 
     rng = np.random.default_rng(3)
     poses = rng.uniform(-2, 2, size=(2, 4, 3, 3)).astype(np.float32)

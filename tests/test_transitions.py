@@ -141,7 +141,7 @@ def test_extract_transitions_script_keeps_each_trajectory(tmp_path):
     """workflow/scripts/extract_transitions.py records each uM-A trajectory file under the
     trajectory that file was simulated on."""
     from flockpipe.io import read_table, write_table
-    from flockpipe.models.base import traj_frame
+    from flockpipe.trajectories import traj_frame
 
     params = {"controller.D": D, "eps": EPS, "sensing.range": R_S, "sensing.control_period": 0.05}
     paths = []

@@ -18,12 +18,14 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
 from flockpipe.provenance import check_params, code_version
+
+# a trajectory file's table as poses: read_table, then traj_array
+from flockpipe.trajectories import traj_array as traj_array
 
 META_KEY = b"flockpipe"
 
@@ -185,13 +187,3 @@ def read_checked(
     meta = read_metadata(path)
     check_params(meta, path, own, consumer)
     return read_table(path, kind), meta
-
-
-def traj_array(traj: pd.DataFrame) -> np.ndarray:
-    """Inverse of :func:`flockpipe.models.base.traj_frame`: array (runs, steps + 1, N, 3) of
-    (x, y, theta), sorted by run, step, robot."""
-    t = traj.sort_values(["run", "step", "robot"])
-    n_runs = t["run"].nunique()
-    n_t = t["step"].nunique()
-    n_rob = t["robot"].nunique()
-    return t[["x", "y", "theta"]].to_numpy(dtype=np.float64).reshape(n_runs, n_t, n_rob, 3)

@@ -12,21 +12,8 @@ import numba as nb
 import numpy as np
 import pandas as pd
 
-from flockpipe.io import traj_array
-
-
-@nb.njit(inline="always")
-def knn_insert(out, filled, kmax, d):
-    """Insert d into the ascending buffer out[:filled] of the kmax smallest; returns filled."""
-    if filled == kmax and d >= out[kmax - 1]:
-        return filled
-    pos = filled if filled < kmax else kmax - 1
-    while pos > 0 and out[pos - 1] > d:
-        if pos < kmax:
-            out[pos] = out[pos - 1]
-        pos -= 1
-    out[pos] = d
-    return filled + 1 if filled < kmax else filled
+from flockpipe.neighbours import knn_insert
+from flockpipe.trajectories import traj_array
 
 
 @nb.njit

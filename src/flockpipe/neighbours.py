@@ -24,7 +24,6 @@ import numba as nb
 import numpy as np
 
 from flockpipe.indexing import ix
-from flockpipe.metrics import knn_insert
 
 # Cell side h = R_w times this factor: a robot of a cell two rings away is then strictly farther
 # than R_w, even at the boundary (a robot at exactly R_w is a neighbour).
@@ -73,6 +72,20 @@ def build_grid(x, y, r_w, max_cells, order, xs, ys):
         ys[k] = y[i]
         fill[c] = k + 1
     return cell, ncx, ncy, h, start, order, xs, ys
+
+
+@nb.njit(inline="always")
+def knn_insert(out, filled, kmax, d):
+    """Insert d into the ascending buffer out[:filled] of the kmax smallest; returns filled."""
+    if filled == kmax and d >= out[kmax - 1]:
+        return filled
+    pos = filled if filled < kmax else kmax - 1
+    while pos > 0 and out[pos - 1] > d:
+        if pos < kmax:
+            out[pos] = out[pos - 1]
+        pos -= 1
+    out[pos] = d
+    return filled + 1 if filled < kmax else filled
 
 
 @nb.njit(inline="always")

@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 
 from flockpipe.scenario import Scenario
+from flockpipe.trajectories import traj_frame
 
 
 @dataclass
@@ -67,24 +68,6 @@ def metrics_frame(mc: np.ndarray, md: np.ndarray, ks, dt: float) -> pd.DataFrame
         }
     )
     return frame
-
-
-def traj_frame(poses: np.ndarray) -> pd.DataFrame:
-    """Long trajectory table from an array of shape (runs, steps + 1, N, 3) of (x, y, theta);
-    :func:`flockpipe.io.traj_array` is its inverse."""
-    n_runs, n_t, n_rob, _ = poses.shape
-    run, step, rob = np.meshgrid(np.arange(n_runs), np.arange(n_t), np.arange(n_rob), indexing="ij")
-    flat = poses.reshape(-1, 3)
-    return pd.DataFrame(
-        {
-            "run": run.ravel().astype(np.int32),
-            "step": step.ravel().astype(np.int32),
-            "robot": rob.ravel().astype(np.int32),
-            "x": flat[:, 0].astype(np.float32),
-            "y": flat[:, 1].astype(np.float32),
-            "theta": flat[:, 2].astype(np.float32),
-        }
-    )
 
 
 @functools.lru_cache(maxsize=32)
