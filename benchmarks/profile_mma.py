@@ -21,8 +21,10 @@ import numpy as np
 
 from flockpipe.models.absolute import (
     READING_BLOCK,
+    Flock,
     _flocking_terms,
     _move_work,
+    _readings,
     gather_block,
     kernel_params,
     move_block,
@@ -50,22 +52,19 @@ def _replay(level: int, kin: bool = True):
     ref = (0.1, 0.1, 0.0, 0.0)  # a reference state (v_ref, p_ref) of the figure eight's size
 
     @nb.njit(error_model="numpy")
-    def replay(poses, use_cells, ks, state, range2, eps, prm):
-        D = prm.D
+    def replay(poses, use_cells, ks, state, prm):
         n = poses.shape[2]
-        nbr = np.empty(n, np.int64)
-        work = scratch(n)
-        knn = np.empty(ks[-1])
-        cap = READING_BLOCK + n
-        dxs, dys, tx, ty = np.empty(cap), np.empty(cap), np.zeros(cap), np.zeros(cap)
-        nrm = np.zeros(2 * cap)
-        seg = np.empty(n + 1, np.int64)
+        work = scratch(n, ks[-1])
+        buf = _readings(READING_BLOCK + n, n)
+        buf.tx[:] = 0.0
+        buf.ty[:] = 0.0
+        buf.nrm[:] = 0.0
         ctl = _move_work(n)
-        nx, ny, nth, ncth, nsth = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+        new = Flock(np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
         order = np.empty(n, np.int64)
         xs = np.empty(n)
         ys = np.empty(n)
-        r_w = math.sqrt(range2)
+        r_w = math.sqrt(prm.range2)
         grid = build_grid(poses[0, 0], poses[0, 1], r_w, 1, order, xs, ys)
         lists = verlet_lists(1 if use_cells else n)
         mc = np.zeros(ks.size)
@@ -74,9 +73,8 @@ def _replay(level: int, kin: bool = True):
         for step in range(poses.shape[0]):
             x = poses[step, 0]
             y = poses[step, 1]
-            th = poses[step, 2]
-            cth = poses[step, 3]  # the kernel keeps these from the previous step's arc
-            sth = poses[step, 4]
+            # the kernel keeps cos, sin of the headings from the previous step's arc
+            flock = Flock(x, y, poses[step, 2], poses[step, 3], poses[step, 4])
             if use_cells:
                 grid = build_grid(x, y, r_w, 4 * n + 16, order, xs, ys)
             else:
@@ -84,20 +82,17 @@ def _replay(level: int, kin: bool = True):
             i0 = 0
             while i0 < n:
                 i1, count = gather_block(
-                    x, y, i0, READING_BLOCK, use_cells, grid, lists, range2, ks, knn, nbr, work,
-                    dxs, dys, seg, level >= 1, D, eps, mc, md,
+                    flock, i0, READING_BLOCK, use_cells, grid, lists, work, buf, ks, prm,
+                    level >= 1, mc, md,
                 )  # fmt: skip
                 if level >= 2:
-                    fill_normal_pairs(state, nrm[: 2 * count])
+                    fill_normal_pairs(state, buf.nrm[: 2 * count])
                 if level >= 3:
-                    _flocking_terms(dxs, dys, nrm, count, prm, tx, ty)
+                    _flocking_terms(buf, count, prm)
                 if level >= 4:
-                    move_block(
-                        i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, kin, ref, prm,
-                        nx, ny, nth, ncth, nsth,
-                    )  # fmt: skip
-                    sink += nx[i0] + ny[i0] + nth[i0] + ncth[i0] + nsth[i0]
-                sink += count + nrm[0] + tx[0]
+                    move_block(i0, i1, buf, ctl, flock, kin, ref, prm, new)
+                    sink += new.x[i0] + new.y[i0] + new.th[i0] + new.cth[i0] + new.sth[i0]
+                sink += count + buf.nrm[0] + buf.tx[0]
                 i0 = i1
         return sink + mc[0] + md[0]
 
@@ -113,14 +108,14 @@ def replayer(scenario: Scenario, poses: np.ndarray, use_cells: bool):
         np.concatenate([frames, np.cos(frames[:, 2:3]), np.sin(frames[:, 2:3])], axis=1)
     )
     ks = np.asarray(scenario.ks, dtype=np.int64)
-    fixed = (scenario.sensing.range**2, scenario.eps, kernel_params(scenario))
+    prm = kernel_params(scenario)
     state = kernel_states(1, "profile", n_runs=1)[0].copy()
 
     def replay(level: int, kin: bool = True) -> float:
         step = _replay(level, kin)
-        step(frames[:2], use_cells, ks, state, *fixed)  # compiled (once), then timed
+        step(frames[:2], use_cells, ks, state, prm)  # compiled (once), then timed
         t0 = time.process_time()
-        step(frames, use_cells, ks, state, *fixed)
+        step(frames, use_cells, ks, state, prm)
         return time.process_time() - t0
 
     return replay

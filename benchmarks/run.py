@@ -296,8 +296,12 @@ def section_scaling(scen: Scenario, ns: list[int], steps: int, full_n: int, seed
             short = scen.with_(n_steps=st)
             poses = initial_poses(seed, "eight", n, 1, scen.robot.diameter)
             states = absolute.kernel_states(seed, "mma", n, "eight", n_runs=1)
-            absolute.run_arrays(scen.with_(n_steps=2), poses, states, True, False, neighbours=mode)
-            w, c = timed(absolute.run_arrays, short, poses, states, True, False, neighbours=mode)
+            absolute.run_arrays(
+                scen.with_(n_steps=2), poses, states, record_traj=False, neighbours=mode
+            )
+            w, c = timed(
+                absolute.run_arrays, short, poses, states, record_traj=False, neighbours=mode
+            )
             rows.append(
                 {
                     "n": n,
@@ -350,7 +354,7 @@ def section_profiles(cfg: dict, profile_n: int, big_n: int, steps: int, seed: in
         s = scen.with_(n_steps=steps if n > profile_n else scen.n_steps)
         p0 = initial_poses(seed, "eight", n, 1, s.robot.diameter)
         states = absolute.kernel_states(seed, "mma", n, "eight", n_runs=1)
-        poses = absolute.run_arrays(s, p0, states, True, True)[2][0]
+        poses = absolute.run_arrays(s, p0, states)[2][0]
         t = profile_mma.stage_times(s, poses, cells, repeat=9 if n <= profile_n else 2)
         prev = 0.0
         for name in profile_mma.STAGES:

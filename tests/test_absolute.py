@@ -24,14 +24,14 @@ def test_single_robot_straight_covers_v_t(scenario):
     scenario = scenario.with_(k_nav=0.0)
     scen = scenario.with_(kind="static", n_steps=200)
     pose0 = np.array([[[0.5, -0.2, 0.7]]])
-    _, _, poses = absolute.run_arrays(scen, pose0, kernel_states(1, "t", n_runs=1), True, True, [])
+    _, _, poses = absolute.run_arrays(scen, pose0, kernel_states(1, "t", n_runs=1), ks=[])
     assert np.allclose(poses[0, :, 0, :], pose0[0, 0])  # no neighbour, no migration: at rest
     # drive it with a constant body-frame target through the same kernel: the eight at t = 0
     scen = scenario.with_(n_steps=1, amplitude=2.0)
     vref = scen.trajectory.velocity(np.array([0.0]))[0]
     heading = math.atan2(vref[1], vref[0])
     pose0 = np.array([[[0.0, 0.0, heading]]])
-    _, _, poses = absolute.run_arrays(scen, pose0, kernel_states(1, "t", n_runs=1), True, True, [])
+    _, _, poses = absolute.run_arrays(scen, pose0, kernel_states(1, "t", n_runs=1), ks=[])
     v = scen.controller.k_u * scen.controller.k_mig * np.hypot(*vref)
     moved = poses[0, 1, 0, :2] - poses[0, 0, 0, :2]
     assert np.hypot(*moved) == pytest.approx(v * scen.dt, rel=1e-9)
@@ -84,8 +84,8 @@ def test_kinematics_change_the_trajectories(scenario):
     scen = scenario.with_(n_steps=200)
     poses0 = initial_poses(3, "eight", 8, 2, scen.robot.diameter)
     states = kernel_states(3, "mma", 8, "eight", n_runs=2)
-    _, _, kin = absolute.run_arrays(scen, poses0, states, True, True, [3])
-    _, _, hol = absolute.run_arrays(scen, poses0, states, False, True, [3])
+    _, _, kin = absolute.run_arrays(scen, poses0, states, ks=[3])
+    _, _, hol = absolute.run_arrays(scen, poses0, states, kinematics=False, ks=[3])
     np.testing.assert_array_equal(kin[:, 0], poses0)
     np.testing.assert_array_equal(hol[:, 0], poses0)
     for run in range(2):
@@ -159,8 +159,8 @@ def test_motor_gain_scales_displacement(scenario):
     vref = scen.trajectory.velocity(np.array([0.0]))[0]
     pose0 = np.array([[[0.0, 0.0, math.atan2(vref[1], vref[0])]]])
     states = kernel_states(1, "t", n_runs=1)
-    _, _, full = absolute.run_arrays(scen, pose0, states, True, True, [])
-    _, _, half = absolute.run_arrays(scen.with_(motor_gain=0.5), pose0, states, True, True, [])
+    _, _, full = absolute.run_arrays(scen, pose0, states, ks=[])
+    _, _, half = absolute.run_arrays(scen.with_(motor_gain=0.5), pose0, states, ks=[])
     assert np.hypot(*half[0, 1, 0, :2]) == pytest.approx(0.5 * np.hypot(*full[0, 1, 0, :2]))
 
 
@@ -171,7 +171,7 @@ def test_block_size_does_not_change_the_numbers(scenario, kinematics):
     poses0 = np.random.default_rng(2).uniform(-1.0, 1.0, size=(2, 30, 3))
     states = kernel_states(4, "blocks", n_runs=2)
     runs = [
-        absolute.run_arrays(scen, poses0, states, kinematics, True, [1, 3], block=b)
+        absolute.run_arrays(scen, poses0, states, kinematics=kinematics, ks=[1, 3], block=b)
         for b in (1, 7, absolute.READING_BLOCK, 10**6)
     ]
     for other in runs[1:]:
@@ -192,7 +192,7 @@ def test_one_step_is_the_robot_by_robot_sensor_and_controller(scenario):
     c, r, se = scen.controller, scen.robot, scen.sensing
     pose0 = np.random.default_rng(8).uniform(-1.2, 1.2, size=(12, 3))
     state = kernel_states(2, "one-step", n_runs=1)
-    _, _, poses = absolute.run_arrays(scen, pose0[None], state, True, True, [3])
+    _, _, poses = absolute.run_arrays(scen, pose0[None], state, ks=[3])
     s = state[0].copy()
     ref = reference_state(0.0, scen.trajectory.code, scen.trajectory.amplitude, 120.0)
     big = 0
@@ -236,7 +236,7 @@ def test_lone_robot_without_target_rests_whatever_its_heading(scenario, heading)
     # (velocity-only migration: with k_nav > 0 the static reference would pull it home)
     scen = scenario.with_(kind="static", n_steps=50, k_nav=0.0)
     pose0 = np.array([[[0.5, -0.2, heading]]])
-    _, _, poses = absolute.run_arrays(scen, pose0, kernel_states(1, "t", n_runs=1), True, True, [])
+    _, _, poses = absolute.run_arrays(scen, pose0, kernel_states(1, "t", n_runs=1), ks=[])
     np.testing.assert_array_equal(poses[0, :, 0, :], np.broadcast_to(pose0[0, 0], (51, 3)))
 
 
@@ -260,9 +260,12 @@ def test_move_block_moves_every_robot_as_robot_move(scenario, kinematics):
     cth, sth = np.cos(th), np.sin(th)
     prm = absolute.kernel_params(scenario)
     ref = (0.03, -0.02, 0.4, -0.3)
-    out = [np.empty(n) for _ in range(5)]
+    out = absolute.Flock(*(np.empty(n) for _ in range(5)))
     ctl = absolute._move_work(n)
-    absolute.move_block(0, n, seg, tx, ty, ctl, x, y, th, cth, sth, kinematics, ref, prm, *out)
+    buf = absolute._readings(int(seg[-1]), n)
+    buf.seg[:], buf.tx[:], buf.ty[:] = seg, tx, ty
+    flock = absolute.Flock(x, y, th, cth, sth)
+    absolute.move_block(0, n, buf, ctl, flock, kinematics, ref, prm, out)
     fxs, fys, dths = ctl.fx, ctl.fy, ctl.dth
     for i in range(n):
         want = absolute._robot_move.py_func(

@@ -123,7 +123,7 @@ def test_alias_draws_follow_the_law_of_eq7(n_ngb, states):
     table = new_table(p, n_ngb)
     build_rows(table)
     sid, counts = state_tables(n_ngb)
-    rows, packed = table[3], table[4]
+    rows, packed = table.rows, table.packed
     assert states is None or all(sum(c) == n_ngb for c in states)
     picked = range(counts.shape[0]) if states is None else [sid[r, a] for r, _, a in states]
     rng = np.random.default_rng(n_ngb)
@@ -181,7 +181,7 @@ def test_whole_and_lazily_built_tables_draw_the_same(n_chains):
         md = np.empty((steps + 1, 2))
         rec = np.empty((steps + 1, n_chains), np.int64)
         run_chains(
-            n_chains, steps, fractions, table, md_table(table[2], [2, 3]), state, md, rec, True
+            n_chains, steps, fractions, table, md_table(table.counts, [2, 3]), state, md, rec, True
         )
         runs.append((md, rec, state))
     for a, b in zip(*runs, strict=True):

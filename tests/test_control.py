@@ -191,6 +191,7 @@ def test_um_a_controller_is_controller_step():
         k_u, k_w = rng.uniform(0.1, 1.5), rng.uniform(0.5, 8.0)
         scen = Scenario().with_(k_mig=k_mig, k_nav=k_nav, k_u=k_u, k_w=k_w, motor_gain=0.8)
         prm = absolute.kernel_params(scen)
+        g = prm.gains
         n = case % 13  # 0 to 12 readings, some closer than z_min
         dx, dy = rng.uniform(-2.5, 2.5, (2, n))
         x, y = rng.uniform(-3.0, 3.0, 2)
@@ -198,23 +199,22 @@ def test_um_a_controller_is_controller_step():
         c, s = math.cos(th), math.sin(th)
         ref = tuple(rng.uniform(-2.0, 2.0, 4))  # (v_ref x, v_ref y, p_ref x, p_ref y)
         # uM-A: F in the common frame, one rotation of F + M
-        fx, fy = flocking_vector(dx, dy, n, prm.D, prm.z_min)
-        mx, my = migration_vector(x, y, ref, prm.k_mig, prm.k_nav)
+        fx, fy = flocking_vector(dx, dy, n, g.D, g.z_min)
+        mx, my = migration_vector(x, y, ref, g.k_mig, g.k_nav)
         xx, xy = body_target(fx, fy, c, s, mx, my)
-        got = wheel_speeds_at(xx, target_bearing(xx, xy), k_u, k_w, prm.axle, prm.v_max)
+        got = wheel_speeds_at(xx, target_bearing(xx, xy), k_u, k_w, g.axle, g.v_max)
         # sub-uM and uM-R: readings in the body frame, controller_step
         bx = np.empty(n)
         by = np.empty(n)
         for j in range(n):
             bx[j], by[j] = to_body_frame(dx[j], dy[j], th)
-        want = controller_step(
-            bx, by, n, th, mx, my, prm.D, prm.z_min, k_u, k_w, prm.axle, prm.v_max
-        )
+        want = controller_step(bx, by, n, th, mx, my, g.D, g.z_min, k_u, k_w, g.axle, g.v_max)
         np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-15, err_msg=f"case {case}")
-        assert wheel_speeds(xx, xy, k_u, k_w, prm.axle, prm.v_max) == got
+        assert wheel_speeds(xx, xy, k_u, k_w, g.axle, g.v_max) == got
         moved = absolute._robot_move.py_func(x, y, th, c, s, fx, fy, True, ref, prm)
         vl, vr = want
-        pose = diff_drive_step(x, y, th, prm.gain * vl, prm.gain * vr, prm.axle, prm.dt)
+        gain = prm.motor_gain
+        pose = diff_drive_step(x, y, th, gain * vl, gain * vr, g.axle, prm.dt)
         np.testing.assert_allclose(moved[:3], pose, rtol=1e-12, atol=1e-14, err_msg=f"{case}")
 
 

@@ -28,9 +28,10 @@ from flockpipe.metrics import (
     time_mean,
 )
 from flockpipe.models.absolute import run_arrays, simulate
-from flockpipe.models.base import metrics_frame, traj_frame
+from flockpipe.models.base import metrics_frame
 from flockpipe.rng import kernel_states
 from flockpipe.sensing import noisy_offset
+from flockpipe.trajectories import traj_frame
 
 # exact readings and the velocity-only migration (k_nav = 0): hand-computable steps, in which a
 # static reference does not pull the robots towards the origin
@@ -45,7 +46,7 @@ def run(scenario, poses, ks=(1,), kinematics=True):
     """run_arrays for hand-placed poses (one run); returns mc, md (S+1, K) and poses (S+1, N, 3)."""
     poses0 = np.asarray(poses, dtype=float)[None]
     states = kernel_states(0, "edge", poses0.shape[1], "static", n_runs=1)
-    mc, md, traj = run_arrays(scenario, poses0, states, kinematics, True, ks)
+    mc, md, traj = run_arrays(scenario, poses0, states, kinematics=kinematics, ks=ks)
     return mc[0], md[0], traj[0]
 
 
@@ -179,7 +180,7 @@ def test_broken_flock_has_defined_metrics_and_is_flagged(scenario):
     D, r_w = s.controller.D, s.sensing.range
     poses0 = np.array([_two_groups(D, 5.0), _two_groups(D, D + 0.7)])  # run 0 split, run 1 not
     states = kernel_states(0, "edge", 4, "static", n_runs=2)
-    mc, md, traj = run_arrays(s, poses0, states, True, True, (1, 3))
+    mc, md, traj = run_arrays(s, poses0, states, ks=(1, 3))
     assert np.isfinite(mc).all() and np.isfinite(md).all()
     # run 0: each pair sits at D (M_*,1 ideal); the third neighbour is the far group's nearest
     assert np.allclose(mc[0, :, 0], 0.0, atol=1e-12) and np.all(md[0, :, 0] == 1.0)

@@ -75,16 +75,16 @@ def test_verlet_lists_follow_a_moving_flock(seed, kmax):
     xy = rng.uniform(-3.0, 3.0, size=(n, 2))
     xy[:20] *= 0.2  # a dense core: more than the 32 candidates a robot gets at first
     lists = verlet_lists(n)
-    nbr, knn, work = np.empty(n, np.int64), np.empty(kmax), scratch(n)
+    work = scratch(n, kmax)
     rebuilds = []
     for _ in range(40):
         x, y = xy[:, 0].copy(), xy[:, 1].copy()
         lists, rebuilt = refresh_verlet(x, y, R_W + VERLET_SKIN, VERLET_SKIN, lists)
         rebuilds.append(rebuilt)
         for i, (e_idx, e_knn) in enumerate(brute_force(xy, R_W, kmax)):
-            m, f = gather_verlet(x, y, i, lists, R_W**2, kmax, knn, nbr, work, *offsets(n))
-            np.testing.assert_array_equal(nbr[:m], e_idx)
-            np.testing.assert_allclose(np.sqrt(knn[:f]), e_knn, rtol=1e-12)
+            m, f = gather_verlet(x, y, i, lists, R_W**2, kmax, work, *offsets(n))
+            np.testing.assert_array_equal(work.nbr[:m], e_idx)
+            np.testing.assert_allclose(np.sqrt(work.knn[:f]), e_knn, rtol=1e-12)
         step = rng.uniform(0.0, 0.04, size=(n, 1))
         ang = rng.uniform(0.0, 2 * np.pi, size=(n, 1))
         xy = xy + step * np.hstack([np.cos(ang), np.sin(ang)])
@@ -95,16 +95,14 @@ def test_verlet_lists_grow_for_a_crowd():
     rng = np.random.default_rng(5)
     xy = rng.uniform(0.0, 1.0, size=(80, 2))  # everybody sees everybody: 80 x 79 candidates
     lists = verlet_lists(80)
-    before = lists[0].size
+    before = lists.cand.size
     lists, rebuilt = refresh_verlet(xy[:, 0], xy[:, 1], R_W + VERLET_SKIN, VERLET_SKIN, lists)
-    assert rebuilt and before < 80 * 79 <= lists[0].size
-    nbr, knn = np.empty(80, np.int64), np.empty(5)
+    assert rebuilt and before < 80 * 79 <= lists.cand.size
+    work = scratch(80, 5)
     for i, (e_idx, e_knn) in enumerate(brute_force(xy, R_W, 5)):
-        m, f = gather_verlet(
-            xy[:, 0], xy[:, 1], i, lists, R_W**2, 5, knn, nbr, scratch(80), *offsets(80)
-        )
-        np.testing.assert_array_equal(nbr[:m], e_idx)
-        np.testing.assert_allclose(np.sqrt(knn[:f]), e_knn, rtol=1e-12)
+        m, f = gather_verlet(xy[:, 0], xy[:, 1], i, lists, R_W**2, 5, work, *offsets(80))
+        np.testing.assert_array_equal(work.nbr[:m], e_idx)
+        np.testing.assert_allclose(np.sqrt(work.knn[:f]), e_knn, rtol=1e-12)
 
 
 def test_verlet_kNN_of_a_robot_with_few_neighbours():
@@ -112,12 +110,10 @@ def test_verlet_kNN_of_a_robot_with_few_neighbours():
     lists = verlet_lists(4)
     x, y = xy[:, 0].copy(), xy[:, 1].copy()
     lists, _ = refresh_verlet(x, y, R_W + VERLET_SKIN, VERLET_SKIN, lists)
-    knn = np.empty(3)
-    m, f = gather_verlet(
-        x, y, 0, lists, R_W**2, 3, knn, np.empty(4, np.int64), scratch(4), *offsets(4)
-    )
+    work = scratch(4, 3)
+    m, f = gather_verlet(x, y, 0, lists, R_W**2, 3, work, *offsets(4))
     assert (m, f) == (1, 3)
-    np.testing.assert_allclose(np.sqrt(knn), [1.0, 9.0, 20.0])
+    np.testing.assert_allclose(np.sqrt(work.knn), [1.0, 9.0, 20.0])
 
 
 def test_clustered_flock_with_outliers():
@@ -155,9 +151,7 @@ def test_mma_metrics_match_positions(mode, ks, spread):
     xy = poses0[0, :, :2]
     within = np.hypot(*(xy[:, None] - xy[None]).transpose(2, 0, 1)) <= R_W
     assert (within.sum(axis=1) - 1 < 3).any()  # some robot completes its kNN from all robots
-    mc, md, poses = run_arrays(
-        scen, poses0, kernel_states(1, "t", n_runs=1), True, True, neighbours=mode
-    )
+    mc, md, poses = run_arrays(scen, poses0, kernel_states(1, "t", n_runs=1), neighbours=mode)
     for step in (0, 7, 20):
         emc, emd = metrics_of_positions(poses[0, step, :, :2], ks, 0.6, scen.eps)
         np.testing.assert_allclose(mc[0, step], emc, rtol=1e-12)

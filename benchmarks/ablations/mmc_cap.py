@@ -52,7 +52,7 @@ def chains_setup(scen, n: int, options: dict, n_ngb: int | None) -> canonical.Se
     if n_ngb is None or n_ngb == s.metadata["n_ngb"]:
         return s
     table = canonical.shared_table(tuple(s.metadata["p"]), n_ngb)
-    md_rows = canonical.md_table(table[2], s.ks)
+    md_rows = canonical.md_table(table.counts, s.ks)
     return s._replace(table=table, md_rows=md_rows, metadata={**s.metadata, "n_ngb": n_ngb})
 
 

@@ -89,9 +89,10 @@ def _variant_run(nbx, nby, cx, cy, chols, ou_a, state, ou_state, n_steps, p, ks,
     move): migrate adds M(t) to the target, carry translates the neighbours by p_ref(t) - p_ref(0),
     theta0 is the starting heading [rad], move = 0 freezes the central robot. md_out (S+1, K).
     """
-    D, eps, range2, sig_r, sig_b = p.D, p.eps, p.range2, p.sig_r, p.sig_b
-    z_min, k_u, k_w, axle = p.z_min, p.k_u, p.k_w, p.axle
-    v_max, gain, dt = p.v_max, p.gain, p.dt
+    g = p.gains
+    D, eps, range2, sig_r, sig_b = g.D, p.eps, p.range2, p.sig_r, p.sig_b
+    z_min, k_u, k_w, axle = g.z_min, g.k_u, g.k_w, g.axle
+    v_max, gain, dt = g.v_max, p.motor_gain, p.dt
     migrate, carry, k_mig, k_nav, code, amp, period, th0, move = mig
     n = nbx.size
     ox = nbx.copy()

@@ -18,9 +18,32 @@ All functions are numba-jitted so that the models' kernels call this very code.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, NamedTuple
 
 import numba as nb
 import numpy as np
+
+if TYPE_CHECKING:
+    from flockpipe.scenario import Scenario
+
+
+class Gains(NamedTuple):
+    """The controller's numbers, as every model's kernels read them (:func:`gains`), SI units."""
+
+    D: float  # desired inter-robot distance of eq. 2 [m]
+    z_min: float  # lower clamp of z in u(z), the robot diameter [m]
+    k_u: float  # forward gain K_u [m/s per unit of |X|]
+    k_w: float  # angular gain K_w [rad/s per rad]
+    k_mig: float  # migration gain on the reference velocity [1/(m/s)]
+    k_nav: float  # navigational feedback gain on s(p_ref - p) (0: velocity-only migration)
+    axle: float  # distance between the wheels L [m]
+    v_max: float  # wheel speed limit [m/s]
+
+
+def gains(scenario: Scenario) -> Gains:
+    """The scenario's :class:`Gains`: its controller's, and its robot's axle and speed limit."""
+    c, r = scenario.controller, scenario.robot
+    return Gains(c.D, c.z_min, c.k_u, c.k_w, c.k_mig, c.k_nav, r.axle_length, r.max_wheel_speed)
 
 
 @nb.njit(inline="always")

@@ -80,7 +80,7 @@ def simulated_poses(model: str, scen, n: int, runs: int, seed: int):
         poses0 = initial_poses(seed, scen.trajectory.kind, n, runs, scen.robot.diameter)
         states = kernel_states(seed, model, n, scen.trajectory.kind, n_runs=runs)
         kin = model == absolute.MODEL_NAMES[True]
-        mc, md, poses = absolute.run_arrays(scen, poses0, states, kin, True, ks)
+        mc, md, poses = absolute.run_arrays(scen, poses0, states, kinematics=kin, ks=ks)
         return poses, mc[:, scen.k_start :, 0].mean(axis=1), md[:, scen.k_start :, 0].mean(axis=1)
     res = model_function(model)(scen.with_(ks=tuple(ks)), n, runs, seed, record_traj=True)
     m = res.metrics[res.metrics["step"] >= scen.k_start].groupby("run")[["mc", "md"]].mean()

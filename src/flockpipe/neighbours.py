@@ -19,6 +19,7 @@ moved half the skin: the same neighbours, in the same order, as :func:`gather_al
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -34,14 +35,44 @@ RANK_SORT_MAX = 64
 KNN_IN_REGISTERS = 3
 
 
+class Grid(NamedTuple):
+    """The cell list of a flock of N robots at one step (:func:`build_grid`)."""
+
+    cell: np.ndarray  # (N,) int64: the cell of each robot, cy * ncx + cx
+    ncx: int  # cells along x
+    ncy: int  # cells along y
+    h: float  # side of a cell [m], at least R_w
+    start: np.ndarray  # (ncx * ncy + 1,) int64: offsets of the cells in ``order``
+    order: np.ndarray  # (N,) int64: robot indices cell by cell, ascending inside a cell
+    xs: np.ndarray  # (N,) positions x [m] in that order
+    ys: np.ndarray  # (N,) and y
+
+
+class VerletLists(NamedTuple):
+    """Per robot, the robots within R_w + skin at the last build (:func:`refresh_verlet`)."""
+
+    cand: np.ndarray  # int64: robot i's candidates cand[start[i]:start[i + 1]], ascending
+    start: np.ndarray  # (N + 1,) int64: offsets of the robots' candidates in ``cand``
+    x_ref: np.ndarray  # (N,) positions x [m] at the last build (inf before the first)
+    y_ref: np.ndarray  # (N,) and y
+
+
+class Scratch(NamedTuple):
+    """Work arrays of one robot's neighbour search, reused robot after robot (:func:`scratch`)."""
+
+    nbr: np.ndarray  # (N,) int64: the robot's neighbours within R_w, by index
+    knn: np.ndarray  # (max(kmax, 1),): squared distances of its kmax nearest, ascending
+    nd2: np.ndarray  # (N,) squared distances of its neighbours, in the order of ``nbr``
+    d2buf: np.ndarray  # (N,) squared distances of one range of a cell list's candidates
+    found: np.ndarray  # (N,) int64: its neighbours before sorting by index
+
+
 @nb.njit(cache=True)
 def build_grid(x, y, r_w, max_cells, order, xs, ys):
-    """Counting sort of the robots into square cells of side >= R_w over their bounding box.
+    """Counting sort of the robots into square cells of side >= R_w over their bounding box:
+    the :class:`Grid`, which holds ``order`` and ``xs, ys`` (written in place).
 
-    Writes ``order`` (robot indices, cell by cell, ascending inside a cell) and their positions
-    ``xs, ys`` in that order. The side grows beyond R_w only if the box would need more than
-    ``max_cells`` cells. Returns the grid (cell, ncx, ncy, h, start, order, xs, ys): ``cell`` the
-    cell of each robot, ``start`` the offsets of the cells in ``order`` (length ncx * ncy + 1).
+    The side grows beyond R_w only if the box would need more than ``max_cells`` cells.
     """
     n = x.size
     x0 = x.min()
@@ -71,7 +102,7 @@ def build_grid(x, y, r_w, max_cells, order, xs, ys):
         xs[k] = x[i]
         ys[k] = y[i]
         fill[c] = k + 1
-    return cell, ncx, ncy, h, start, order, xs, ys
+    return Grid(cell, ncx, ncy, h, start, order, xs, ys)
 
 
 @nb.njit(inline="always")
@@ -180,24 +211,29 @@ def knn_of_neighbours(nd2, m, knn, kmax):
 
 
 @nb.njit(cache=True)
-def scratch(n):
-    """Work arrays of :func:`gather` and :func:`gather_all` for a flock of n robots."""
-    return np.empty(n), np.empty(n), np.empty(n, np.int64)
+def scratch(n, kmax):
+    """The :class:`Scratch` of :func:`gather`, :func:`gather_all` and :func:`gather_verlet`
+    for a flock of n robots and the kmax nearest (uninitialised)."""
+    return Scratch(
+        np.empty(n, np.int64), np.empty(max(kmax, 1)), np.empty(n), np.empty(n),
+        np.empty(n, np.int64),
+    )  # fmt: skip
 
 
 @nb.njit(inline="always")
-def cell_scan(x, y, i, cell, ncx, ncy, start, order, xs, ys, range2, nbr, nd2, d2buf, found,
-              dxs, dys, off):  # fmt: skip
-    """Robot i's neighbours within R_w from the 3 x 3 cells around its own (the arrays of a
-    :func:`build_grid` grid, and of :func:`scratch`): sorted by index into nbr, their squared
-    distances into nd2 and their offsets into dxs, dys from off on. Returns their number m.
+def cell_scan(x, y, i, cell, ncx, ncy, start, order, xs, ys, range2, work, dxs, dys, off):
+    """Robot i's neighbours within R_w from the 3 x 3 cells around its own (the fields of a
+    :class:`Grid`, and ``work`` a :class:`Scratch`): sorted by index into work.nbr, their
+    squared distances into work.nd2 and their offsets into dxs, dys from off on. Returns their
+    number m.
 
     The kNN follow from nd2 when m >= kmax (:func:`knn_of_neighbours`), else from
-    :func:`knn_ring`, as in :func:`gather`. The grid comes as its arrays: a caller's loop over
+    :func:`knn_ring`, as in :func:`gather`. The grid comes as its fields: a caller's loop over
     robots unpacks it once, as unpacking it per robot (as :func:`gather`, for one robot, does)
     costs atomic reference-count updates (see :func:`verlet_scan`); without them a step of a
     10,000-robot flock on the cell list is 15 % faster.
     """
+    nbr, nd2, d2buf, found = work.nbr, work.nd2, work.d2buf, work.found
     xi = x[i]
     yi = y[i]
     ci = cell[i]
@@ -218,10 +254,11 @@ def cell_scan(x, y, i, cell, ncx, ncy, start, order, xs, ys, range2, nbr, nd2, d
 
 
 @nb.njit
-def knn_ring(x, y, i, cell, ncx, ncy, h, start, order, xs, ys, kmax, knn):
+def knn_ring(x, y, i, grid, kmax, knn):
     """The exact kmax nearest of robot i when fewer than kmax lie within R_w: the search grows
-    ring by ring of cells while a closer robot could lie outside the block searched. Returns
-    how many it filled (kmax unless the flock has fewer other robots)."""
+    ring by ring of cells of the :class:`Grid` while a closer robot could lie outside the block
+    searched. Returns how many it filled (kmax unless the flock has fewer other robots)."""
+    cell, ncx, ncy, h, start, order, xs, ys = grid
     xi = x[i]
     yi = y[i]
     ci = cell[i]
@@ -254,28 +291,27 @@ def knn_ring(x, y, i, cell, ncx, ncy, h, start, order, xs, ys, kmax, knn):
 
 
 @nb.njit(cache=True)
-def gather(x, y, i, grid, range2, kmax, knn, nbr, work, dxs, dys, off):
-    """Neighbours of robot i within R_w, sorted by index, into nbr, their offsets x_j - x_i,
-    y_j - y_i into dxs, dys from index off on, and the sorted squared distances of its kmax
-    nearest robots into knn (``grid`` from :func:`build_grid`, ``work`` from :func:`scratch`):
-    :func:`cell_scan`, then the kNN from the neighbours or, with fewer than kmax within R_w,
-    :func:`knn_ring`; the kNN are exact. Returns (neighbours, kNN filled)."""
-    cell, ncx, ncy, h, start, order, xs, ys = grid
-    nd2, d2buf, found = work
-    m = cell_scan(x, y, i, cell, ncx, ncy, start, order, xs, ys, range2, nbr, nd2, d2buf, found,
-                  dxs, dys, off)  # fmt: skip
+def gather(x, y, i, grid, range2, kmax, work, dxs, dys, off):
+    """Neighbours of robot i within R_w, sorted by index, into work.nbr, their offsets
+    x_j - x_i, y_j - y_i into dxs, dys from index off on, and the sorted squared distances of
+    its kmax nearest robots into work.knn (``grid`` a :class:`Grid`, ``work`` a
+    :class:`Scratch`): :func:`cell_scan`, then the kNN from the neighbours or, with fewer than
+    kmax within R_w, :func:`knn_ring`; the kNN are exact. Returns (neighbours, kNN filled)."""
+    cell, ncx, ncy, _, start, order, xs, ys = grid
+    m = cell_scan(x, y, i, cell, ncx, ncy, start, order, xs, ys, range2, work, dxs, dys, off)
     if kmax <= m:
-        return m, knn_of_neighbours(nd2, m, knn, kmax)
-    return m, knn_ring(x, y, i, cell, ncx, ncy, h, start, order, xs, ys, kmax, knn)
+        return m, knn_of_neighbours(work.nd2, m, work.knn, kmax)
+    return m, knn_ring(x, y, i, grid, kmax, work.knn)
 
 
 @nb.njit(cache=True)
-def gather_all(x, y, i, ident, range2, kmax, knn, nbr, work):
-    """All-pairs version of :func:`gather`: one pass over every robot in index order.
+def gather_all(x, y, i, ident, range2, kmax, work):
+    """All-pairs version of :func:`gather` (offsets aside): one pass over every robot in index
+    order.
 
     ``ident`` is ``arange(N)``: the whole flock is one cell, already in index order.
     """
-    nd2, d2buf, _ = work
+    nbr, knn, nd2, d2buf = work.nbr, work.knn, work.nd2, work.d2buf
     m = _within(x[i], y[i], i, 0, x.size, ident, x, y, range2, d2buf, nbr, nd2, 0)
     if kmax == 0 or m >= kmax:
         return m, knn_of_neighbours(nd2, m, knn, kmax)
@@ -295,16 +331,18 @@ VERLET_SKIN = 0.3
 
 @nb.njit(cache=True)
 def verlet_lists(n):
-    """Empty Verlet lists of n robots: (cand, start, x_ref, y_ref), built on first refresh."""
+    """Empty :class:`VerletLists` of n robots, built on the first refresh."""
     start = np.zeros(n + 1, np.int64)
-    return np.empty(32 * n + 1, np.int64), start, np.full(n, np.inf), np.full(n, np.inf)
+    return VerletLists(
+        np.empty(32 * n + 1, np.int64), start, np.full(n, np.inf), np.full(n, np.inf)
+    )
 
 
 @nb.njit(cache=True)
 def refresh_verlet(x, y, reach, skin, lists):
-    """Rebuild the lists if some robot moved more than skin / 2 since the last build.
+    """Rebuild the :class:`VerletLists` if some robot moved more than skin / 2 since the last
+    build: robot i's candidates are then the robots j != i within ``reach`` = R_w + skin.
 
-    cand[start[i]:start[i + 1]] are the robots j != i within ``reach`` = R_w + skin, ascending.
     Returns (lists, rebuilt): the candidate array grows (doubling) when a build needs more room.
     """
     cand, start, x_ref, y_ref = lists
@@ -334,7 +372,7 @@ def refresh_verlet(x, y, reach, skin, lists):
     start[n] = pos
     x_ref[:] = x
     y_ref[:] = y
-    return (cand, start, x_ref, y_ref), True
+    return VerletLists(cand, start, x_ref, y_ref), True
 
 
 @nb.njit(inline="always")
@@ -389,13 +427,16 @@ def knn_rest(x, y, i, m, kmax, knn, nd2):
 
 
 @nb.njit
-def gather_verlet(x, y, i, lists, range2, kmax, knn, nbr, work, dxs, dys, off):
-    """:func:`gather` through the Verlet lists (same neighbours, offsets and kNN, same order):
-    :func:`verlet_scan`, then :func:`knn_rest` where needed. dxs, dys need room for robot i's
-    whole candidate list from off on (N - 1 at most). Returns (neighbours, kNN filled)."""
-    cand, start, _, _ = lists
-    m = verlet_scan(x, y, i, cand, start, range2, kmax, knn, nbr, work[0], dxs, dys, off, False)
-    return m, (kmax if knn_done(m, kmax) else knn_rest(x, y, i, m, kmax, knn, work[0]))
+def gather_verlet(x, y, i, lists, range2, kmax, work, dxs, dys, off):
+    """:func:`gather` through the :class:`VerletLists` (same neighbours, offsets and kNN, same
+    order): :func:`verlet_scan`, then :func:`knn_rest` where needed. dxs, dys need room for
+    robot i's whole candidate list from off on (N - 1 at most). Returns (neighbours, kNN
+    filled)."""
+    knn, nd2 = work.knn, work.nd2
+    m = verlet_scan(
+        x, y, i, lists.cand, lists.start, range2, kmax, knn, work.nbr, nd2, dxs, dys, off, False
+    )
+    return m, (kmax if knn_done(m, kmax) else knn_rest(x, y, i, m, kmax, knn, nd2))
 
 
 @nb.njit(inline="always")
@@ -417,9 +458,7 @@ def neighbours_of(x: np.ndarray, y: np.ndarray, r_w: float, kmax: int, cells: bo
     x = np.ascontiguousarray(x, dtype=float)
     y = np.ascontiguousarray(y, dtype=float)
     n = x.size
-    nbr = np.empty(n, np.int64)
-    knn = np.empty(max(kmax, 1))
-    work = scratch(n)
+    work = scratch(n, kmax)
     ident = np.arange(n)
     if cells:
         grid = build_grid(x, y, r_w, 4 * n + 16, np.empty(n, np.int64), np.empty(n), np.empty(n))
@@ -428,8 +467,8 @@ def neighbours_of(x: np.ndarray, y: np.ndarray, r_w: float, kmax: int, cells: bo
     dys = np.empty(n)
     for i in range(n):
         if cells:
-            m, f = gather(x, y, i, grid, r_w * r_w, kmax, knn, nbr, work, dxs, dys, 0)
+            m, f = gather(x, y, i, grid, r_w * r_w, kmax, work, dxs, dys, 0)
         else:
-            m, f = gather_all(x, y, i, ident, r_w * r_w, kmax, knn, nbr, work)
-        out.append((nbr[:m].copy(), np.sqrt(knn[:f])))
+            m, f = gather_all(x, y, i, ident, r_w * r_w, kmax, work)
+        out.append((work.nbr[:m].copy(), np.sqrt(work.knn[:f])))
     return out

@@ -22,8 +22,10 @@ import numba as nb
 import numpy as np
 
 from flockpipe.control import (
+    Gains,
     body_target,
     flocking_term,
+    gains,
     holonomic_velocity,
     migration_vector,
     target_bearing,
@@ -75,18 +77,13 @@ READING_BLOCK = 4096
 class Params(NamedTuple):
     """The scenario's numbers that the uM-A kernels read (:func:`kernel_params`), SI units."""
 
-    D: float  # desired inter-robot distance of eq. 2 [m]
-    z_min: float  # lower clamp of z in u(z), the robot diameter [m]
-    k_u: float  # forward gain K_u [m/s per unit of |X|]
-    k_w: float  # angular gain K_w [rad/s per rad]
-    k_mig: float  # migration gain on the reference velocity [1/(m/s)]
-    k_nav: float  # navigational feedback gain on s(p_ref - p) (0: velocity-only migration)
-    axle: float  # distance between the wheels L [m]
-    v_max: float  # wheel speed limit [m/s]
-    gain: float  # motor coefficient: displacement per commanded displacement (Section 3.2)
+    gains: Gains  # the controller's numbers (flockpipe.control.gains)
+    motor_gain: float  # displacement per commanded displacement (Section 3.2)
     dt: float  # control period T [s]
+    range2: float  # squared sensing range R_w^2 [m^2]
     sig_r: float  # range noise sigma, a fraction of the range
     sig_b: float  # bearing noise sigma [rad]
+    eps: float  # half-width of the zone D -+ eps of M_d,k (eq. 4) [m]
 
 
 class TrajectoryParams(NamedTuple):
@@ -95,6 +92,28 @@ class TrajectoryParams(NamedTuple):
     code: int  # 0: static, 1: figure eight
     amplitude: float  # A of the figure eight [m]
     period: float  # P of the figure eight [s]
+
+
+class Flock(NamedTuple):
+    """The robots' poses at one step, each array of shape (N,)."""
+
+    x: np.ndarray  # position x [m], common frame
+    y: np.ndarray  # and y
+    th: np.ndarray  # heading theta [rad]
+    cth: np.ndarray  # cos(theta), carried from step to step (kinematics.diff_drive_arc)
+    sth: np.ndarray  # sin(theta)
+
+
+class Readings(NamedTuple):
+    """A block's readings (:func:`_readings`): room for ``block`` + N of them (a block ends with
+    the robot that brings it to ``block``), seg for each robot of the flock."""
+
+    dxs: np.ndarray  # offsets x_j - x_i of the readings [m], robot by robot
+    dys: np.ndarray  # and y_j - y_i
+    seg: np.ndarray  # (N + 1,) int64: robot i's readings are seg[i]:seg[i + 1]
+    nrm: np.ndarray  # two standard normals per reading: range, then bearing
+    tx: np.ndarray  # flocking terms u(z') r' / z' of the readings (eq. 2), x
+    ty: np.ndarray  # and y
 
 
 class MoveWork(NamedTuple):
@@ -116,8 +135,9 @@ def _reading_term(dx, dy, n_range, sig_r, c, sn, D, z_min):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _flocking_terms(dxs, dys, nrm, count, prm, tx, ty):
-    """Flocking terms u(z') r' / z' (eq. 2) of the noisy readings r' of the offsets dxs, dys.
+def _flocking_terms(buf, count, prm):
+    """Flocking terms u(z') r' / z' (eq. 2) of the first ``count`` noisy readings r' of the
+    :class:`Readings` buf, into buf.tx, buf.ty.
 
     Reading r uses the standard normals nrm[2 r] (range) and nrm[2 r + 1] (bearing), drawn in
     that order as :func:`flockpipe.sensing.noisy_offset` draws them; ``prm`` is the
@@ -126,7 +146,8 @@ def _flocking_terms(dxs, dys, nrm, count, prm, tx, ty):
     error beyond their range are then redone with libm, so every term is the one
     ``flocking_term(noisy_offset(...))`` gives, to the last bit.
     """
-    D, z_min, sig_r, sig_b = prm.D, prm.z_min, prm.sig_r, prm.sig_b
+    dxs, dys, nrm, tx, ty = buf.dxs, buf.dys, buf.nrm, buf.tx, buf.ty
+    D, z_min, sig_r, sig_b = prm.gains.D, prm.gains.z_min, prm.sig_r, prm.sig_b
     for r in range(count):
         c, sn = taylor_cos_sin(sig_b * nrm[2 * r + 1])
         tx[r], ty[r] = _reading_term(dxs[r], dys[r], nrm[2 * r], sig_r, c, sn, D, z_min)
@@ -138,13 +159,13 @@ def _flocking_terms(dxs, dys, nrm, count, prm, tx, ty):
 
 
 @nb.njit(inline="always")
-def gather_block(
-    x, y, i0, block, use_cells, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
-    metrics, D, eps, mc, md,
-):  # fmt: skip
-    """Gather robots i0, i0 + 1, ... until the block holds ``block`` readings: their offsets go
-    to dxs, dys (robot i's from seg[i] to seg[i + 1]) and, with ``metrics``, their M_c,k and
-    M_d,k (eqs. 3, 4) are added to mc, md. Returns (first robot after the block, readings).
+def gather_block(flock, i0, block, use_cells, grid, lists, work, buf, ks, prm, metrics, mc, md):
+    """Gather robots i0, i0 + 1, ... of the :class:`Flock` until the block holds ``block``
+    readings: their offsets go to buf.dxs, buf.dys (robot i's from seg[i] to seg[i + 1], of the
+    :class:`Readings` buf) and, with ``metrics``, their M_c,k and M_d,k (eqs. 3, 4) for the k of
+    ``ks`` are added to mc, md. Neighbours come from the :class:`flockpipe.neighbours.Grid` when
+    ``use_cells``, else from the :class:`flockpipe.neighbours.VerletLists`; ``work`` is the
+    :class:`flockpipe.neighbours.Scratch`. Returns (first robot after the block, readings).
 
     The robots' loop is compiled three times: for the cell list, and for the Verlet lists with
     kmax <= KNN_IN_REGISTERS (the paper's k = 3) without the kNN path of larger k (``small_k``
@@ -154,45 +175,44 @@ def gather_block(
     """
     if use_cells:
         return _gather_robots(
-            x, y, i0, block, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
-            metrics, D, eps, mc, md, True, False,
-        )  # fmt: skip
+            flock, i0, block, grid, lists, work, buf, ks, prm, metrics, mc, md, True, False
+        )
     if ks.size and ks[-1] > KNN_IN_REGISTERS:
         return _gather_robots(
-            x, y, i0, block, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
-            metrics, D, eps, mc, md, False, False,
-        )  # fmt: skip
+            flock, i0, block, grid, lists, work, buf, ks, prm, metrics, mc, md, False, False
+        )
     return _gather_robots(
-        x, y, i0, block, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
-        metrics, D, eps, mc, md, False, True,
-    )  # fmt: skip
+        flock, i0, block, grid, lists, work, buf, ks, prm, metrics, mc, md, False, True
+    )
 
 
 @nb.njit(inline="always")
 def _gather_robots(
-    x, y, i0, block, grid, lists, range2, ks, knn, nbr, work, dxs, dys, seg,
-    metrics, D, eps, mc, md, cells, small_k,
-):  # fmt: skip
+    flock, i0, block, grid, lists, work, buf, ks, prm, metrics, mc, md, cells, small_k
+):
     """:func:`gather_block` for literal ``cells`` (the cell list, else the Verlet lists) and
-    ``small_k``."""
+    ``small_k``. Every tuple is unpacked here, once per block (see
+    :func:`flockpipe.neighbours.cell_scan`)."""
+    x, y = flock.x, flock.y
     n = x.size
     kmax = ks[-1] if ks.size else 0
-    cand, start, _, _ = lists
-    cell, ncx, ncy, h, cstart, order, xs, ys = grid
-    nd2, d2buf, found = work
+    D, eps, range2 = prm.gains.D, prm.eps, prm.range2
+    cand, start = lists.cand, lists.start
+    cell, ncx, ncy, _, cstart, order, xs, ys = grid
+    nbr, knn, nd2 = work.nbr, work.knn, work.nd2
+    dxs, dys, seg = buf.dxs, buf.dys, buf.seg
     count = 0
     i1 = i0
     while i1 < n and count < block:
         seg[ix(i1)] = count
         if cells:
             m = cell_scan(
-                x, y, i1, cell, ncx, ncy, cstart, order, xs, ys, range2, nbr, nd2, d2buf, found,
-                dxs, dys, count,
-            )  # fmt: skip
+                x, y, i1, cell, ncx, ncy, cstart, order, xs, ys, range2, work, dxs, dys, count
+            )
             if kmax <= m:
                 filled = knn_of_neighbours(nd2, m, knn, kmax)
             else:
-                filled = knn_ring(x, y, i1, cell, ncx, ncy, h, cstart, order, xs, ys, kmax, knn)
+                filled = knn_ring(x, y, i1, grid, kmax, knn)
         else:
             m = verlet_scan(
                 x, y, i1, cand, start, range2, kmax, knn, nbr, nd2, dxs, dys, count, small_k
@@ -221,25 +241,25 @@ def _robot_move(x, y, th, c, s, fx, fy, kin, ref, prm):
     Scalars only: arrays passed to an inlined function cost atomic reference-count updates
     per call wherever numba cannot prune them (see :func:`flockpipe.neighbours.verlet_scan`).
     """
-    mx, my = migration_vector(x, y, ref, prm.k_mig, prm.k_nav)
-    gain, dt = prm.gain, prm.dt
+    g = prm.gains
+    mx, my = migration_vector(x, y, ref, g.k_mig, g.k_nav)
+    gain, dt = prm.motor_gain, prm.dt
     if kin:
         xx, xy = body_target(fx, fy, c, s, mx, my)
-        vl, vr = wheel_speeds(xx, xy, prm.k_u, prm.k_w, prm.axle, prm.v_max)
-        return diff_drive_arc(x, y, th, c, s, gain * vl, gain * vr, prm.axle, dt)
+        vl, vr = wheel_speeds(xx, xy, g.k_u, g.k_w, g.axle, g.v_max)
+        return diff_drive_arc(x, y, th, c, s, gain * vl, gain * vr, g.axle, dt)
     xx, xy = body_target(fx, fy, 1.0, 0.0, mx, my)
-    vx, vy = holonomic_velocity(xx, xy, prm.k_u, prm.v_max)
+    vx, vy = holonomic_velocity(xx, xy, g.k_u, g.v_max)
     nth = math.atan2(vy, vx) if vx != 0.0 or vy != 0.0 else th
     return x + gain * vx * dt, y + gain * vy * dt, nth, 1.0, 0.0
 
 
 @nb.njit(error_model="numpy")
-def move_block(
-    i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, kin, ref, prm, nx, ny, nth, ncth, nsth,
-):  # fmt: skip
-    """Robots i0 .. i1 - 1 of a block: each one's mean flocking term from its readings' terms
-    tx, ty (seg as from :func:`gather_block`), then its move (:func:`_robot_move`) into nx, ny,
-    nth, ncth, nsth; ``ctl`` is the :class:`MoveWork` of :func:`_move_work`.
+def move_block(i0, i1, buf, ctl, flock, kin, ref, prm, new):
+    """Robots i0 .. i1 - 1 of a block of the :class:`Flock`: each one's mean flocking term from
+    its readings' terms (the :class:`Readings` buf, as from :func:`gather_block` and
+    :func:`_flocking_terms`), then its move (:func:`_robot_move`) into the :class:`Flock` new;
+    ``ctl`` is the :class:`MoveWork` of :func:`_move_work`.
 
     Each stage is a pass over the block's robots of its own: the sums, so that the robots' sums
     overlap (and the function is not inlined, which makes whole runs of `flockpipe bench` 3 to
@@ -249,6 +269,9 @@ def move_block(
     :func:`_robot_move`: every robot moves as :func:`_robot_move` moves it, to the last bit.
     """
     fxs, fys, xxs, als, dths = ctl.fx, ctl.fy, ctl.xx, ctl.alpha, ctl.dth
+    seg, tx, ty = buf.seg, buf.tx, buf.ty
+    x, y, th, cth, sth = flock
+    nx, ny, nth, ncth, nsth = new
     for q in range(i0, i1):
         i = ix(q)
         fx = 0.0
@@ -266,8 +289,9 @@ def move_block(
                 x[i], y[i], th[i], cth[i], sth[i], fxs[i], fys[i], kin, ref, prm
             )
         return
-    k_u, k_w, k_mig, k_nav = prm.k_u, prm.k_w, prm.k_mig, prm.k_nav
-    axle, v_max, gain, dt = prm.axle, prm.v_max, prm.gain, prm.dt
+    g = prm.gains
+    k_u, k_w, k_mig, k_nav = g.k_u, g.k_w, g.k_mig, g.k_nav
+    axle, v_max, gain, dt = g.axle, g.v_max, prm.motor_gain, prm.dt
     for q in range(i0, i1):
         i = ix(q)
         mx, my = migration_vector(x[i], y[i], ref, k_mig, k_nav)
@@ -294,29 +318,23 @@ def move_block(
 
 
 @nb.njit(cache=True)
+def _readings(cap, n):
+    """The :class:`Readings` of a block of up to ``cap`` readings in a flock of n robots."""
+    return Readings(
+        np.empty(cap), np.empty(cap), np.empty(n + 1, np.int64), np.empty(2 * cap),
+        np.empty(cap), np.empty(cap),
+    )  # fmt: skip
+
+
+@nb.njit(cache=True)
 def _move_work(n):
     """The :class:`MoveWork` of :func:`move_block` for n robots (uninitialised)."""
     return MoveWork(np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _run(
-    pose0,
-    state,
-    n_steps,
-    kin,
-    traj,
-    prm,
-    range2,
-    ks,
-    eps,
-    mc_out,
-    md_out,
-    pose_out,
-    record,
-    use_cells,
-    block,
-):
+def _run(pose0, state, n_steps, kin, traj, prm, ks, mc_out, md_out, pose_out, record, use_cells,
+         block):  # fmt: skip
     """One run of uM-A: synchronous sense-control-move for n_steps periods, metrics every step.
 
     Robots are taken in blocks. For each robot of a block, one pass finds its neighbours within
@@ -330,46 +348,32 @@ def _run(
 
     pose0 (N, 3) and pose_out (S+1, N, 3) or (1, N, 3) hold (x [m], y [m], theta [rad]);
     ``state`` is the run's xoshiro256** state (4,), advanced in place; ``traj`` the
-    :class:`TrajectoryParams`, ``prm`` the :class:`Params`; range2 = R_w^2 [m^2]; ``ks`` the
-    k of the metrics (K,), ascending, with ``eps`` [m] of eq. 4; mc_out, md_out (S+1, K) get
-    M_c,k and M_d,k of every step. ``record``: whether poses are written; ``use_cells``: the
-    cell list instead of the Verlet lists; ``block``: readings per block (at least 1).
+    :class:`TrajectoryParams`, ``prm`` the :class:`Params`; ``ks`` the k of the metrics (K,),
+    ascending; mc_out, md_out (S+1, K) get M_c,k and M_d,k of every step. ``record``: whether
+    poses are written; ``use_cells``: the cell list instead of the Verlet lists; ``block``:
+    readings per block (at least 1).
     """
-    D, dt = prm.D, prm.dt
+    dt = prm.dt
     n = pose0.shape[0]
-    x = pose0[:, 0].copy()
-    y = pose0[:, 1].copy()
     th = pose0[:, 2].copy()
-    cth = np.cos(th)
-    sth = np.sin(th)
-    nx = np.empty(n)
-    ny = np.empty(n)
-    nth = np.empty(n)
-    ncth = np.empty(n)
-    nsth = np.empty(n)
-    nbr = np.empty(n, np.int64)
-    work = scratch(n)
+    flock = Flock(pose0[:, 0].copy(), pose0[:, 1].copy(), th, np.cos(th), np.sin(th))
+    new = Flock(np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
     kmax = ks[-1] if ks.size else 0
-    knn = np.empty(max(kmax, 1))
-    cap = block + n
-    dxs = np.empty(cap)
-    dys = np.empty(cap)
-    nrm = np.empty(2 * cap)
-    tx = np.empty(cap)
-    ty = np.empty(cap)
-    seg = np.empty(n + 1, np.int64)
+    work = scratch(n, kmax)
+    buf = _readings(block + n, n)
     ctl = _move_work(n)
     order = np.empty(n, np.int64)
     xs = np.empty(n)
     ys = np.empty(n)
-    r_w = math.sqrt(range2)
-    grid = build_grid(x, y, r_w, 1, order, xs, ys)  # one cell until the first step
+    r_w = math.sqrt(prm.range2)
+    grid = build_grid(flock.x, flock.y, r_w, 1, order, xs, ys)  # one cell until the first step
     lists = verlet_lists(1 if use_cells else n)
     for step in range(n_steps + 1):
+        x, y = flock.x, flock.y
         if record:
             pose_out[step, :, 0] = x
             pose_out[step, :, 1] = y
-            pose_out[step, :, 2] = th
+            pose_out[step, :, 2] = flock.th
         last = step == n_steps
         if use_cells:
             grid = build_grid(x, y, r_w, 4 * n + 16, order, xs, ys)
@@ -383,65 +387,35 @@ def _run(
         i0 = 0
         while i0 < n:
             i1, count = gather_block(
-                x, y, i0, block, use_cells, grid, lists, range2, ks, knn, nbr, work,
-                dxs, dys, seg, kmax > 0, D, eps, mc, md,
-            )  # fmt: skip
+                flock, i0, block, use_cells, grid, lists, work, buf, ks, prm, kmax > 0, mc, md
+            )
             if not last:
-                fill_normal_pairs(state, nrm[: 2 * count])
-                _flocking_terms(dxs, dys, nrm, count, prm, tx, ty)
-                move_block(
-                    i0, i1, seg, tx, ty, ctl, x, y, th, cth, sth, kin, ref, prm,
-                    nx, ny, nth, ncth, nsth,
-                )  # fmt: skip
+                fill_normal_pairs(state, buf.nrm[: 2 * count])
+                _flocking_terms(buf, count, prm)
+                move_block(i0, i1, buf, ctl, flock, kin, ref, prm, new)
             i0 = i1
         mc /= n
         md /= n
         if last:
             break
-        x, nx = nx, x
-        y, ny = ny, y
-        th, nth = nth, th
-        cth, ncth = ncth, cth
-        sth, nsth = nsth, sth
+        flock, new = new, flock
 
 
 @nb.njit(cache=True, parallel=True)
-def _run_batch(
-    poses0,
-    states,
-    n_steps,
-    kin,
-    traj,
-    prm,
-    range2,
-    ks,
-    eps,
-    mc,
-    md,
-    poses,
-    record,
-    use_cells,
-    block,
-):
-    """Independent runs of :func:`_run`, in parallel over runs when numba has several threads."""
+def _run_batch(poses0, states, n_steps, kin, traj, prm, ks, mc, md, poses, record, use_cells,
+               block):  # fmt: skip
+    """Independent runs of :func:`_run`, in parallel over runs when numba has several threads.
+
+    numba's parallel loop takes no tuple inside a tuple: ``prm`` crosses it as scalars and is
+    put together again inside."""
+    (D, z_min, k_u, k_w, k_mig, k_nav, axle, v_max), motor_gain, dt, range2, sig_r, sig_b, eps = prm
     for r in nb.prange(poses0.shape[0]):
+        g = Gains(D, z_min, k_u, k_w, k_mig, k_nav, axle, v_max)
+        p = Params(g, motor_gain, dt, range2, sig_r, sig_b, eps)
         _run(
-            poses0[r],
-            states[r],
-            n_steps,
-            kin,
-            traj,
-            prm,
-            range2,
-            ks,
-            eps,
-            mc[r],
-            md[r],
-            poses[r],
-            record,
-            use_cells,
-            block,
-        )
+            poses0[r], states[r], n_steps, kin, traj, p, ks, mc[r], md[r], poses[r], record,
+            use_cells, block,
+        )  # fmt: skip
 
 
 def use_cell_list(n_robots: int, neighbours: str = "auto") -> bool:
@@ -459,20 +433,9 @@ def _check_block(block: int) -> int:
 
 def kernel_params(scenario: Scenario) -> Params:
     """The scenario's numbers that the kernels read (:class:`Params`)."""
-    c, r, se = scenario.controller, scenario.robot, scenario.sensing
+    s, se = scenario, scenario.sensing
     return Params(
-        c.D,
-        c.z_min,
-        c.k_u,
-        c.k_w,
-        c.k_mig,
-        c.k_nav,
-        r.axle_length,
-        r.max_wheel_speed,
-        scenario.motor_gain,
-        scenario.dt,
-        se.range_noise,
-        se.bearing_noise,
+        gains(s), s.motor_gain, s.dt, se.range**2, se.range_noise, se.bearing_noise, s.eps
     )
 
 
@@ -480,6 +443,7 @@ def run_arrays(
     scenario: Scenario,
     poses0: np.ndarray,
     states: np.ndarray,
+    *,
     kinematics: bool = True,
     record_traj: bool = True,
     ks=None,
@@ -506,22 +470,9 @@ def run_arrays(
     traj = TrajectoryParams(s.trajectory.code, s.trajectory.amplitude, s.trajectory.period)
     prm = kernel_params(s)
     _run_batch(
-        poses0,
-        states.copy(),
-        steps,
-        kinematics,
-        traj,
-        prm,
-        s.sensing.range**2,
-        karr,
-        s.eps,
-        mc,
-        md,
-        poses,
-        record_traj,
-        use_cell_list(n_rob, neighbours),
-        _check_block(block),
-    )
+        poses0, states.copy(), steps, kinematics, traj, prm, karr, mc, md, poses, record_traj,
+        use_cell_list(n_rob, neighbours), _check_block(block),
+    )  # fmt: skip
     return mc, md, (poses if record_traj else None)
 
 
@@ -563,7 +514,13 @@ def run(s: Setup, n_runs: int, seed: int) -> Runs:
     poses0 = initial_poses(seed, traj, s.n_robots, n_runs, s.scenario.robot.diameter)
     states = kernel_states(seed, model, s.n_robots, traj, n_runs=n_runs)
     mc, md, poses = run_arrays(
-        s.scenario, poses0, states, s.kinematics, s.record_traj, s.ks, s.neighbours
+        s.scenario,
+        poses0,
+        states,
+        kinematics=s.kinematics,
+        record_traj=s.record_traj,
+        ks=s.ks,
+        neighbours=s.neighbours,
     )
     meta = with_run_fields(s.metadata, seed=seed, runs=n_runs)
     return Runs(mc, md, s.ks, s.scenario.dt, meta, poses)

@@ -153,7 +153,7 @@ EAGER_STATES = 2000  # tables with at most this many states are built whole (N_n
 
 
 @functools.lru_cache(maxsize=8)
-def shared_table(p: tuple[float, ...], n_ngb: int):
+def shared_table(p: tuple[float, ...], n_ngb: int) -> AliasTable:
     """:func:`new_table` of (p, N_ngb), one per process: the rows a run builds serve every later
     run with the same law (a row is a function of p, N_ngb and its state only).
 
@@ -481,7 +481,7 @@ class Setup(NamedTuple):
     n_robots: int
     ks: np.ndarray  # (K,) checked k
     fractions: np.ndarray  # (3,) initial zone fractions of each chain
-    table: tuple  # the alias table of the one-step law (:func:`shared_table`)
+    table: AliasTable  # the alias table of the one-step law (:func:`shared_table`)
     md_rows: np.ndarray  # (states, K) M_d,k of each count vector
     record_counts: bool
     metadata: dict[str, Any]  # provenance, seed and runs still None
@@ -508,7 +508,7 @@ def setup(
     table = shared_table(tuple(p.tolist()), n_ngb)
     model = MODEL_NAMES.get(source, "mmc")
     meta = run_metadata(model, scenario, n_robots, None, None, p, n_ngb, init)
-    md_rows = md_table(table[2], karr)
+    md_rows = md_table(table.counts, karr)
     return Setup(scenario, n_robots, karr, fractions, table, md_rows, record_counts, meta)
 
 
@@ -529,7 +529,7 @@ def run(s: Setup, n_runs: int, seed: int) -> Runs:
         )
     meta = with_run_fields(s.metadata, seed=seed, runs=n_runs)
     if s.record_counts:
-        meta["counts"] = s.table[2][rec]
+        meta["counts"] = s.table.counts[rec]
     return Runs(None, md, s.ks, scen.dt, meta)
 
 

@@ -18,7 +18,7 @@ from typing import Any, NamedTuple
 import numba as nb
 import numpy as np
 
-from flockpipe.control import controller_step, to_body_frame
+from flockpipe.control import Gains, controller_step, gains, to_body_frame
 from flockpipe.geometry import n_neighbours
 from flockpipe.kinematics import diff_drive_step
 from flockpipe.metrics import accumulate_knn, check_ks, nearest_distances
@@ -38,14 +38,9 @@ MAX_PLACEMENT_TRIES = 10_000
 class Params(NamedTuple):
     """The scenario's numbers that the uM-R kernel reads (:func:`kernel_params`), SI units."""
 
+    gains: Gains  # the controller's numbers (flockpipe.control.gains; no migration here)
+    motor_gain: float  # displacement per commanded displacement (Section 3.2)
     dt: float  # control period T [s]
-    D: float  # desired inter-robot distance of eq. 2 [m]
-    z_min: float  # lower clamp of z in u(z), the robot diameter [m]
-    k_u: float  # forward gain K_u [m/s per unit of |X|]
-    k_w: float  # angular gain K_w [rad/s per rad]
-    axle: float  # distance between the wheels L [m]
-    v_max: float  # wheel speed limit [m/s]
-    gain: float  # motor coefficient: displacement per commanded displacement (Section 3.2)
     range2: float  # squared sensing range R_w^2 [m^2]
     sig_r: float  # range noise sigma, a fraction of the range
     sig_b: float  # bearing noise sigma [rad]
@@ -54,11 +49,10 @@ class Params(NamedTuple):
 
 def kernel_params(scenario: Scenario) -> Params:
     """The scenario's numbers that the kernel reads (controller, robot, sensor, metric)."""
-    s, c, rb, se = scenario, scenario.controller, scenario.robot, scenario.sensing
+    s, se = scenario, scenario.sensing
     return Params(
-        s.dt, c.D, c.z_min, c.k_u, c.k_w, rb.axle_length, rb.max_wheel_speed, s.motor_gain,
-        se.range**2, se.range_noise, se.bearing_noise, s.eps,
-    )  # fmt: skip
+        gains(s), s.motor_gain, s.dt, se.range**2, se.range_noise, se.bearing_noise, s.eps
+    )
 
 
 @nb.njit(cache=True)
@@ -71,9 +65,10 @@ def _run(nbx, nby, state, n_steps, p, ks, mc_out, md_out, pose_out, record):
     md_out (S+1, K) get M_c,k and M_d,k of every step; with ``record`` pose_out (S+1, 1, 3)
     gets the central robot's (x [m], y [m], theta [rad]).
     """
-    D, eps, range2, sig_r, sig_b = p.D, p.eps, p.range2, p.sig_r, p.sig_b
-    z_min, k_u, k_w, axle = p.z_min, p.k_u, p.k_w, p.axle
-    v_max, gain, dt = p.v_max, p.gain, p.dt
+    g = p.gains
+    D, eps, range2, sig_r, sig_b = g.D, p.eps, p.range2, p.sig_r, p.sig_b
+    z_min, k_u, k_w, axle = g.z_min, g.k_u, g.k_w, g.axle
+    v_max, gain, dt = g.v_max, p.motor_gain, p.dt
     n = nbx.size
     x = 0.0
     y = 0.0
@@ -119,6 +114,7 @@ def run_arrays(
     scenario: Scenario,
     neighbours: np.ndarray,
     states: np.ndarray,
+    *,
     record_traj: bool = False,
     ks=None,
 ):
@@ -305,7 +301,7 @@ def run(s: Setup, n_runs: int, seed: int) -> Runs:
         [s.draw(generator(seed, "place", model, n, traj, r)) for r in range(n_runs)]
     )
     states = kernel_states(seed, model, n, traj, n_runs=n_runs)
-    mc, md, poses = run_arrays(s.scenario, neighbours, states, s.record_traj, s.ks)
+    mc, md, poses = run_arrays(s.scenario, neighbours, states, record_traj=s.record_traj, ks=s.ks)
     meta = with_run_fields(s.metadata, seed=seed, runs=n_runs)
     return Runs(mc, md, s.ks, s.scenario.dt, meta, poses)
 

@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 
-from flockpipe.control import controller_step, migration_vector
+from flockpipe.control import Gains, controller_step, gains, migration_vector
 from flockpipe.io import register_schema
 from flockpipe.kinematics import diff_drive_step, wrap_angle
 from flockpipe.metrics import check_ks, flock_metrics, pairwise_d2
@@ -70,29 +70,22 @@ register_schema(
 
 
 class _Params(NamedTuple):
-    """Constants of one run, passed to the numba kernels in one piece."""
+    """Constants of one run, passed to the numba kernels in one piece (SI units)."""
 
-    dt: float
-    n_sub: int
-    traj_code: int
-    amp: float
-    period: float
-    D: float
-    z_min: float
-    k_u: float
-    k_w: float
-    k_mig: float
-    k_nav: float
-    axle: float
-    v_max: float
-    wheel_radius: float
-    max_step: float
-    range2: float
-    sig_r: float
-    sig_b: float
-    p_loss: float
-    max_missed: int
-    eps: float
+    gains: Gains  # the controller's numbers (flockpipe.control.gains)
+    dt: float  # control period T [s]
+    n_sub: int  # physics steps per control period
+    traj_code: int  # reference trajectory: 0 static, 1 figure eight
+    amp: float  # A of the figure eight [m]
+    period: float  # P of the figure eight [s]
+    wheel_radius: float  # [m]
+    max_step: float  # wheel set-point change per physics step [rad/s]
+    range2: float  # squared sensing range R_w^2 [m^2]
+    sig_r: float  # the board's range noise sigma, a fraction of the range
+    sig_b: float  # the board's bearing noise sigma [rad]
+    p_loss: float  # probability that a message is lost
+    max_missed: int  # periods a missed neighbour's last reading is held
+    eps: float  # half-width of the zone D -+ eps of M_d,k (eq. 4) [m]
 
 
 def _params(s: Scenario, physics_timestep: float) -> _Params:
@@ -102,21 +95,14 @@ def _params(s: Scenario, physics_timestep: float) -> _Params:
             f"control period {s.dt} s is not a multiple of the physics timestep "
             f"{physics_timestep} s"
         )
-    c, r, se = s.controller, s.robot, s.sensing
+    r, se = s.robot, s.sensing
     return _Params(
+        gains(s),
         s.dt,
         n_sub,
         s.trajectory.code,
         s.trajectory.amplitude,
         s.trajectory.period,
-        c.D,
-        c.z_min,
-        c.k_u,
-        c.k_w,
-        c.k_mig,
-        c.k_nav,
-        r.axle_length,
-        r.max_wheel_speed,
         r.wheel_radius,
         r.max_wheel_acceleration * physics_timestep,
         se.range**2,
@@ -249,14 +235,14 @@ def _observe(step, w, ks, p, mc, md, pose_out, record, log):
     x, y, th, prev = w.x, w.y, w.th, w.pose_prev
     pairwise_d2(x, y, w.d2)
     if ks.size:
-        flock_metrics(w.d2, ks, p.D, p.eps, w.buf, mc[step], md[step])
+        flock_metrics(w.d2, ks, p.gains.D, p.eps, w.buf, mc[step], md[step])
     if record:
         pose_out[step, :, 0] = x
         pose_out[step, :, 1] = y
         pose_out[step, :, 2] = th
     if step > 0:
         row = log[step - 1]
-        half = 0.5 * p.axle
+        half = 0.5 * p.gains.axle
         for i in range(x.size):
             dth = wrap_angle(th[i] - prev[i, 2])
             mid = prev[i, 2] + 0.5 * dth
@@ -279,7 +265,7 @@ def _observe(step, w, ks, p, mc, md, pose_out, record, log):
 @nb.njit(cache=True)
 def _control(step, w, p, state, log_row):
     """Board readings and the shared controller for every robot: commanded wheel speeds (m/s)."""
-    x, y, th = w.x, w.y, w.th
+    x, y, th, g = w.x, w.y, w.th, p.gains
     ref = reference_state(step * p.dt, p.traj_code, p.amp, p.period)
     for i in range(x.size):
         n = board_readings(
@@ -301,9 +287,9 @@ def _control(step, w, p, state, log_row):
             w.idx,
         )
         reading_errors(x, y, th, i, w.rx, w.ry, w.idx, n, log_row[_SENSOR:])
-        mx, my = migration_vector(x[i], y[i], ref, p.k_mig, p.k_nav)
+        mx, my = migration_vector(x[i], y[i], ref, g.k_mig, g.k_nav)
         w.cmd[i, 0], w.cmd[i, 1] = controller_step(
-            w.rx, w.ry, n, th[i], mx, my, p.D, p.z_min, p.k_u, p.k_w, p.axle, p.v_max
+            w.rx, w.ry, n, th[i], mx, my, g.D, g.z_min, g.k_u, g.k_w, g.axle, g.v_max
         )
 
 
@@ -361,7 +347,7 @@ def _kin_advance(x, y, th, setpoint, cmd, p):
         for i in range(x.size):
             vl = setpoint[2 * i] * p.wheel_radius
             vr = setpoint[2 * i + 1] * p.wheel_radius
-            x[i], y[i], th[i] = diff_drive_step(x[i], y[i], th[i], vl, vr, p.axle, h)
+            x[i], y[i], th[i] = diff_drive_step(x[i], y[i], th[i], vl, vr, p.gains.axle, h)
 
 
 # --- runs ----------------------------------------------------------------------------------------
@@ -526,6 +512,7 @@ def _mj_step():
 def open_loop(
     scenario: Scenario,
     commands: np.ndarray,
+    *,
     pose0=(0.0, 0.0, 0.0),
     mode: str = "full",
     physics: Physics | None = None,
@@ -628,6 +615,7 @@ def run(
     s: Setup,
     n_runs: int,
     seed: int,
+    *,
     processes: int = 1,
     progress: Callable[[], object] | None = None,
 ) -> Runs:
@@ -664,11 +652,14 @@ def simulate(
     n_robots: int,
     n_runs: int,
     seed: int,
+    *,
     processes: int = 1,
     progress: Callable[[], object] | None = None,
     **options: Any,
 ) -> Result:
     """sub-uM's run set as tables, its calibration log included: :func:`run` of :func:`setup`
     (whose keywords ``options`` are; ``processes`` and ``progress`` are :func:`run`'s)."""
-    runs = run(setup(scenario, n_robots, **options), n_runs, seed, processes, progress)
+    runs = run(
+        setup(scenario, n_robots, **options), n_runs, seed, processes=processes, progress=progress
+    )
     return replace(result(runs), log=log_frame(runs.log))
