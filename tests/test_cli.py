@@ -318,3 +318,18 @@ def test_a_transitions_table_reaches_the_chains_as_numbers(command, capsys, tmp_
         assert read_metadata(out)["p"] == [0.2, 0.1, 0.05, 0.03]
     else:
         assert "speed" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("period", [0.05, 0.1])
+def test_bench_speedup_is_simulated_over_wall_time(period, capsys, monkeypatch):
+    """``flockpipe bench`` prints steps * T / wall (:func:`flockpipe.speedups.speedup`) at the
+    control period it runs: 20 steps of 0.1 s in a best run of 0.25 s are 8 times real time
+    (a speed-up that assumed T = 0.05 s would print 4)."""
+    from flockpipe import speedups
+
+    timing = speedups.Timing(0.0, (0.5, 0.25), (0.5, 0.25))
+    monkeypatch.setattr(speedups, "time_one_run", lambda *args, **kwargs: timing)
+    argv = ["bench", "mma", "--n", "4", "--steps", "20", "--set", f"control_period={period}"]
+    code, out, err = run_cli(argv, capsys)
+    assert code == 0, err
+    assert out.splitlines()[-1] == f"speedup: {20 * period / 0.25:.1f}"

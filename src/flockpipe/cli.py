@@ -34,8 +34,6 @@ from flockpipe.models.loader import model_function, model_stages
 from flockpipe.registry import MODELS
 from flockpipe.scenario import TRAJECTORIES, Controller, Robot, Scenario
 
-REAL_TIME_S = 120.0
-
 # --set NAME -> the config key that Scenario.from_config reads into that scenario parameter. The
 # key's schema entry gives the parameter's type and range; configcheck's rules about the key give
 # what it must satisfy with the others. (The trajectory kind is --traj.)
@@ -522,7 +520,7 @@ BENCH_MIN_TIME_S = 1.0
 def cmd_bench(args: argparse.Namespace) -> int:
     import numba
 
-    from flockpipe.speedups import time_one_run
+    from flockpipe.speedups import speedup, time_one_run
 
     numba.set_num_threads(1)
     scen = _load_scenario(args)
@@ -546,7 +544,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     print(f"warm-up run (5 steps, includes JIT compilation): {warm:.3f} s")
     print(f"wall per run (best run, JIT excluded): {best:.6f} s")
     print(f"robot-steps per second: {args.n * scen.n_steps / best:,.0f}")
-    print(f"speedup: {REAL_TIME_S * scen.n_steps / 2400 / best:.1f}")
+    print(f"speedup: {speedup(best, scen.n_steps, scen.dt):.1f}")
     return 0
 
 
