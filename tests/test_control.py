@@ -42,8 +42,16 @@ def test_flocking_term_is_u_of_z_over_z_times_r(z, b):
     rx, ry = z * math.cos(b), z * math.sin(b)
     tx, ty = flocking_term(rx, ry, z, D, ZMIN)
     g = action(z, D, ZMIN) / z
-    scale = abs(g) * z + 1e-300
-    assert abs(tx - g * rx) <= 1e-14 * scale and abs(ty - g * ry) <= 1e-14 * scale
+    # u = 1 - (D / z_c)^7 is a difference of two terms, so the float error of either form is
+    # a few roundings of each term, not of u, which vanishes at z = D. One form rounds
+    # z_c^7 and D^7 (six roundings each), their difference, the product p7 z and the
+    # quotient; the other D / z_c, its seventh power (r^7 carries seven times the error of r
+    # plus four products), 1 - r^7 and the quotient by z. Both then multiply by r_x (or r_y).
+    # Each error of either is then at most about 16 eps (1 + (D / z_c)^7) |r_x| / z: an
+    # absolute part (the 1 of u) plus a part relative to (D / z_c)^7.
+    term = (1.0 + (D / max(z, ZMIN)) ** 7) / z
+    tol = 32 * np.finfo(float).eps * term
+    assert abs(tx - g * rx) <= tol * abs(rx) and abs(ty - g * ry) <= tol * abs(ry)
 
 
 @given(st.floats(min_value=0.15, max_value=0.599))
@@ -183,6 +191,7 @@ def test_um_a_controller_is_controller_step():
         k_u, k_w = rng.uniform(0.1, 1.5), rng.uniform(0.5, 8.0)
         scen = Scenario().with_(k_mig=k_mig, k_nav=k_nav, k_u=k_u, k_w=k_w, motor_gain=0.8)
         prm = absolute.kernel_params(scen)
+        g = prm.gains
         n = case % 13  # 0 to 12 readings, some closer than z_min
         dx, dy = rng.uniform(-2.5, 2.5, (2, n))
         x, y = rng.uniform(-3.0, 3.0, 2)
@@ -190,23 +199,22 @@ def test_um_a_controller_is_controller_step():
         c, s = math.cos(th), math.sin(th)
         ref = tuple(rng.uniform(-2.0, 2.0, 4))  # (v_ref x, v_ref y, p_ref x, p_ref y)
         # uM-A: F in the common frame, one rotation of F + M
-        fx, fy = flocking_vector(dx, dy, n, prm.D, prm.z_min)
-        mx, my = migration_vector(x, y, ref, prm.k_mig, prm.k_nav)
+        fx, fy = flocking_vector(dx, dy, n, g.D, g.z_min)
+        mx, my = migration_vector(x, y, ref, g.k_mig, g.k_nav)
         xx, xy = body_target(fx, fy, c, s, mx, my)
-        got = wheel_speeds_at(xx, target_bearing(xx, xy), k_u, k_w, prm.axle, prm.v_max)
+        got = wheel_speeds_at(xx, target_bearing(xx, xy), k_u, k_w, g.axle, g.v_max)
         # sub-uM and uM-R: readings in the body frame, controller_step
         bx = np.empty(n)
         by = np.empty(n)
         for j in range(n):
             bx[j], by[j] = to_body_frame(dx[j], dy[j], th)
-        want = controller_step(
-            bx, by, n, th, mx, my, prm.D, prm.z_min, k_u, k_w, prm.axle, prm.v_max
-        )
+        want = controller_step(bx, by, n, th, mx, my, g.D, g.z_min, k_u, k_w, g.axle, g.v_max)
         np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-15, err_msg=f"case {case}")
-        assert wheel_speeds(xx, xy, k_u, k_w, prm.axle, prm.v_max) == got
+        assert wheel_speeds(xx, xy, k_u, k_w, g.axle, g.v_max) == got
         moved = absolute._robot_move.py_func(x, y, th, c, s, fx, fy, True, ref, prm)
         vl, vr = want
-        pose = diff_drive_step(x, y, th, prm.gain * vl, prm.gain * vr, prm.axle, prm.dt)
+        gain = prm.motor_gain
+        pose = diff_drive_step(x, y, th, gain * vl, gain * vr, g.axle, prm.dt)
         np.testing.assert_allclose(moved[:3], pose, rtol=1e-12, atol=1e-14, err_msg=f"{case}")
 
 
