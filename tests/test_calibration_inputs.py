@@ -6,16 +6,20 @@ import pytest
 
 from flockpipe.calibration.inputs import (
     TABLES,
+    job_tables,
     lattice_row,
+    model_call,
     model_inputs,
     recorded_chain_probabilities,
     simulate_kwargs,
     solved_spacing,
     split_inputs,
 )
+from flockpipe.calibration.motor import KIND as MOTOR
 from flockpipe.calibration.neighbourhood import lattice_spacing
 from flockpipe.calibration.sysid import GAMMA_NAMES
 from flockpipe.io import SCHEMAS, ArtifactError, write_table
+from flockpipe.provenance import ProvenanceError
 from flockpipe.scenario import Scenario
 
 SCEN = Scenario()
@@ -121,3 +125,58 @@ def test_simulate_kwargs_options_win_over_a_tables_number():
     got = simulate_kwargs("mmc-geometric", SCEN, 10, {"speed": 0.3}, {"gamma": gamma_table()})
     assert got["speed"] == 0.3
     np.testing.assert_array_equal(got["gamma"], [0.9, 0.8, 0.7, 0.6])
+
+
+def motor_frame(gain: float) -> pd.DataFrame:
+    return pd.DataFrame(
+        {
+            "parameter": ["motor_gain", "range_noise", "bearing_noise"],
+            "value": [gain, 0.05, 0.2],
+            "stderr": 0.0,
+            "n_samples": 1,
+        }
+    )
+
+
+def test_model_call_applies_the_motor_table_to_the_models_that_take_it(tmp_path):
+    """The scenario of uM-A and uM-R carries the motor table's values (a path is recorded in
+    the metadata, a DataFrame is not); the other models are refused one."""
+    path = write_table(motor_frame(0.7), tmp_path / "m.parquet", MOTOR, params=SCEN.flat_params())
+    for name in ("mma", "mma-nokin", "mmr-gmm"):
+        call = model_call(name, SCEN, 4, motor=str(path))
+        assert call.scenario.motor_gain == 0.7 and call.scenario.sensing.range_noise == 0.05
+        assert call.metadata == {"motor_calibration": str(path)}
+    framed = model_call("mmr-lattice", SCEN, 10, motor=motor_frame(0.9))
+    assert framed.scenario.motor_gain == 0.9 and framed.metadata == {}
+    plain = model_call("mma", SCEN, 4)
+    assert plain.scenario is SCEN and plain.metadata == {} and plain.kwargs == {}
+    with pytest.raises(ValueError, match="^model 'submicro' takes no motor table; mma, "):
+        model_call("submicro", SCEN, 4, motor=str(path))
+
+
+def test_model_call_refuses_a_table_its_record_does_not_read_or_made_elsewhere(tmp_path):
+    with pytest.raises(ValueError, match="^model 'mmc-recorded' takes no gamma table; it reads "):
+        model_call("mmc-recorded", SCEN, 10, tables={"gamma": gamma_table()})
+    with pytest.raises(ValueError, match="^model 'mma' takes no gmm table$"):
+        model_call("mma", SCEN, 4, tables={"gmm": "gmm.parquet"})
+    lat = pd.DataFrame({"n": [10], "n_ngb": [9], "d": [0.61], "residual": [0.0]})
+    other = Scenario().with_(D=0.7).flat_params()
+    path = write_table(lat, tmp_path / "lattice.parquet", "lattice", params=other)
+    with pytest.raises(ProvenanceError, match="was made with controller.D = 0.7, but out.parquet"):
+        model_call("mmr-lattice", SCEN, 10, tables={"lattice": str(path)}, consumer="out.parquet")
+
+
+def test_model_call_gives_the_numbers_and_options_of_simulate_kwargs():
+    call = model_call(
+        "mmc-geometric", SCEN, 10, options={"init": "area"}, tables={"gamma": gamma_table()}
+    )
+    want = simulate_kwargs("mmc-geometric", SCEN, 10, {"init": "area"}, {"gamma": gamma_table()})
+    assert call.kwargs.keys() == want.keys() and call.kwargs["init"] == "area"
+    np.testing.assert_array_equal(call.kwargs["gamma"], want["gamma"])
+    assert call.stages.setup.keywords == {"source": "geometric"}
+
+
+def test_job_tables_are_the_inputs_named_as_tables():
+    inputs = {"gmm": "results/calibration/gmm.parquet", "calibration": "motor.parquet", "pdf": "x"}
+    assert job_tables(inputs) == {"gmm": "results/calibration/gmm.parquet"}
+    assert job_tables({"lattice": []}) == {}

@@ -361,7 +361,10 @@ def test_wrong_calibration_file_is_named(case, message, capsys, tmp_path):
 @pytest.mark.parametrize(
     ("extra", "message"),
     [
-        (["mmc-recorded"], "--calibration (a motor table) applies to mma and mma-nokin only"),
+        (
+            ["mmc-recorded"],
+            "model 'mmc-recorded' takes no motor table; mma, mma-nokin, mmr-gmm, mmr-lattice take",
+        ),
         (["mma", "--set", "motor_gain=0.7"], "do not --set motor_gain"),
     ],
 )

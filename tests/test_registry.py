@@ -4,7 +4,8 @@ import inspect
 
 import pytest
 
-from flockpipe import paper_numbers, plots, registry, speedups, stats
+from flockpipe import costmap, design, paper_numbers, plots, registry, speedups, stats
+from flockpipe.calibration.inputs import TABLE_KEYWORDS
 from flockpipe.models import absolute, canonical, relative, submicro
 from flockpipe.models.loader import model_function, model_stages
 from flockpipe.registry import MODELS, STAGES
@@ -100,3 +101,39 @@ def test_records_cannot_be_edited_in_place():
         MODELS["mma"].options["kinematics"] = False
     with pytest.raises(TypeError):
         MODELS["new"] = MODELS["mma"]
+
+
+def test_each_record_names_the_tables_it_reads_and_whether_it_takes_the_motor_table():
+    """The tables are calibration tables whose number the model's setup takes; the motor
+    table goes to the models whose robots drive through uM-A's motor coefficient."""
+    reads = {name: m.tables for name, m in MODELS.items() if m.tables}
+    assert reads == {
+        "mmc-recorded": ("transitions",), "mmc-geometric": ("gamma",),
+        "meanfield": ("transitions",), "mmr-gmm": ("gmm",), "mmr-lattice": ("lattice",),
+    }  # fmt: skip
+    for name, tables in reads.items():
+        takes = inspect.signature(model_stages(name).setup.func).parameters
+        open_ended = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in takes.values())
+        assert open_ended or all(TABLE_KEYWORDS[t] in takes for t in tables), name
+    assert registry.MOTOR_MODELS == ("mma", "mma-nokin", "mmr-gmm", "mmr-lattice")
+    assert all(MODELS[m].stage in ("mma", "mmr") for m in registry.MOTOR_MODELS)
+
+
+def test_the_ground_truth_is_the_one_model_without_a_reference():
+    assert registry.GROUND_TRUTH == "submicro"
+    assert costmap.GROUND_TRUTH is design.GROUND_TRUTH is registry.GROUND_TRUTH
+
+
+def test_a_later_variant_never_renames_the_runs_of_an_earlier_one(monkeypatch):
+    """A record sharing a module option's value with an earlier one (a uM-A with the cell
+    list, kinematics on) leaves the earlier model's name for that value."""
+    extra = registry._model(
+        "mma-cells", "µM-A (cells)", MODELS["mma"].target, {"kinematics": True, "neighbours":
+        "cells"}, "mma", "submicro", 1, False, 4, motor=True,
+    )  # fmt: skip
+    monkeypatch.setattr(registry, "MODELS", {**MODELS, "mma-cells": extra})
+    assert registry.names_by_option(absolute.__name__, "kinematics") == {
+        True: "mma",
+        False: "mma-nokin",
+    }
+    assert registry.stage_models("mma") == ["mma", "mma-nokin", "mma-cells"]

@@ -18,7 +18,7 @@ import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from flockpipe import __version__
 from flockpipe.configcheck import (
@@ -30,9 +30,12 @@ from flockpipe.configcheck import (
     merge_config,
     validate_config,
 )
-from flockpipe.models.loader import model_function, model_stages
-from flockpipe.registry import MODELS
+from flockpipe.models.loader import model_stages
+from flockpipe.registry import MODELS, MOTOR_MODELS
 from flockpipe.scenario import TRAJECTORIES, Controller, Robot, Scenario
+
+if TYPE_CHECKING:  # the call's module reads tables (pandas); it is imported where one is made
+    from flockpipe.calibration.inputs import ModelCall
 
 REAL_TIME_S = 120.0
 
@@ -60,8 +63,6 @@ SET_KEYS: dict[str, str] = {
 }
 
 
-# uM-A, the models that --calibration (a ``motor`` table) applies to, as in the workflow
-MOTOR_MODELS = ("mma", "mma-nokin")
 # the --set names whose values a motor calibration sets (calibration.motor.PARAMETERS)
 MOTOR_SET_NAMES = ("motor_gain", "range_noise", "bearing_noise")
 # tables with at most this many rows are printed whole by ``flockpipe inspect`` (--max-rows)
@@ -241,30 +242,25 @@ def _model_options(args: argparse.Namespace) -> dict[str, Any]:
     return dict(_parse_assignment(a) for a in args.option or [])
 
 
-def _model_kwargs(args: argparse.Namespace, scen: Any, *stages: Any) -> dict[str, Any]:
-    """Keyword arguments of the model: the --option values, with calibration tables
-    (``transitions``, ``gamma``, ``gmm``, ``lattice`` = PATH) read into the numbers the model
-    takes (:mod:`flockpipe.calibration.inputs`). uM-R's lattice without a table is solved from
-    ``--option d0=...`` (default 0.5 m). A table made with other parameters is refused.
-    ``stages``: the model's setup, then the stages whose keywords an option may also be."""
-    import inspect
-
-    from flockpipe.calibration.inputs import TABLE_KEYWORDS, simulate_kwargs, split_inputs
-    from flockpipe.io import read_checked
+def _model_call(args: argparse.Namespace, scen: Scenario, *stages: Any) -> ModelCall:
+    """The call of the model (:func:`flockpipe.calibration.inputs.model_call`) that the
+    arguments ask for: the --option values, with calibration tables (``transitions``,
+    ``gamma``, ``gmm``, ``lattice`` = PATH) read into the numbers the model takes, and
+    --calibration's motor table applied to the scenario. uM-R's lattice without a table is
+    solved from ``--option d0=...`` (default 0.5 m). A table made with other parameters, or
+    one the model does not read (its registry record), is refused. ``stages``: the model's
+    setup, then the stages whose keywords an option may also be."""
+    from flockpipe.calibration.inputs import model_call, split_inputs
 
     options, tables = split_inputs(_model_options(args))
     lattice_d0 = {"d0"} if args.model == "mmr-lattice" else set()
     _check_options(args.model, stages, {k: v for k, v in options.items() if k not in lattice_d0})
-    takes = inspect.signature(stages[0]).parameters
-    open_ended = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in takes.values())
-    for table in tables:
-        if not open_ended and TABLE_KEYWORDS[table] not in takes:
-            raise ValueError(f"model {args.model!r} takes no {table} table")
+    _check_motor(args, scen)
     consumer = getattr(args, "out", None) or f"flockpipe {args.command}"
-    for name, value in tables.items():  # read once, checked against this run's parameters
-        if isinstance(value, str) and value.endswith(".parquet"):
-            tables[name], _ = read_checked(value, name, scen.flat_params(), consumer)
-    return simulate_kwargs(args.model, scen, args.n, options, tables)
+    return model_call(
+        args.model, scen, args.n, options=options, tables=tables, motor=args.calibration,
+        consumer=consumer,
+    )  # fmt: skip
 
 
 def _add_model_args(p: argparse.ArgumentParser) -> None:
@@ -316,59 +312,40 @@ def _add_model_args(p: argparse.ArgumentParser) -> None:
         "--calibration",
         metavar="PARQUET",
         help=(
-            f"uM-A ({', '.join(MOTOR_MODELS)}) only: the motor calibration table "
-            "(results/calibration/motor.parquet) whose motor_gain and sensor sigmas the run "
-            "uses, as the workflow's uM-A does (default: none; uM-A runs uncalibrated, with "
-            "the config's mma.motor_gain and nominal sigmas)"
+            f"the models that take it only ({', '.join(MOTOR_MODELS)}): the motor "
+            "calibration table (results/calibration/motor.parquet) whose motor_gain and sensor "
+            "sigmas the run uses, as the workflow's runs of these models do (default: none; "
+            "they run uncalibrated, with the config's mma.motor_gain and nominal sigmas)"
         ),
     )
 
 
-def _motor_calibration(
-    args: argparse.Namespace, scen: Scenario, consumer: str
-) -> tuple[Scenario, dict[str, Any]]:
-    """The scenario with --calibration's motor table applied, and the metadata that records it.
-
-    As the workflow's uM-A jobs do: the table's motor_gain, range_noise and bearing_noise
-    replace the scenario's (:func:`flockpipe.calibration.motor.apply_motor_calibration`), after
-    the table's recorded parameters are checked against the scenario's. Without --calibration
-    uM-A runs with the configured coefficient and nominal sigmas, which stderr and the
-    metadata (``motor_calibration: None``) say.
-    """
-    from flockpipe.io import ArtifactError, read_metadata, read_table
-    from flockpipe.provenance import check_params
-
-    if args.calibration is None:
-        if args.model not in MOTOR_MODELS:
-            return scen, {}
+def _check_motor(args: argparse.Namespace, scen: Scenario) -> None:
+    """Refuse --calibration with a --set of the values it sets; say on stderr when a model
+    that takes the motor table runs without one (with the configured coefficient and nominal
+    sigmas; its metadata then records ``motor_calibration: None``)."""
+    if args.calibration is not None:
+        clash = sorted({name for name, _ in args.set or []} & set(MOTOR_SET_NAMES))
+        if clash:
+            raise ValueError(
+                f"--calibration sets {', '.join(MOTOR_SET_NAMES)}; do not --set {', '.join(clash)}"
+            )
+    elif args.model in MOTOR_MODELS:
         print(
             f"flockpipe {args.command}: note: {args.model} is uncalibrated (motor_gain = "
             f"{scen.motor_gain:g}, range_noise = {scen.sensing.range_noise:g}, bearing_noise = "
             f"{scen.sensing.bearing_noise:g}); --calibration results/calibration/motor.parquet "
-            "runs the calibrated uM-A of the workflow",
+            "runs it as the workflow does",
             file=sys.stderr,
         )
-        return scen, {"motor_calibration": None}
-    if args.model not in MOTOR_MODELS:
-        raise ValueError(
-            f"--calibration (a motor table) applies to {' and '.join(MOTOR_MODELS)} only, "
-            f"not {args.model!r}"
-        )
-    clash = sorted({name for name, _ in args.set or []} & set(MOTOR_SET_NAMES))
-    if clash:
-        raise ValueError(
-            f"--calibration sets {', '.join(MOTOR_SET_NAMES)}; do not --set {', '.join(clash)}"
-        )
-    from flockpipe.calibration.motor import KIND, apply_motor_calibration
 
-    path = args.calibration
-    table = read_table(path, KIND)
-    check_params(read_metadata(path), path, scen.flat_params(), consumer)
-    try:
-        scen = apply_motor_calibration(scen, table)
-    except ValueError as exc:  # a motor table without one of the parameters
-        raise ArtifactError(f"{path}: {exc}") from None
-    return scen, {"motor_calibration": str(path)}
+
+def _calibration_metadata(args: argparse.Namespace, call: ModelCall) -> dict[str, Any]:
+    """The metadata that records a run's motor table: its path, or None for a model that
+    takes one and ran without it; nothing for the other models."""
+    if args.model in MOTOR_MODELS and args.calibration is None:
+        return {"motor_calibration": None}
+    return dict(call.metadata)
 
 
 # seconds a simulate call runs before its progress bar appears, and between refreshes
@@ -425,9 +402,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from flockpipe.io import write_table
 
     scen = _load_scenario(args)
-    sim, stages = model_function(args.model), model_stages(args.model)
-    scen, calibration = _motor_calibration(args, scen, args.out)
-    options = _model_kwargs(args, scen, *stages)
+    stages = model_stages(args.model)
+    call = _model_call(args, scen, *stages)
     # models that run their runs one by one report each finished run (sub-uM); the others
     # (one batched kernel, or fast) get no bar
     reports = "progress" in inspect.signature(stages.run).parameters
@@ -435,8 +411,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     with _run_progress(args.runs, f"{args.model} N={args.n}", enabled) as progress:
         extra = {"progress": progress} if progress is not None else {}
-        res = sim(scen, args.n, args.runs, args.seed, **options, **extra)
+        res = call.simulate(args.runs, args.seed, **extra)
     wall = time.perf_counter() - t0
+    calibration = _calibration_metadata(args, call)
     meta = {**res.metadata, **calibration, "k_start": scen.k_start, "wall_s": round(wall, 3)}
     write_table(res.metrics, args.out, "metrics", **meta)
     print(f"wrote {args.out}: {len(res.metrics)} rows in {wall:.2f} s")
@@ -525,10 +502,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from flockpipe.speedups import time_one_run
 
     numba.set_num_threads(1)
-    scen = _load_scenario(args)
     stages = model_stages(args.model)
-    scen, _ = _motor_calibration(args, scen, "flockpipe bench")
-    opts = _model_kwargs(args, scen, stages.setup)
+    call = _model_call(args, _load_scenario(args), stages.setup)
+    scen = call.scenario
     # at least --repeat runs and at least one second of runs (microsecond models: thousands)
     warm, walls, _ = time_one_run(
         stages,
@@ -539,7 +515,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         min_time=BENCH_MIN_TIME_S,
         max_repeat=10_000,
         record_traj=False,
-        **opts,
+        **call.kwargs,
     )
     best = min(walls)
     print(f"model: {args.model}  N: {args.n}  steps: {scen.n_steps}  threads: 1")

@@ -30,12 +30,9 @@ import pandas as pd
 import pyarrow as pa
 
 from flockpipe.io import register_schema
-from flockpipe.registry import MODELS, label, main_models
+from flockpipe.registry import GROUND_TRUTH, MODELS, label, main_models
 from flockpipe.stats import compare
 from flockpipe.summary import markdown_table
-
-GROUND_TRUTH = next(m.name for m in MODELS.values() if m.reference is None)
-"""The model every other is measured against (sub-µM)."""
 
 METRIC_NAMES = {"mc": "M_c", "md": "M_d"}
 

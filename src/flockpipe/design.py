@@ -43,13 +43,11 @@ from flockpipe.gain_sweep import centroid_error, groups_at
 from flockpipe.io import register_schema, traj_array
 from flockpipe.metrics import time_mean
 from flockpipe.models.loader import model_function
-from flockpipe.registry import MODELS, SPATIAL, label
+from flockpipe.registry import GROUND_TRUTH, MODELS, SPATIAL, label
 from flockpipe.registry import model as model_record
 from flockpipe.scenario import Scenario
 from flockpipe.stats import mann_whitney
 
-GROUND_TRUTH: str = next(m.name for m in MODELS.values() if m.reference is None)
-"""The model every other is judged against: sub-uM (full physics)."""
 BASE = "config"
 """Tag of the config's own setting (no parameter changed)."""
 MIGRATION_KEYS = frozenset({"controller.k_mig", "controller.k_nav"})

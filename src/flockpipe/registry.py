@@ -3,10 +3,13 @@
 Each :class:`Model` record names a model as it appears on disk (``results/sim/<name>/``), the
 label of its figures and tables, the function that simulates it and the options that select
 it, the workflow stage that runs it, the model it is compared against, whether it has
-trajectories, and its column of the paper's Table 3 (whose numbers are in
-:mod:`flockpipe.paper_numbers`). Every other list of models (the
-workflow's per-stage lists and targets, the figure labels, the reference of each comparison,
-Table 3's paper column, each module's name of its variants) derives from :data:`MODELS`.
+trajectories, its column of the paper's Table 3 (whose numbers are in
+:mod:`flockpipe.paper_numbers`), the calibration tables it reads and whether it takes the
+motor table. Every other list of models (the workflow's per-stage lists, targets, wildcard
+constraints and calibration inputs, the figure labels, the reference of each comparison, Table
+3's paper column, the CLI's models, each module's name of its variants) derives from
+:data:`MODELS`; :func:`flockpipe.calibration.inputs.model_call` turns a record, a scenario and
+the tables into the call of the model.
 
 The simulate functions have the common shape ``simulate(scenario, n_robots, n_runs, seed,
 **options) -> Result``; :func:`flockpipe.models.loader.model_function` imports one by name, so
@@ -58,6 +61,13 @@ class Model(NamedTuple):
     table3: str | None
     """Its column of the paper's Table 3 (a key of ``paper_numbers.TABLE3.values``), None
     where Table 3 has none: the paper's uM-R is the GMM variant, its uM-C the recorded one."""
+    tables: tuple[str, ...]
+    """The calibration tables it reads, by the names of
+    :data:`flockpipe.calibration.inputs.TABLES`, e.g. ``("transitions",)`` (Table 1); its
+    workflow rule takes them as inputs of those names."""
+    motor: bool
+    """Whether it takes the motor table (Section 3.2): its scenario's motor coefficient and
+    aggregated sensor sigmas are those fitted from sub-uM (uM-A, and uM-R's central robot)."""
 
     @property
     def paper_speedup(self) -> Mapping[int, float] | None:
@@ -71,7 +81,10 @@ class Model(NamedTuple):
         return self.target.split(":")[0]
 
 
-def _model(name, label, target, options, stage, reference, level, main, colour, table3=None):
+def _model(
+    name, label, target, options, stage, reference, level, main, colour, table3=None, *,
+    tables=(), motor=False,
+):  # fmt: skip
     return Model(
         name=name,
         label=label,
@@ -84,6 +97,8 @@ def _model(name, label, target, options, stage, reference, level, main, colour, 
         main=main,
         colour=colour,
         table3=table3,
+        tables=tuple(tables),
+        motor=motor,
     )
 
 
@@ -92,29 +107,38 @@ _CAN, _REL = "flockpipe.models.canonical:simulate", "flockpipe.models.relative:s
 
 # fmt: off
 MODELS: Mapping[str, Model] = MappingProxyType({m.name: m for m in (
-    # name, label, simulate, options, stage, reference, level, main, colour, Table 3 column
-    _model("mma", "µM-A", _ABS, {"kinematics": True}, "mma", "submicro", 1, True, 2, "µM-A"),
+    # name, label, simulate, options, stage, reference, level, main, colour, Table 3 column;
+    # the calibration tables it reads, whether it takes the motor table
+    _model("mma", "µM-A", _ABS, {"kinematics": True}, "mma", "submicro", 1, True, 2, "µM-A",
+           motor=True),
     _model("mma-nokin", "µM-A (no kin)", _ABS, {"kinematics": False}, "mma", "submicro", 1,
-           False, 3),
+           False, 3, motor=True),
     _model("submicro", "sub-µM", _SUB, {"mode": "full"}, "submicro", None, 0, True, 0,
            "Sub-µM"),
     _model("submicro-kin", "sub-µM (kin)", _SUB, {"mode": "kin"}, "submicro", "submicro", 0,
            False, 1, "Sub-µM (kin)"),
     _model("mmc-recorded", "µM-C (recorded)", _CAN, {"source": "recorded"}, "mmc", "mma", 3,
-           True, 7, "µM-C"),
+           True, 7, "µM-C", tables=["transitions"]),
     _model("mmc-geometric", "µM-C (geometric)", _CAN, {"source": "geometric"}, "mmc", "mma", 3,
-           False, 8),
+           False, 8, tables=["gamma"]),
     _model("meanfield", "mean field", "flockpipe.models.meanfield:simulate", {}, "mmc", "mma",
-           4, True, 9),
+           4, True, 9, tables=["transitions"]),
     _model("mmr-gmm", "µM-R (GMM)", _REL, {"neighbourhood": "gmm"}, "mmr", "mma", 2, True, 5,
-           "µM-R"),
+           "µM-R", tables=["gmm"], motor=True),
     _model("mmr-lattice", "µM-R (lattice)", _REL, {"neighbourhood": "lattice"}, "mmr", "mma", 2,
-           False, 6),
+           False, 6, tables=["lattice"], motor=True),
 )})
 # fmt: on
 
 SPATIAL = frozenset(m.name for m in MODELS.values() if m.spatial)
 """Models with trajectories."""
+
+GROUND_TRUTH: str = next(m.name for m in MODELS.values() if m.reference is None)
+"""The model every other is measured against: sub-uM (full physics), the one without a
+reference."""
+
+MOTOR_MODELS: tuple[str, ...] = tuple(m.name for m in MODELS.values() if m.motor)
+"""The models that take the motor table, in registry order."""
 
 
 def model(name: str) -> Model:
@@ -134,8 +158,14 @@ def stage_models(stage: str) -> list[str]:
 def names_by_option(module: str, option: str) -> dict[Any, str]:
     """{value of ``option``: model name} of the models that ``module`` defines, e.g.
     ``names_by_option("flockpipe.models.absolute", "kinematics")`` = ``{True: "mma", False:
-    "mma-nokin"}``: how a module names the variant its options select."""
-    return {m.options[option]: m.name for m in MODELS.values() if m.module == module}
+    "mma-nokin"}``: how a module names the variant its options select (its provenance and
+    the key of its random streams). Where two records share a value, the first keeps it, so a
+    variant added later never renames the runs of an existing model."""
+    names: dict[Any, str] = {}
+    for m in MODELS.values():
+        if m.module == module and option in m.options:
+            names.setdefault(m.options[option], m.name)
+    return names
 
 
 def main_models() -> list[str]:

@@ -3,7 +3,8 @@
 
 rule simulate_mma:
     input:
-        calibration=motor_calibration,
+        unpack(model_tables),
+        calibration=model_motor,
     output:
         metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
         traj="results/sim/{model}/{traj}/N{n}.traj.parquet",
@@ -12,7 +13,7 @@ rule simulate_mma:
     benchmark:
         "benchmarks/simulate_mma/{model}_{traj}_N{n}.tsv"
     wildcard_constraints:
-        model="mma|mma-nokin",
+        model=one_of(MMA_MODELS),
     conda:
         CONDA_ENV
     threads: 1

@@ -49,15 +49,11 @@ rule model_statistics:
 rule measure_speedups:
     """Table 3: one run of one model at every N, one thread, JIT excluded, nothing else running
     (the rule takes every core Snakemake has, so the scheduler runs it alone). One job a model,
-    so a change to one model re-times only that model."""
+    so a change to one model re-times only that model. The model runs as its simulation jobs
+    run it: its calibration tables and, where it takes it, the motor table."""
     input:
-        calibration=lambda wc: sorted(
-            {
-                p
-                for call in SPEEDUP_CALLS[wc.model].values()
-                for p in call["inputs"].values()
-            }
-        ),
+        unpack(model_tables),
+        calibration=model_motor,
     output:
         "results/speedups/{model}.parquet",
     log:

@@ -30,19 +30,17 @@ SIMULATION_RULES = {
 
 
 def sim_call(model, n):
-    """Options and calibration inputs the simulation rule of `model` passes to simulate at N = n.
-
-    Read from that rule's params OPTION_PARAMS and `calibration_inputs` (as simulate_model.py
-    does), so a timed run in measure_speedups is configured as the simulation jobs are.
-    """
+    """Options the simulation rule of `model` passes to simulate at N = n, read from that
+    rule's params OPTION_PARAMS (as simulate_model.py reads them), so a timed run in
+    measure_speedups is configured as the simulation jobs are; its calibration tables and
+    motor table come as the same named inputs (model_tables, model_motor)."""
     rule_ = getattr(rules, SIMULATION_RULES[MODELS[model].stage])
     wc = Wildcards(fromdict={"model": model, "traj": MAIN_TRAJ, "n": str(n)})
     params = dict(rule_.params.items())
     options = {}
     for name in OPTION_PARAMS:
         options.update(_resolved(params.get(name), wc))
-    inputs = dict(_resolved(params.get("calibration_inputs"), wc))
-    return {"options": options, "inputs": inputs}
+    return options
 
 
 SPEEDUP_CALLS = {m: {n: sim_call(m, n) for n in N_ROBOTS} for m in MODELS}

@@ -4,11 +4,6 @@
 
 SYSID = lookup(dpath="mmc/sysid", within=config)
 MMC_TRAJ = "eight"  # the trajectory of Table 1, Table 2 and Figures 7, 8
-MMC_CALIBRATION = {
-    "mmc-recorded": {"transitions": "results/calibration/transitions.parquet"},
-    "mmc-geometric": {"gamma": "results/calibration/gamma.parquet"},
-    "meanfield": {"transitions": "results/calibration/transitions.parquet"},
-}
 
 
 # Perturbation experiments of the system identification, one pair of tables per N.
@@ -114,7 +109,8 @@ rule fit_gamma:
 rule simulate_mmc:
     """uM-C (recorded or geometric) and the mean-field model at one N and trajectory."""
     input:
-        calibration_table=lambda wc: list(MMC_CALIBRATION[wc.model].values()),
+        unpack(model_tables),
+        calibration=model_motor,
     output:
         metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
     log:
@@ -122,7 +118,7 @@ rule simulate_mmc:
     benchmark:
         "benchmarks/simulate_mmc/{model}_{traj}_N{n}.tsv"
     wildcard_constraints:
-        model="|".join(MMC_MODELS),
+        model=one_of(MMC_MODELS),
     conda:
         CONDA_ENV
     threads: 1
@@ -135,7 +131,6 @@ rule simulate_mmc:
         runs=REPS["mmc"],
         ks=lambda wc: metric_ks(wc.n),
         options={"init": config["mmc"]["init"], "R_p": config["mmc"]["R_p"]},
-        calibration_inputs=lambda wc: MMC_CALIBRATION[wc.model],
     script:
         "../scripts/simulate_model.py"
 

@@ -1,6 +1,7 @@
 # Shared helpers, first included: config checks, wildcard constraints, the model lists (from
 # the one registry, src/flockpipe/registry.py), paths, and final_outputs(), every target of `all`.
 import os
+import re
 import subprocess
 import sys
 
@@ -159,11 +160,39 @@ def sim_traj(model, traj, n):
     return f"results/sim/{model}/{traj}/N{n}.traj.parquet"
 
 
+def one_of(names):
+    """A wildcard constraint that matches exactly the given names."""
+    return "|".join(map(re.escape, names))
+
+
 def motor_calibration(wildcards):
     """The uM-A rules read the sub-uM motor calibration when mma.calibrate is true."""
     if config["mma"]["calibrate"]:
-        return "results/calibration/motor.parquet"
+        return rules.calibrate_motor.output[0]
     return []
+
+
+def model_motor(wildcards):
+    """The motor calibration, for a job whose model (wildcard `model`) takes it (registry)."""
+    return motor_calibration(wildcards) if MODELS[wildcards.model].motor else []
+
+
+def calibration_tables():
+    """{table name (flockpipe.calibration.inputs.TABLES): its path, an output of its rule}."""
+    return {
+        "transitions": rules.extract_transitions.output.table,
+        "gamma": rules.fit_gamma.output.gamma,
+        "gmm": rules.gmm_table.output[0],
+        "lattice": rules.lattice_geometry.output[0],
+    }
+
+
+def model_tables(wildcards):
+    """The calibration tables the registry record of a job's model reads, by table name: the
+    named inputs its script passes to the model (flockpipe.calibration.inputs.job_tables).
+    """
+    paths = calibration_tables()
+    return {t: paths[t] for t in MODELS[wildcards.model].tables}
 
 
 def figure_paths(stem):

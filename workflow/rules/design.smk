@@ -10,7 +10,7 @@ rule design_run:
     flock's cohesion, and the CPU seconds of the simulation."""
     input:
         unpack(lambda wc: DESIGN_TABLES.get(wc.model, {})),
-        calibration=design_calibration,
+        calibration=model_motor,
     output:
         "results/design/runs/{model}/{setting}.parquet",
     log:
@@ -31,7 +31,6 @@ rule design_run:
         runs=lambda wc: design_runs(wc.model),
         change=lambda wc: DESIGN_SETTINGS[wc.setting],
         options=lambda wc: design_options(wc.model),
-        calibration_inputs=lambda wc: DESIGN_TABLES.get(wc.model, {}),
         setting=lambda wc: wc.setting,
     script:
         "../scripts/design_run.py"
@@ -58,7 +57,7 @@ rule design_optimise:
     """Differential evolution over the gains of design.optimiser.bounds in uM-A: the largest
     M_d under the cohesion constraint, every candidate recorded."""
     input:
-        calibration=motor_calibration,
+        calibration=model_motor,
     output:
         "results/design/optimiser/{model}.parquet",
     log:

@@ -2,7 +2,8 @@
 # `design` and the design module's helpers.
 import re
 
-from flockpipe.design import GROUND_TRUTH, model_settings, study_rows, study_settings
+from flockpipe.design import model_settings, study_rows, study_settings
+from flockpipe.registry import GROUND_TRUTH
 
 DESIGN = config["design"]
 DESIGN_OPT = DESIGN["optimiser"]
@@ -43,13 +44,6 @@ DESIGN_TABLES = {
         "gmm": MMR_GMM_PART.format(traj=DESIGN["trajectory"], n=DESIGN["n_robots"])
     }
 }
-
-
-def design_calibration(wildcards):
-    """uM-A and uM-R run with the motor calibration, as in `all` (mma.calibrate)."""
-    if MODELS[wildcards.model].stage in ("mma", "mmr"):
-        return motor_calibration(wildcards)
-    return []
 
 
 DESIGN_SCRIPT_PARAMS = dict(

@@ -5,8 +5,6 @@ MMR = config["mmr"]
 # Figures 9 and 10 show the smallest flock (N = 4 in the paper).
 MMR_FIG_N = min(N_ROBOTS)
 MMR_GMM_PART = "results/calibration/gmm/{traj}/N{n}.parquet"
-# The table each uM-R variant places its neighbours from (input and simulate() keyword).
-MMR_TABLES = {"mmr-gmm": {"gmm": MMR_GMM}, "mmr-lattice": {"lattice": MMR_LATTICE}}
 
 
 rule neighbour_pdfs:
@@ -94,8 +92,8 @@ rule lattice_geometry:
 rule simulate_mmr:
     """uM-R with the GMM or lattice neighbourhood: REPS['mmr'] runs of one N and trajectory."""
     input:
-        unpack(lambda wc: MMR_TABLES[wc.model]),
-        calibration=motor_calibration,
+        unpack(model_tables),
+        calibration=model_motor,
     output:
         metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
     log:
@@ -103,7 +101,7 @@ rule simulate_mmr:
     benchmark:
         "benchmarks/simulate_mmr/{model}_{traj}_N{n}.tsv"
     wildcard_constraints:
-        model="mmr-gmm|mmr-lattice",
+        model=one_of(MMR_MODELS),
     conda:
         CONDA_ENV
     threads: 1
@@ -116,7 +114,6 @@ rule simulate_mmr:
         runs=REPS["mmr"],
         ks=lambda wc: metric_ks(wc.n),
         options={"lattice_noise": MMR["lattice"]["noise"]},
-        calibration_inputs=lambda wc: MMR_TABLES[wc.model],
     script:
         "../scripts/simulate_model.py"
 

@@ -6,7 +6,7 @@ SCALE_N = lookup(dpath="scale/n_robots", within=config)
 
 rule simulate_scale:
     input:
-        calibration=motor_calibration,
+        calibration=model_motor,
     output:
         metrics="results/scale/{model}/{traj}/N{n}.metrics.parquet",
     log:

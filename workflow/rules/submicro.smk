@@ -21,7 +21,7 @@ rule simulate_submicro:
     benchmark:
         "benchmarks/simulate_submicro/{model}_{traj}_N{n}.tsv"
     wildcard_constraints:
-        model="submicro|submicro-kin",
+        model=one_of(stage_models("submicro")),
     conda:
         CONDA_ENV
     threads: config["submicro"]["threads"]

@@ -2,7 +2,7 @@
 (differential evolution), every candidate written with its metrics."""
 
 from flockpipe import design
-from flockpipe.calibration.inputs import simulate_kwargs
+from flockpipe.calibration.inputs import model_call
 from flockpipe.io import write_table
 from flockpipe.jobs import job
 from flockpipe.rng import seed_sequence
@@ -13,13 +13,10 @@ with job(sm.log[0], sm.threads) as log:
     p = sm.params
     model = sm.wildcards.model
     scen = Scenario.from_config(p.scenario, traj=p.traj, ks=(p.k,))
-    if sm.input.get("calibration"):
-        from flockpipe.calibration.motor import calibrated_scenario
-
-        scen = calibrated_scenario(scen, sm.input.calibration, sm.output[0])
-    evaluate = design.evaluator(
-        model, scen, p.n, p.runs, p.seed, **simulate_kwargs(model, scen, p.n, {}, {})
-    )
+    motor = sm.input.get("calibration") or None
+    call = model_call(model, scen, p.n, motor=motor, consumer=sm.output[0])
+    scen = call.scenario
+    evaluate = design.evaluator(model, scen, p.n, p.runs, p.seed, **call.kwargs)
     default = {b["name"]: p.scenario["controller"][b["name"].split(".", 1)[1]] for b in p.bounds}
     de_seed = int(
         seed_sequence(p.seed, "design-optimiser", model, p.n, p.traj).generate_state(1)[0]

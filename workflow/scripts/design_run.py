@@ -2,8 +2,8 @@
 eq. 5 means and cohesion, and the CPU seconds of the simulation in the metadata."""
 
 from flockpipe import design
-from flockpipe.calibration.inputs import simulate_kwargs
-from flockpipe.io import read_checked, read_table, write_table
+from flockpipe.calibration.inputs import job_tables, model_call
+from flockpipe.io import read_table, write_table
 from flockpipe.jobs import job
 from flockpipe.scenario import Scenario
 
@@ -13,24 +13,23 @@ with job(sm.log[0], sm.threads) as log:
     model = sm.wildcards.model
     out = sm.output[0]
     base = Scenario.from_config(p.scenario, traj=p.traj, ks=(p.k,))
-    own = base.flat_params()  # calibrations are made at the config's setting, not the study's
-    if sm.input.get("calibration"):
-        from flockpipe.calibration.motor import calibrated_scenario
-
-        base = calibrated_scenario(base, sm.input.calibration, out)
-    tables = {
-        name: read_checked(path, name, own, out)[0]
-        for name, path in dict(p.get("calibration_inputs", {}) or {}).items()
-    }
     change = dict(p.change)
     if sm.input.get("optimiser"):
         change = design.chosen_gains(read_table(sm.input.optimiser, "design_optimiser"), "optimum")
     options = dict(p.options)
-    physics = options.pop("physics", {})
-    kwargs = {**simulate_kwargs(model, base, p.n, options, tables), **physics}
-    scen = design.with_change(base, change)
+    options.update(options.pop("physics", {}))  # sub-uM's physics settings, one by one
+    call = model_call(  # calibrations are made at the config's setting, not the study's
+        model,
+        base,
+        p.n,
+        options=options,
+        tables=job_tables(sm.input),
+        motor=sm.input.get("calibration") or None,
+        consumer=out,
+    )
+    scen = design.with_change(call.scenario, change)
     log.info("design %s N=%d %s runs=%d change=%s", model, p.n, p.traj, p.runs, change)
-    table, cpu_s = design.run_setting(model, scen, p.n, p.runs, p.seed, **kwargs)
+    table, cpu_s = design.run_setting(model, scen, p.n, p.runs, p.seed, **call.kwargs)
     table.insert(0, "setting", p.setting)
     table.insert(0, "model", model)
     meta = {"model": model, "n": p.n, "traj": p.traj, "seed": p.seed, "runs": p.runs}

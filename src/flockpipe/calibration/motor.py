@@ -36,7 +36,8 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 
-from flockpipe.io import read_checked, register_schema
+from flockpipe.io import ArtifactError, read_metadata, read_table, register_schema
+from flockpipe.provenance import check_params
 from flockpipe.scenario import Scenario
 
 KIND = "motor"
@@ -174,9 +175,16 @@ def apply_motor_calibration(scenario: Scenario, table: pd.DataFrame) -> Scenario
     )
 
 
-def calibrated_scenario(scenario: Scenario, path, consumer: str) -> Scenario:
-    """``scenario`` with the motor table at ``path`` applied (:func:`apply_motor_calibration`),
-    the table refused when it was made with other parameters than ``scenario``'s
-    (:func:`flockpipe.io.read_checked`, whose error names ``consumer``)."""
-    table, _ = read_checked(path, KIND, scenario.flat_params(), consumer)
-    return apply_motor_calibration(scenario, table)
+def calibrated_scenario(scenario: Scenario, table, consumer: str) -> Scenario:
+    """``scenario`` with a motor table applied (:func:`apply_motor_calibration`). ``table`` is
+    the table itself or its path; a path is refused when the table was made with other
+    parameters than ``scenario``'s (:func:`flockpipe.provenance.check_params`, whose error
+    names ``consumer``) or lacks one of :data:`PARAMETERS` (an ArtifactError naming the file)."""
+    if isinstance(table, pd.DataFrame):
+        return apply_motor_calibration(scenario, table)
+    frame = read_table(table, KIND)  # a missing or foreign file is named before its metadata
+    check_params(read_metadata(table), table, scenario.flat_params(), consumer)
+    try:
+        return apply_motor_calibration(scenario, frame)
+    except ValueError as exc:
+        raise ArtifactError(f"{table}: {exc}") from None
