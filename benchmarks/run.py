@@ -57,15 +57,9 @@ from flockpipe.speedups import paper_speedup, speedup, timed  # noqa: E402
 LEAD_BEGIN = "<!-- lead:begin -->"
 LEAD_END = "<!-- lead:end -->"
 CALIBRATION = ROOT / "results" / "calibration"
-# Calibration tables a model reads, by option name; without them a uM-C chain runs on placeholder
+# The calibration tables a model reads are its registry record's (``Model.tables``), each in
+# results/calibration/<table>.parquet; without them a uM-C chain runs on placeholder
 # probabilities (its speed does not depend on their values) and uM-R GMM is skipped.
-CALIBRATION_OPTIONS = {
-    "mmc-recorded": {"transitions": "transitions.parquet"},
-    "mmc-geometric": {"gamma": "gamma.parquet"},
-    "meanfield": {"transitions": "transitions.parquet"},
-    "mmr-gmm": {"gmm": "gmm.parquet"},
-    "mmr-lattice": {"lattice": "lattice.parquet"},
-}
 PLACEHOLDER = {
     "mmc-recorded": {"p": [0.1, 0.1, 0.1, 0.1]},
     "mmc-geometric": {"p": [0.1, 0.1, 0.1, 0.1]},
@@ -94,7 +88,8 @@ def one_thread() -> None:
 def model_options(name: str) -> tuple[dict | None, str]:
     """Options for a model's simulate (calibration files where present) and a note."""
     opts, missing = {}, []
-    for key, fname in CALIBRATION_OPTIONS.get(name, {}).items():
+    for key in MODELS[name].tables:
+        fname = f"{key}.parquet"
         path = CALIBRATION / fname
         if path.exists():
             opts[key] = str(path)
@@ -110,11 +105,13 @@ def model_options(name: str) -> tuple[dict | None, str]:
 
 
 def model_numbers(name: str, scen: Scenario, n: int, opts: dict) -> dict:
-    """The numbers the model takes at N = n: its calibration tables read (read before any
-    timing), uM-R's lattice solved when there is no lattice table."""
-    from flockpipe.calibration.inputs import simulate_kwargs, split_inputs
+    """The keyword arguments of the model at N = n (:func:`model_call`): its calibration
+    tables read (before any timing), uM-R's lattice solved when there is no lattice table."""
+    from flockpipe.calibration.inputs import model_call, split_inputs
 
-    return simulate_kwargs(name, scen, n, *split_inputs(opts))
+    options, tables = split_inputs(opts)
+    call = model_call(name, scen, n, options=options, tables=tables, consumer="benchmarks/run.py")
+    return call.kwargs
 
 
 def bench_cli(model: str, n: int, config: str, options: dict | None = None) -> dict:

@@ -8,6 +8,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from smk_helpers import make_workdir, run_snakemake, small_config
 
 from flockpipe.costmap import pareto_front
 from flockpipe.io import read_metadata, read_table
@@ -42,6 +43,46 @@ def test_snakefmt_check():
     if shutil.which("snakefmt") is None:
         pytest.skip("snakefmt not installed")
     run(["snakefmt", "--check", "."])
+
+
+# One record of a new uM-A variant (the cell list at every N, kinematics on), as docs/design.md
+# shows it, added to a scratch copy of the registry.
+VARIANT = """\
+    _model("mma-cells", "µM-A (cells)", _ABS, {"kinematics": True, "neighbours": "cells"},
+           "mma", "submicro", 1, False, 4, motor=True),
+"""
+
+
+def test_a_variant_of_an_existing_stage_is_one_record(tmp_path):
+    """The record alone gives the variant its simulations in `all`, made by its stage's rule
+    with the motor table the record asks for, its per-run summary and its Table 3 timing."""
+    config = small_config({"mma": {"calibrate": True}})
+    work = make_workdir(tmp_path / "wf", config, library="copy")
+    (work / "docs").mkdir()
+    shutil.copy2(ROOT / "docs" / "why-models-miss.md", work / "docs")  # read by the summary
+    registry = work / "src" / "flockpipe" / "registry.py"
+    text = registry.read_text()
+    anchor = '    _model("submicro", "sub-µM"'
+    assert text.count(anchor) == 1
+    registry.write_text(text.replace(anchor, VARIANT + anchor))
+    proc = run_snakemake(work, "-n", "all", timeout=600)
+    jobs = (proc.stdout + proc.stderr).split("\n\n")
+
+    def of(model):
+        return {j.split("rule ", 1)[1].split(":")[0]: j for j in jobs if f"model={model}" in j}
+
+    sims = [j for j in jobs if "wildcards: model=mma-cells," in j]
+    cases = {
+        (t, n) for t in config["trajectory"]["kinds"] for n in config["experiment"]["n_robots"]
+    }
+    assert len(sims) == len(cases) and all("rule simulate_mma:" in j for j in sims)
+    for traj, n in cases:
+        (job,) = [j for j in sims if f"results/sim/mma-cells/{traj}/N{n}.metrics.parquet" in j]
+        assert "input: results/calibration/motor.parquet" in job
+    other = of("mma-cells")
+    assert "results/summary/mma-cells.runs.parquet" in other["summarise_runs"]
+    assert "results/speedups/mma-cells.parquet" in other["measure_speedups"]
+    assert "results/calibration/motor.parquet" in other["measure_speedups"]
 
 
 @pytest.fixture(scope="module")
