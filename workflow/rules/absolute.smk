@@ -6,8 +6,8 @@ rule simulate_mma:
         unpack(model_tables),
         calibration=model_motor,
     output:
-        metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
-        traj="results/sim/{model}/{traj}/N{n}.traj.parquet",
+        metrics=SIM_METRICS,
+        traj=SIM_TRAJ,
     log:
         "logs/simulate_mma/{model}_{traj}_N{n}.log",
     benchmark:
@@ -62,7 +62,9 @@ rule calibration_effect:
         submicro=[sim_metrics("submicro", t, n) for t in TRAJS for n in N_ROBOTS],
         calibrated=[sim_metrics("mma", t, n) for t in TRAJS for n in N_ROBOTS],
         uncalibrated=[
-            f"results/sim/mma-uncal/{t}/N{n}.metrics.parquet"
+            rules.simulate_mma_uncalibrated.output.metrics.format(
+                model="mma", traj=t, n=n
+            )
             for t in TRAJS
             for n in N_ROBOTS
         ],

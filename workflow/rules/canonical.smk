@@ -112,7 +112,7 @@ rule simulate_mmc:
         unpack(model_tables),
         calibration=model_motor,
     output:
-        metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
+        metrics=SIM_METRICS,
     log:
         "logs/simulate_mmc/{model}_{traj}_N{n}.log",
     benchmark:

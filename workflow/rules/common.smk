@@ -152,12 +152,17 @@ def metric_ks(n):
     return sorted(ks)
 
 
+# The artifacts of a simulation job, every stage's rule writing the same patterns.
+SIM_METRICS = "results/sim/{model}/{traj}/N{n}.metrics.parquet"
+SIM_TRAJ = "results/sim/{model}/{traj}/N{n}.traj.parquet"
+
+
 def sim_metrics(model, traj, n):
-    return f"results/sim/{model}/{traj}/N{n}.metrics.parquet"
+    return SIM_METRICS.format(model=model, traj=traj, n=n)
 
 
 def sim_traj(model, traj, n):
-    return f"results/sim/{model}/{traj}/N{n}.traj.parquet"
+    return SIM_TRAJ.format(model=model, traj=traj, n=n)
 
 
 def one_of(names):
@@ -217,36 +222,36 @@ def final_outputs():
     return [
         # sub-uM and its motor calibration (Sections 2, 3.2)
         *sims(SUBMICRO),
-        "results/calibration/motor.parquet",
+        rules.calibrate_motor.output[0],
         # uM-A (Section 3)
         *sims(MMA_MODELS),
         *run_summaries(MMA_MODELS),
-        "results/tables/calibration_effect.csv",
+        rules.calibration_effect.output[0],
         # uM-C and the mean field (Section 4)
-        "results/tables/table1_transitions.csv",
-        "results/tables/table2_gamma.csv",
-        "results/tables/sysid_eval.csv",
-        "results/tables/mmc_accuracy.csv",
+        rules.extract_transitions.output.csv,
+        rules.fit_gamma.output.csv,
+        rules.fit_gamma.output.eval,
+        rules.figure_mmc.output.csv,
         *sims(MMC_MODELS, MMC_SIM_N),
         # uM-R (Section 5)
         *sims(MMR_MODELS),
         *run_summaries(MMR_MODELS),
         MMR_GMM,
         MMR_LATTICE,
-        "results/calibration/pdf.parquet",
+        rules.neighbour_pdfs.output[0],
         *(p for stem in mmr_figures for p in figure_paths(stem)),
         # statistics, cohesion, sensitivity, Table 3 (Sections 3.2, 6)
-        "results/stats/model_errors.parquet",
-        "results/stats/cohesion.parquet",
-        "results/stats/split_time.parquet",
-        "results/tables/split_time.csv",
+        rules.model_statistics.output.errors,
+        rules.cohesion.output.table,
+        rules.split_time.output.table,
+        rules.split_time.output.csv,
         # the cost-accuracy map (Section 6)
-        "results/stats/cost_accuracy.parquet",
-        "results/tables/cost_accuracy.csv",
+        rules.cost_accuracy.output.table,
+        rules.cost_accuracy.output.csv,
         *figure_paths("cost_accuracy"),
-        "results/tables/mann_whitney_kinematics.csv",
-        "results/tables/sensitivity.csv",
-        "results/tables/table3_speedups.md",
+        rules.model_statistics.output.kinematics_csv,
+        rules.model_statistics.output.sensitivity_csv,
+        rules.table3.output.md,
         # the paper's numbers beside ours (Tables 1-3, Section 3.2 p-values)
         *(PAPER_STATS.format(t) for t in PAPER_COMPARISONS),
         *(PAPER_TABLES.format(t) for t in PAPER_COMPARISONS),
@@ -261,5 +266,5 @@ def final_outputs():
         *(p for fig in MODEL_FIGURES for p in figure_paths(f"fig{fig}")),
         *figure_paths("fig05_kinematics_mc"),
         *figure_paths("fig06_mmc_zones"),
-        "results/summary.md",
+        rules.summary.output[0],
     ]

@@ -117,8 +117,8 @@ rule design_agreement:
     intervals over runs), the optimum against the default in sub-uM (Mann-Whitney U, a Wilson
     interval on cohesion), and the summary section of both."""
     input:
-        response="results/design/response.parquet",
-        runs="results/design/runs.parquet",
+        response=rules.design_study.output.response,
+        runs=rules.design_study.output.runs,
         optimiser=DESIGN_OPTIMISER,
         default=DESIGN_CHECKS[0],
         optimum=DESIGN_CHECKS[1],
@@ -157,7 +157,7 @@ rule design_agreement:
 rule figure_design:
     """M_c, M_d and cohesion against each parameter, one line per model, spread over runs."""
     input:
-        "results/design/response.parquet",
+        rules.design_study.output.response,
     output:
         png=report(
             "results/figures/design_response.png",
@@ -183,8 +183,8 @@ rule figure_design:
 rule design:
     """The design study: its tables, the optimiser's check, the summary section and figure."""
     input:
-        "results/design/runs.parquet",
-        "results/design/agreement.csv",
-        "results/design/check.csv",
-        "results/design/summary.md",
+        rules.design_study.output.runs,
+        rules.design_agreement.output.agreement,
+        rules.design_agreement.output.check,
+        rules.design_agreement.output.summary,
         *figure_paths("design_response"),

@@ -97,7 +97,7 @@ rule figure_kinematics:
     """Figure 5: uM-A with vs without kinematics on M_c, with the Mann-Whitney p-values."""
     input:
         runs=run_summaries(["mma", "mma-nokin"]),
-        tests="results/stats/kinematics_test.parquet",
+        tests=rules.model_statistics.output.kinematics,
     output:
         png=report(
             f"{FIGDIR}/fig05_kinematics_mc.png",

@@ -9,10 +9,10 @@ rule compare_paper:
     percentile bootstrap intervals over runs, Table 1's trends over N and its two claims.
     """
     input:
-        runs="results/calibration/transition_runs.parquet",
-        gamma="results/calibration/gamma.parquet",
-        kinematics="results/stats/kinematics_test.parquet",
-        speedups="results/speedups.parquet",
+        runs=rules.extract_transitions.output.runs,
+        gamma=rules.fit_gamma.output.gamma,
+        kinematics=rules.model_statistics.output.kinematics,
+        speedups=rules.table3.output.speedups,
     output:
         **{key: PAPER_STATS.format(key) for key in PAPER_COMPARISONS},
         **{

@@ -95,7 +95,7 @@ rule simulate_mmr:
         unpack(model_tables),
         calibration=model_motor,
     output:
-        metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
+        metrics=SIM_METRICS,
     log:
         "logs/simulate_mmr/{model}_{traj}_N{n}.log",
     benchmark:
@@ -121,7 +121,7 @@ rule simulate_mmr:
 rule figure_neighbour_pdf:
     """Figures 9A (static) and 9B (figure eight): neighbour PDF of the smallest flock."""
     input:
-        "results/calibration/pdf.parquet",
+        rules.neighbour_pdfs.output[0],
     output:
         png=report(
             "results/figures/fig09{panel}_pdf_{traj}.png",
@@ -147,8 +147,8 @@ rule figure_neighbour_pdf:
 rule figure_gmm:
     """Figure 10: the selected GMM of the smallest flock on the figure eight, over its PDF."""
     input:
-        gmm=MMR_GMM,
-        pdf="results/calibration/pdf.parquet",
+        gmm=rules.gmm_table.output[0],
+        pdf=rules.neighbour_pdfs.output[0],
     output:
         png=report(
             "results/figures/fig10_gmm_eight.png",

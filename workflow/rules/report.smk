@@ -8,13 +8,13 @@ report: "../report/workflow.rst"
 # Tables that results/summary.md prints beside the statistics: title -> artifact.
 SUMMARY_TABLES = {
     "Cohesion: runs that are one group (first and last step), per model and N": (
-        "results/stats/cohesion.parquet"
+        rules.cohesion.output.table
     ),
-    "Table 1: recorded uM-C transition probabilities": "results/tables/table1_transitions.csv",
-    "Table 2: uM-C Gamma from system identification": "results/tables/table2_gamma.csv",
-    "uM-C system identification, evaluated (Section 4.2.2)": "results/tables/sysid_eval.csv",
+    "Table 1: recorded uM-C transition probabilities": rules.extract_transitions.output.csv,
+    "Table 2: uM-C Gamma from system identification": rules.fit_gamma.output.csv,
+    "uM-C system identification, evaluated (Section 4.2.2)": rules.fit_gamma.output.eval,
     "uM-R lattice spacing d(N) (Section 5.2.2, eqs. 18, 21)": (
-        "results/calibration/lattice.parquet"
+        rules.lattice_geometry.output[0]
     ),
 }
 
@@ -23,17 +23,17 @@ rule summary:
     """results/summary.md: every table, p-value and model error, and each conclusion of the
     paper's Sections 3.2 and 6 marked reproduced or not, with the numbers behind it."""
     input:
-        errors="results/stats/model_errors.parquet",
-        kinematics="results/stats/kinematics_test.parquet",
-        sensitivity="results/stats/sensitivity.parquet",
-        speedups="results/speedups.parquet",
-        cost_accuracy="results/stats/cost_accuracy.parquet",
+        errors=rules.model_statistics.output.errors,
+        kinematics=rules.model_statistics.output.kinematics,
+        sensitivity=rules.model_statistics.output.sensitivity,
+        speedups=rules.table3.output.speedups,
+        cost_accuracy=rules.cost_accuracy.output.table,
         tables=list(SUMMARY_TABLES.values()),
         runs=run_summaries(),
         paper_claims=PAPER_STATS.format("claims"),
         paper_md=PAPER_MD,
         why=os.path.join(workflow.basedir, "docs", "why-models-miss.md"),
-        split_time="results/stats/split_time.parquet",
+        split_time=rules.split_time.output.table,
     output:
         report(
             "results/summary.md",

@@ -13,8 +13,8 @@ SUBMICRO_PHYSICS = [
 rule simulate_submicro:
     """REPS['submicro'] runs of one N and trajectory, spread over the job's threads as processes."""
     output:
-        metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
-        traj="results/sim/{model}/{traj}/N{n}.traj.parquet",
+        metrics=SIM_METRICS,
+        traj=SIM_TRAJ,
         log="results/sim/{model}/{traj}/N{n}.log.parquet",
     log:
         "logs/simulate_submicro/{model}_{traj}_N{n}.log",
@@ -41,7 +41,11 @@ rule simulate_submicro:
 rule calibrate_motor:
     """uM-A's motor coefficient and aggregated sensor sigmas from the full sub-uM logs (Section 3.2)."""
     input:
-        [f"results/sim/submicro/{t}/N{n}.log.parquet" for t in TRAJS for n in N_ROBOTS],
+        [
+            rules.simulate_submicro.output.log.format(model="submicro", traj=t, n=n)
+            for t in TRAJS
+            for n in N_ROBOTS
+        ],
     output:
         "results/calibration/motor.parquet",
     log:
