@@ -154,8 +154,11 @@ EXPECTED: dict[str, tuple | str] = {
     "submicro.wheel_torque": (0.055, PHYSICS),
     "submicro.contact_timeconst": (0.01375, PHYSICS),
     "mma.motor_gain": (1.1, SCENARIO_READERS),
-    # measure_speedups times uM-A uncalibrated either way: the coefficient does not change speed
-    "mma.calibrate": (False, {"simulate_mma", "perturbation_mma", "simulate_mmr"}),
+    # Table 3 times uM-A and uM-R as their simulations run them, with the motor table
+    "mma.calibrate": (
+        False,
+        {"simulate_mma", "perturbation_mma", "simulate_mmr", "measure_speedups"},
+    ),
     "mma.motor_protocol": ("closed_loop", {"calibrate_motor"}),
     "mma.motor_hold": (2.2, {"calibrate_motor"}),
     "mma.motor_levels": (41, {"calibrate_motor"}),

@@ -171,7 +171,8 @@ def one_of(names):
 
 
 def motor_calibration(wildcards):
-    """The uM-A rules read the sub-uM motor calibration when mma.calibrate is true."""
+    """The sub-uM motor calibration when mma.calibrate is true: read by the perturbation runs
+    and, through model_motor, by the jobs of the models that take it."""
     if config["mma"]["calibrate"]:
         return rules.calibrate_motor.output[0]
     return []
