@@ -33,7 +33,10 @@ rule simulate_scale:
 
 rule summarise_scale:
     input:
-        [f"results/scale/mma/eight/N{n}.metrics.parquet" for n in SCALE_N],
+        [
+            rules.simulate_scale.output.metrics.format(model="mma", traj="eight", n=n)
+            for n in SCALE_N
+        ],
     output:
         "results/scale/{model}.runs.parquet",
     log:
