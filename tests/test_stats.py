@@ -286,8 +286,8 @@ class Recorder:
 def test_time_interleaved_alternates_the_models_on_the_same_seeds():
     scen = FakeScenario(40)
     log = []
-    calls = {m: ((Recorder(m, log).setup, Recorder(m, log).run), {"k": m}) for m in "AB"}
-    table = time_interleaved(calls, scen, 7, seed=10, repeats=4, batch_s=1e-9)
+    calls = {m: ((Recorder(m, log).setup, Recorder(m, log).run), scen, {"k": m}) for m in "AB"}
+    table = time_interleaved(calls, 7, seed=10, repeats=4, batch_s=1e-9)
     assert len(table) == 8 and set(table["n"]) == {7} and (table["runs"] == 1).all()
     assert table["model"].tolist() == ["A", "B", "B", "A", "A", "B", "B", "A"]
     assert table["order"].tolist() == list(range(8)) and (table["cpu_s"] >= 0).all()

@@ -64,8 +64,8 @@ def interleaved_times(scen: Scenario, ns, repeats: int, batch_s: float, seed: in
     """CPU and wall seconds per run of every batch, A and B alternating at each N in turn
     (:func:`flockpipe.speedups.time_interleaved`, as rule kinematics_cost times them; columns
     model, n, batch, order, runs, cpu_s, wall_s)."""
-    calls = {m: (model_stages(m), {"record_traj": False}) for m in (KIN, NOKIN)}
-    tables = [time_interleaved(calls, scen, n, seed, repeats, batch_s) for n in ns]
+    calls = {m: (model_stages(m), scen, {"record_traj": False}) for m in (KIN, NOKIN)}
+    tables = [time_interleaved(calls, n, seed, repeats, batch_s) for n in ns]
     return pd.concat(tables, ignore_index=True)
 
 

@@ -123,8 +123,7 @@ def _batch(run: Callable, state, seeds: Sequence[int]) -> None:
 
 
 def time_interleaved(
-    calls: Mapping[str, tuple[tuple[Callable, Callable], dict]],
-    scenario: Scenario,
+    calls: Mapping[str, tuple[tuple[Callable, Callable], Scenario, dict]],
     n_robots: int,
     seed: int,
     repeats: int,
@@ -134,8 +133,9 @@ def time_interleaved(
     """Models timed in alternating batches at one N, so that a drift of the machine falls on
     every model alike (Section 3.2's cost saved by omitting the kinematics).
 
-    ``calls[model]`` is (stages, options): the model's (setup, run) and the keywords of its
-    setup (calibration inputs included), as :func:`time_one_run` takes them. Each model is
+    ``calls[model]`` is (stages, scenario, options): the model's (setup, run), its scenario
+    (the motor table applied where the model takes it) and the keywords of its setup
+    (calibration inputs included), as :func:`time_one_run` takes them. Each model is
     warmed up (JIT) and set up once; one probe run of each sets the runs per batch, the same
     for every model: as many as fill ``batch_s`` CPU seconds for the slowest. Then
     ``repeats`` rounds, each one batch of every model on the same fresh seeds, the order of
@@ -144,7 +144,7 @@ def time_interleaved(
     ``wall_s`` per run, ``order`` the batch's place in the whole sequence).
     """
     prepared = {}
-    for model, ((setup, run), options) in calls.items():
+    for model, ((setup, run), scenario, options) in calls.items():
         run(setup(scenario.with_(n_steps=warmup_steps), n_robots, **options), 1, seed)
         prepared[model] = (run, setup(scenario, n_robots, **options))
     probe = max(timed(run, state, 1, seed)[1] for run, state in prepared.values())

@@ -10,7 +10,7 @@ rule design_run:
     flock's cohesion, and the CPU seconds of the simulation."""
     input:
         unpack(lambda wc: DESIGN_TABLES.get(wc.model, {})),
-        calibration=design_calibration,
+        calibration=model_motor,
     output:
         "results/design/runs/{model}/{setting}.parquet",
     log:
@@ -31,7 +31,6 @@ rule design_run:
         runs=lambda wc: design_runs(wc.model),
         change=lambda wc: DESIGN_SETTINGS[wc.setting],
         options=lambda wc: design_options(wc.model),
-        calibration_inputs=lambda wc: DESIGN_TABLES.get(wc.model, {}),
         setting=lambda wc: wc.setting,
     script:
         "../scripts/design_run.py"
@@ -58,7 +57,7 @@ rule design_optimise:
     """Differential evolution over the gains of design.optimiser.bounds in uM-A: the largest
     M_d under the cohesion constraint, every candidate recorded."""
     input:
-        calibration=motor_calibration,
+        calibration=model_motor,
     output:
         "results/design/optimiser/{model}.parquet",
     log:
@@ -118,8 +117,8 @@ rule design_agreement:
     intervals over runs), the optimum against the default in sub-uM (Mann-Whitney U, a Wilson
     interval on cohesion), and the summary section of both."""
     input:
-        response="results/design/response.parquet",
-        runs="results/design/runs.parquet",
+        response=rules.design_study.output.response,
+        runs=rules.design_study.output.runs,
         optimiser=DESIGN_OPTIMISER,
         default=DESIGN_CHECKS[0],
         optimum=DESIGN_CHECKS[1],
@@ -158,7 +157,7 @@ rule design_agreement:
 rule figure_design:
     """M_c, M_d and cohesion against each parameter, one line per model, spread over runs."""
     input:
-        "results/design/response.parquet",
+        rules.design_study.output.response,
     output:
         png=report(
             "results/figures/design_response.png",
@@ -184,8 +183,8 @@ rule figure_design:
 rule design:
     """The design study: its tables, the optimiser's check, the summary section and figure."""
     input:
-        "results/design/runs.parquet",
-        "results/design/agreement.csv",
-        "results/design/check.csv",
-        "results/design/summary.md",
+        rules.design_study.output.runs,
+        rules.design_agreement.output.agreement,
+        rules.design_agreement.output.check,
+        rules.design_agreement.output.summary,
         *figure_paths("design_response"),

@@ -5,8 +5,6 @@ MMR = config["mmr"]
 # Figures 9 and 10 show the smallest flock (N = 4 in the paper).
 MMR_FIG_N = min(N_ROBOTS)
 MMR_GMM_PART = "results/calibration/gmm/{traj}/N{n}.parquet"
-# The table each uM-R variant places its neighbours from (input and simulate() keyword).
-MMR_TABLES = {"mmr-gmm": {"gmm": MMR_GMM}, "mmr-lattice": {"lattice": MMR_LATTICE}}
 
 
 rule neighbour_pdfs:
@@ -94,16 +92,16 @@ rule lattice_geometry:
 rule simulate_mmr:
     """uM-R with the GMM or lattice neighbourhood: REPS['mmr'] runs of one N and trajectory."""
     input:
-        unpack(lambda wc: MMR_TABLES[wc.model]),
-        calibration=motor_calibration,
+        unpack(model_tables),
+        calibration=model_motor,
     output:
-        metrics="results/sim/{model}/{traj}/N{n}.metrics.parquet",
+        metrics=SIM_METRICS,
     log:
         "logs/simulate_mmr/{model}_{traj}_N{n}.log",
     benchmark:
         "benchmarks/simulate_mmr/{model}_{traj}_N{n}.tsv"
     wildcard_constraints:
-        model="mmr-gmm|mmr-lattice",
+        model=one_of(MMR_MODELS),
     conda:
         CONDA_ENV
     threads: 1
@@ -116,7 +114,6 @@ rule simulate_mmr:
         runs=REPS["mmr"],
         ks=lambda wc: metric_ks(wc.n),
         options={"lattice_noise": MMR["lattice"]["noise"]},
-        calibration_inputs=lambda wc: MMR_TABLES[wc.model],
     script:
         "../scripts/simulate_model.py"
 
@@ -124,7 +121,7 @@ rule simulate_mmr:
 rule figure_neighbour_pdf:
     """Figures 9A (static) and 9B (figure eight): neighbour PDF of the smallest flock."""
     input:
-        "results/calibration/pdf.parquet",
+        rules.neighbour_pdfs.output[0],
     output:
         png=report(
             "results/figures/fig09{panel}_pdf_{traj}.png",
@@ -150,8 +147,8 @@ rule figure_neighbour_pdf:
 rule figure_gmm:
     """Figure 10: the selected GMM of the smallest flock on the figure eight, over its PDF."""
     input:
-        gmm=MMR_GMM,
-        pdf="results/calibration/pdf.parquet",
+        gmm=rules.gmm_table.output[0],
+        pdf=rules.neighbour_pdfs.output[0],
     output:
         png=report(
             "results/figures/fig10_gmm_eight.png",
