@@ -195,7 +195,7 @@ def same_distribution(ours: pd.DataFrame, peer: pd.DataFrame) -> pd.DataFrame:
     """
     from scipy.stats import ks_2samp
 
-    from flockpipe.stats import mann_whitney
+    from flockpipe.analysis.stats import mann_whitney
 
     rows = []
     for metric in ("mc", "md"):

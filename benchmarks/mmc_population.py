@@ -29,6 +29,7 @@ import numpy as np
 import pandas as pd
 from scipy.stats import multinomial
 
+from flockpipe.analysis.markdown import markdown_table
 from flockpipe.calibration.transitions import (
     ZONES,
     population_occupancy,
@@ -36,7 +37,7 @@ from flockpipe.calibration.transitions import (
     stationary_counts,
 )
 from flockpipe.models.canonical import UNVISITED_P, md_from_counts
-from flockpipe.summary import markdown_table
+from flockpipe.scenario import MAIN_CASE
 
 
 def expected_md(fractions: np.ndarray, n_ngb: int, k: int) -> float:
@@ -87,7 +88,7 @@ def population_row(table: pd.DataFrame, results: Path, traj: str, n: int, k: int
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--results", type=Path, default=Path("results"))
-    ap.add_argument("--traj", default="eight")
+    ap.add_argument("--traj", default=MAIN_CASE.traj)
     ap.add_argument("--k", type=int, default=3, help="M_d's k (default 3)")
     ap.add_argument("--k-start", type=int, default=400, help="first step of eq. 5's mean")
     args = ap.parse_args()

@@ -48,11 +48,11 @@ sys.path.insert(0, str(HERE))
 import limit  # noqa: E402
 import profile_mma  # noqa: E402
 
+from flockpipe.analysis.speedups import paper_speedup, speedup, timed  # noqa: E402
 from flockpipe.models import absolute  # noqa: E402
 from flockpipe.models.loader import model_stages  # noqa: E402
 from flockpipe.registry import MODELS  # noqa: E402
-from flockpipe.scenario import Scenario, initial_poses  # noqa: E402
-from flockpipe.speedups import paper_speedup, speedup, timed  # noqa: E402
+from flockpipe.scenario import MAIN_CASE, Scenario, initial_poses  # noqa: E402
 
 LEAD_BEGIN = "<!-- lead:begin -->"
 LEAD_END = "<!-- lead:end -->"
@@ -192,7 +192,7 @@ def section_models(cfg: dict, ns: list[int], repeat: int, budget_s: float, seed:
             rows.append({"model": name, "note": note})
             continue
         for n in ns:
-            scen = Scenario.from_config(cfg, traj="eight")
+            scen = Scenario.from_config(cfg, traj=MAIN_CASE.traj)
             if n - 1 < max(scen.ks):
                 scen = scen.with_(ks=(1,))
             print(f"  {name} N={n}", flush=True)
@@ -294,8 +294,8 @@ def section_scaling(scen: Scenario, ns: list[int], steps: int, full_n: int, seed
             st = steps if n <= 1000 else (200 if mode == "cells" else 20)
             print(f"  scaling N={n} {mode} ({st} steps)", flush=True)
             short = scen.with_(n_steps=st)
-            poses = initial_poses(seed, "eight", n, 1, scen.robot.diameter)
-            states = absolute.kernel_states(seed, "mma", n, "eight", n_runs=1)
+            poses = initial_poses(seed, MAIN_CASE.traj, n, 1, scen.robot.diameter)
+            states = absolute.kernel_states(seed, "mma", n, MAIN_CASE.traj, n_runs=1)
             absolute.run_arrays(scen.with_(n_steps=2), poses, states, True, False, neighbours=mode)
             w, c = timed(absolute.run_arrays, short, poses, states, True, False, neighbours=mode)
             rows.append(
@@ -343,13 +343,13 @@ def crossover(scal: pd.DataFrame) -> str:
 
 
 def section_profiles(cfg: dict, profile_n: int, big_n: int, steps: int, seed: int):
-    scen = Scenario.from_config(cfg, traj="eight")
+    scen = Scenario.from_config(cfg, traj=MAIN_CASE.traj)
     stages = []
     for n, cells in ((profile_n, False), (big_n, True)):
         print(f"  profile uM-A N={n}", flush=True)
         s = scen.with_(n_steps=steps if n > profile_n else scen.n_steps)
-        p0 = initial_poses(seed, "eight", n, 1, s.robot.diameter)
-        states = absolute.kernel_states(seed, "mma", n, "eight", n_runs=1)
+        p0 = initial_poses(seed, MAIN_CASE.traj, n, 1, s.robot.diameter)
+        states = absolute.kernel_states(seed, "mma", n, MAIN_CASE.traj, n_runs=1)
         poses = absolute.run_arrays(s, p0, states, True, True)[2][0]
         t = profile_mma.stage_times(s, poses, cells, repeat=9 if n <= profile_n else 2)
         prev = 0.0
@@ -782,7 +782,7 @@ def main(argv: list[str] | None = None) -> int:
     info = machine()
     info["date"] = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
     t_start = time.perf_counter()
-    scen = Scenario.from_config(cfg, traj="eight")
+    scen = Scenario.from_config(cfg, traj=MAIN_CASE.traj)
     print("1. models", flush=True)
     models = section_models(
         cfg, [4, 100] if args.quick else ns, args.repeat, 10.0 if args.quick else 20.0, args.seed

@@ -1,15 +1,17 @@
-"""Inputs of flockpipe.summary built from per-run values (the ``summary`` artifacts): per (model,
-N, k), a set of runs with a chosen mean and spread, a tight spread where a test must decide and
-a wide one where its interval must straddle the threshold; the comparison tables derived from
-them with flockpipe.stats, and Table 3 with the spread of repeated timings."""
+"""Inputs of flockpipe.analysis.summary built from per-run values (the ``summary`` artifacts): per
+(model, N, k), a set of runs with a chosen mean and spread, a tight spread where a test must decide
+and a wide one where its interval must straddle the threshold; the comparison tables derived from
+them with flockpipe.analysis.stats, and Table 3 with the spread of repeated timings."""
 
 from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
 
-from flockpipe import stats, summary
-from flockpipe.speedups import SPEEDUP_COLUMNS
+from flockpipe.analysis import stats
+from flockpipe.analysis.speedups import SPEEDUP_COLUMNS
+from flockpipe.analysis.summary import claims, document
+from flockpipe.analysis.summary.inputs import Inputs
 
 N_RUNS = 10
 RESAMPLES = 300  # bootstrap resamples of every test input (the workflow uses 2000)
@@ -87,7 +89,7 @@ def inputs(
     errors: bool = False,
     **kw,
 ):
-    """summary.Inputs of the per-run ``blocks`` and the speed-ups ``speed``: the kinematics
+    """Inputs of the per-run ``blocks`` and the speed-ups ``speed``: the kinematics
     test derived from the runs (stats.kinematics_test), the sensitivity comparisons too when
     ``sensitivity`` = (N, ks) is given, the model errors when ``errors``; RESAMPLES resamples."""
     runs = run_table(blocks)
@@ -95,7 +97,7 @@ def inputs(
     sens = comparisons()
     if sensitivity is not None and len(derived):
         sens = stats.sensitivity(derived, sensitivity[0], list(sensitivity[1]))
-    return summary.Inputs(
+    return Inputs(
         errors=derived if errors else comparisons(),
         kinematics=stats.kinematics_test(runs) if len(runs) else comparisons(),
         speedups=speedups(speed or {}, paper),
@@ -109,15 +111,15 @@ def inputs(
 
 def judge(inp, name):
     """The verdict of the claim (or result beyond the paper) called ``name``."""
-    (claim,) = [c for c in summary.claims() + summary.beyond_the_paper() if c.name == name]
+    (claim,) = [c for c in claims.claims() + claims.beyond_the_paper() if c.name == name]
     return claim.judge(inp)
 
 
 def row(inp, name):
-    """The judged row (summary.CLAIM_COLUMNS) of the claim called ``name``."""
-    claim_list = summary.claims() + summary.beyond_the_paper()
+    """The judged row (document.CLAIM_COLUMNS) of the claim called ``name``."""
+    claim_list = claims.claims() + claims.beyond_the_paper()
     (claim,) = [c for c in claim_list if c.name == name]
-    return summary.judged(inp, [claim]).iloc[0]
+    return document.judged(inp, [claim]).iloc[0]
 
 
 # --- accuracy: each model of a claim against its reference over N ----------------------------

@@ -1,10 +1,12 @@
-"""flockpipe.causes: the one-line conclusions of docs/why-models-miss.md, quoted by the summary."""
+"""flockpipe.analysis.causes: the one-line conclusions of docs/why-models-miss.md, quoted by the
+summary."""
 
 from pathlib import Path
 
 import pytest
 
-from flockpipe import causes, summary
+from flockpipe.analysis import causes
+from flockpipe.analysis.summary import claims
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -51,7 +53,7 @@ def test_conclusions_markdown_escapes_pipes():
 def test_every_explained_claim_is_a_claim_and_its_sections_exist():
     """EXPLAINED_BY names claims of the summary, and docs/why-models-miss.md has each section
     it names with a conclusion (the summary job would stop otherwise)."""
-    names = {c.name for c in summary.claims()}
+    names = {c.name for c in claims.claims()}
     assert set(causes.EXPLAINED_BY) <= names
     page = (ROOT / causes.WHY_DOC).read_text()
     got = causes.claim_causes(page)

@@ -7,7 +7,9 @@ import pytest
 from synthetic_runs import per_run_table
 from test_summary import every_model_inputs
 
-from flockpipe import costmap, plots, stats, summary
+from flockpipe.analysis import costmap, stats
+from flockpipe.analysis.figures import common, hierarchy
+from flockpipe.analysis.summary import document
 
 # Hand-computed: (speed-up, error) and whether each is on the front.
 HAND = [
@@ -121,7 +123,7 @@ def test_front_is_taken_per_n_metric_and_reference(points):
 
 
 def test_figure_has_a_log_x_panel_per_metric_reference_and_n(points):
-    fig = plots.figure_cost_accuracy(points)
+    fig = hierarchy.figure_cost_accuracy(points)
     axes = fig.axes
     assert len(axes) == 4 * 2  # (M_c, M_d) x (sub-uM, uM-A), N = 4 and 10
     assert all(ax.get_xscale() == "log" for ax in axes)
@@ -129,7 +131,7 @@ def test_figure_has_a_log_x_panel_per_metric_reference_and_n(points):
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
     assert labels[-1] == "Pareto front" and "µM-C (recorded)" in labels
     assert "mean field" not in labels  # no speed-up, not placed
-    styles = {tuple(sorted(plots.model_style(m).items())) for m in SHIFTS}
+    styles = {tuple(sorted(common.model_style(m).items())) for m in SHIFTS}
     assert len(styles) == len(SHIFTS)  # one marker and colour per model
 
 
@@ -156,8 +158,8 @@ def test_no_points_without_runs():
 
 def test_summary_prints_the_section_after_table3_and_only_when_given(points):
     section = costmap.summary_section(points, traj="eight", k=3)
-    text = summary.build_summary(every_model_inputs(cost_accuracy=section))
+    text = document.build_summary(every_model_inputs(cost_accuracy=section))
     assert (
         text.index("## Table 3") < text.index("## Cost-accuracy map") < text.index("## Section 6")
     )
-    assert "## Cost-accuracy map" not in summary.build_summary(every_model_inputs())
+    assert "## Cost-accuracy map" not in document.build_summary(every_model_inputs())

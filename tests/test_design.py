@@ -7,9 +7,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from flockpipe import design
-from flockpipe import design_intervals as intervals
-from flockpipe.design import AGREEMENT_COLUMNS, BASE, GROUND_TRUTH
+from flockpipe.design import intervals, optimise
+from flockpipe.design import study as design_study
+
+# SPLITMARK
+from flockpipe.design.study import AGREEMENT_COLUMNS, BASE, GROUND_TRUTH
 
 CONTROLLER = {"D": 0.6, "z_min": 0.14, "k_u": 0.6, "k_w": 2.0, "k_mig": 2.0, "k_nav": 0.1}
 PARAMETERS = [
@@ -19,11 +21,11 @@ PARAMETERS = [
 
 
 def test_the_config_setting_runs_once_for_every_parameter_that_lists_it():
-    rows = design.study_rows(PARAMETERS, CONTROLLER)
+    rows = design_study.study_rows(PARAMETERS, CONTROLLER)
     assert [tag for _, _, tag in rows] == [
         "controller.k_u=0.4", BASE, "controller.k_u=0.8", "controller.k_nav=0.05", BASE
     ]  # fmt: skip
-    settings = design.study_settings(PARAMETERS, CONTROLLER)
+    settings = design_study.study_settings(PARAMETERS, CONTROLLER)
     assert settings == {
         "controller.k_u=0.4": {"controller.k_u": 0.4},
         BASE: {},
@@ -33,52 +35,52 @@ def test_the_config_setting_runs_once_for_every_parameter_that_lists_it():
 
 
 def test_urm_runs_only_the_parameters_that_reach_its_central_robot():
-    runs = design.model_settings(PARAMETERS, CONTROLLER, ["submicro", "mmr-gmm"])
+    runs = design_study.model_settings(PARAMETERS, CONTROLLER, ["submicro", "mmr-gmm"])
     assert [s for m, s in runs if m == "submicro"] == list(
-        design.study_settings(PARAMETERS, CONTROLLER)
+        design_study.study_settings(PARAMETERS, CONTROLLER)
     )
     assert [s for m, s in runs if m == "mmr-gmm"] == [
         "controller.k_u=0.4",
         BASE,
         "controller.k_u=0.8",
     ]
-    assert not design.reaches("mmc-recorded", "controller.k_u")
-    assert design.reaches("mma-nokin", "controller.k_nav")
+    assert not design_study.reaches("mmc-recorded", "controller.k_u")
+    assert design_study.reaches("mma-nokin", "controller.k_nav")
 
 
 def test_setting_tags_tell_close_values_apart():
-    assert design.setting_tag("controller.k_u", 0.1) != design.setting_tag(
+    assert design_study.setting_tag("controller.k_u", 0.1) != design_study.setting_tag(
         "controller.k_u", 0.1 + 1e-9
     )
-    assert design.setting_tag("controller.k_nav", 0.075) == "controller.k_nav=0.075"
+    assert design_study.setting_tag("controller.k_nav", 0.075) == "controller.k_nav=0.075"
 
 
 def _mmr_metrics(scenario, **change):
     """uM-R (lattice) runs at a changed setting: its per-step metrics."""
     from flockpipe.models.loader import model_function
 
-    scen = design.with_change(scenario.with_(n_steps=150), change)
+    scen = design_study.with_change(scenario.with_(n_steps=150), change)
     return model_function("mmr-lattice")(scen, 10, 2, 7, spacing=(0.6, 6)).metrics
 
 
 def test_reaches_is_what_urm_simulates(scenario):
-    """The migration gains change nothing in uM-R, K_u does: :func:`design.reaches` holds."""
+    """The migration gains change nothing in uM-R, K_u does: :func:`design_study.reaches` holds."""
     base = _mmr_metrics(scenario)
-    for gain in design.MIGRATION_KEYS:
+    for gain in design_study.MIGRATION_KEYS:
         pd.testing.assert_frame_equal(_mmr_metrics(scenario, **{gain: 0.37}), base)
-        assert not design.reaches("mmr-lattice", gain)
+        assert not design_study.reaches("mmr-lattice", gain)
     assert not _mmr_metrics(scenario, **{"controller.k_u": 0.3}).equals(base)
-    assert design.reaches("mmr-lattice", "controller.k_u")
+    assert design_study.reaches("mmr-lattice", "controller.k_u")
 
 
 def test_run_setting_gives_one_row_per_run_with_cohesion(scenario):
     scen = scenario.with_(n_steps=60, k_start=10)
-    table, cpu = design.run_setting("mma", scen, 6, 3, 11)
+    table, cpu = design_study.run_setting("mma", scen, 6, 3, 11)
     assert list(table["run"]) == [0, 1, 2] and set(table["k"]) == {3}
     assert table["groups"].between(1, 6).all() and table["groups_start"].between(1, 6).all()
     assert table["md"].between(0, 1).all() and table["centroid_error"].ge(0).all()
     assert cpu > 0
-    central, _ = design.run_setting("mmr-lattice", scen, 6, 2, 11, spacing=(0.6, 5))
+    central, _ = design_study.run_setting("mmr-lattice", scen, 6, 2, 11, spacing=(0.6, 5))
     assert central[["groups", "groups_start", "centroid_error"]].isna().all().all()
 
 
@@ -116,7 +118,7 @@ def test_agreement_on_responses_whose_answer_is_known():
             response_rows("submicro-kin", [0.5, 0.6, 0.95], [1, 1, 0.5], cpu=2.0),
         ]
     )
-    out = design.agreement(table, min_one_group=0.95).set_index(["model", "scope"])
+    out = design_study.agreement(table, min_one_group=0.95).set_index(["model", "scope"])
     assert list(out.reset_index().columns) == list(AGREEMENT_COLUMNS)
     assert list(out.index.get_level_values("model").unique()) == [
         "submicro-kin",
@@ -152,7 +154,7 @@ def test_agreement_leaves_out_what_a_parameter_does_not_reach():
             mmr_nav,
         ]
     )
-    out = design.agreement(table, min_one_group=0.95)
+    out = design_study.agreement(table, min_one_group=0.95)
     assert set(out["scope"]) == {"controller.k_u", "all"}
     flat = out.set_index("scope").loc["controller.k_u"]
     assert np.isnan(flat["spearman_md"])  # a constant response ranks nothing
@@ -161,8 +163,8 @@ def test_agreement_leaves_out_what_a_parameter_does_not_reach():
 
 def test_no_cohesive_setting_chooses_none():
     rows = response_rows("mma", [0.5, 0.6, 0.7], [0.5, 0.9, 0.0])
-    assert design.best_setting(rows, 0.95) is None
-    assert design.best_setting(rows, 0.9) == BASE
+    assert design_study.best_setting(rows, 0.95) is None
+    assert design_study.best_setting(rows, 0.9) == BASE
 
 
 def test_search_finds_the_best_cohesive_setting_and_runs_each_candidate_once():
@@ -186,7 +188,7 @@ def test_search_finds_the_best_cohesive_setting_and_runs_each_candidate_once():
         {"name": "controller.k_u", "low": 0.3, "high": 1.0},
     ]
     default = {"controller.k_nav": 0.1, "controller.k_u": 0.6}
-    table = design.search(evaluate, bounds, default, 0.95, popsize=8, maxiter=30, seed=3)
+    table = optimise.search(evaluate, bounds, default, 0.95, popsize=8, maxiter=30, seed=3)
     assert len(calls) == len(set(calls)) == len(table)
     first = table.iloc[0]
     assert first["default"] and first["controller.k_nav"] == 0.1 and first["controller.k_u"] == 0.6
@@ -195,7 +197,7 @@ def test_search_finds_the_best_cohesive_setting_and_runs_each_candidate_once():
     assert chosen["md"].iloc[0] == table.loc[table["feasible"], "md"].max()
     assert 0.495 < chosen["md"].iloc[0] <= 0.5 and chosen["controller.k_nav"].iloc[0] <= 0.5
     assert abs(chosen["controller.k_u"].iloc[0] - 0.6) < 0.05
-    assert design.chosen_gains(table, "default") == default
+    assert optimise.chosen_gains(table, "default") == default
     assert table.loc[~table["feasible"], "controller.k_nav"].gt(0.5).all()
 
 
@@ -209,27 +211,27 @@ def test_check_reports_the_difference_and_its_test():
     rng = np.random.default_rng(0)
     default = runs(0.5 + 0.01 * rng.standard_normal(80), np.ones(80))
     optimum = runs(0.6 + 0.01 * rng.standard_normal(80), np.ones(80), error=0.5)
-    table = design.check(default, optimum, {"md": 0.12, "mc": -0.1, "one_group": 0.0})
-    assert list(table.columns) == list(design.CHECK_COLUMNS)
-    assert list(table["metric"]) == list(design.CHECK_METRICS)
+    table = optimise.check(default, optimum, {"md": 0.12, "mc": -0.1, "one_group": 0.0})
+    assert list(table.columns) == list(optimise.CHECK_COLUMNS)
+    assert list(table["metric"]) == list(optimise.CHECK_METRICS)
     md = table.set_index("metric").loc["md"]
     assert md["difference"] == pytest.approx(optimum["md"].mean() - default["md"].mean())
     assert md["predicted_difference"] == 0.12 and md["p"] < 1e-6 and md["u"] == 80 * 80
-    verdict, why = design.holds(table, alpha=0.05, min_one_group=0.95)
-    assert verdict == design.HOLDS, why
+    verdict, why = optimise.holds(table, alpha=0.05, min_one_group=0.95)
+    assert verdict == optimise.HOLDS, why
     assert "80 of 80" in why and "tracking: centroid error 0.2 -> 0.5 (+0.3 m" in why
     # the same M_d gain, but the optimum's flock breaks apart in half the runs
     broken = runs(optimum["md"], np.r_[np.ones(40), 2 * np.ones(40)])
-    verdict, why = design.holds(design.check(default, broken, {}), 0.05, 0.95)
-    assert verdict == design.DOES_NOT_HOLD and "40 of 80" in why and "not cohesive" in why
+    verdict, why = optimise.holds(optimise.check(default, broken, {}), 0.05, 0.95)
+    assert verdict == optimise.DOES_NOT_HOLD and "40 of 80" in why and "not cohesive" in why
     # one group in 20 of 20 runs: the Wilson interval (0.84, 1) cannot show 95 %
-    few = design.check(default.iloc[:20], optimum.iloc[:20], {})
+    few = optimise.check(default.iloc[:20], optimum.iloc[:20], {})
     assert few.set_index("metric").loc["one_group", "optimum_low"] == pytest.approx(0.839, abs=1e-3)
-    verdict, why = design.holds(few, 0.05, 0.95)
+    verdict, why = optimise.holds(few, 0.05, 0.95)
     assert verdict == intervals.UNDECIDED and "undecided" in why
     # no gain at all
-    verdict, why = design.holds(design.check(default, default, {}), 0.05, 0.95)
-    assert verdict == design.DOES_NOT_HOLD and "+0 over the default" in why
+    verdict, why = optimise.holds(optimise.check(default, default, {}), 0.05, 0.95)
+    assert verdict == optimise.DOES_NOT_HOLD and "+0 over the default" in why
 
 
 def test_study_table_puts_each_run_set_under_the_parameters_that_reach_it():
@@ -238,15 +240,15 @@ def test_study_table_puts_each_run_set_under_the_parameters_that_reach_it():
         table[["mc", "md", "groups_start", "groups", "centroid_error"]] = 0.5
         return table, cpu
 
-    parts = [part("submicro", s, 2.0) for s in design.study_settings(PARAMETERS, CONTROLLER)]
+    parts = [part("submicro", s, 2.0) for s in design_study.study_settings(PARAMETERS, CONTROLLER)]
     parts += [part("mmr-gmm", s, 0.1) for s in ("controller.k_u=0.4", BASE, "controller.k_u=0.8")]
-    study, cost = design.study_table(parts, design.study_rows(PARAMETERS, CONTROLLER))
+    study, cost = design_study.study_table(parts, design_study.study_rows(PARAMETERS, CONTROLLER))
     assert list(dict.fromkeys(study["parameter"])) == ["controller.k_u", "controller.k_nav"]
     sub_nav = study[(study["model"] == "submicro") & (study["parameter"] == "controller.k_nav")]
     assert sorted(set(sub_nav["value"])) == [0.05, 0.1]  # the config's runs under k_nav too
     assert set(study.loc[study["model"] == "mmr-gmm", "parameter"]) == {"controller.k_u"}
-    resp = design.response(study, cost)
-    assert list(resp.columns) == list(design.RESPONSE_COLUMNS)
+    resp = design_study.response(study, cost)
+    assert list(resp.columns) == list(design_study.RESPONSE_COLUMNS)
     assert resp.loc[resp["model"] == "submicro", "cpu_s"].eq(2.0).all()
     assert len(resp) == 5 + 3
 
@@ -262,7 +264,7 @@ def test_one_run_more_or_less_on_the_edge_of_cohesion_is_judged_the_same_way():
     verdicts = set()
     for splits in (1, 2):
         optimum = runs(gain, np.r_[np.ones(20 - splits), 2 * np.ones(splits)])
-        verdict, why = design.holds(design.check(default, optimum, {}), 0.05, 0.95)
+        verdict, why = optimise.holds(optimise.check(default, optimum, {}), 0.05, 0.95)
         verdicts.add(verdict)
         assert f"{20 - splits} of 20" in why
     assert verdicts == {intervals.UNDECIDED}
@@ -285,8 +287,8 @@ def test_the_optimiser_gives_the_same_candidates_under_one_and_two_threads(scena
     try:
         for threads in (1, min(2, numba.config.NUMBA_NUM_THREADS)):
             numba.set_num_threads(threads)
-            evaluate = design.evaluator("mma", scen, 8, 4, 5)
-            tables.append(design.search(evaluate, bounds, default, 0.95, 2, 1, seed=9))
+            evaluate = optimise.evaluator("mma", scen, 8, 4, 5)
+            tables.append(optimise.search(evaluate, bounds, default, 0.95, 2, 1, seed=9))
     finally:
         numba.set_num_threads(before)
     pd.testing.assert_frame_equal(tables[0], tables[1])

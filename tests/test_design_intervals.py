@@ -1,4 +1,4 @@
-"""The design study's intervals and verdicts (flockpipe.design_intervals): each criterion on
+"""The design study's intervals and verdicts (flockpipe.design.intervals): each criterion on
 inputs built to sit clearly above its threshold, clearly below it, and straddling it."""
 
 import math
@@ -7,9 +7,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from flockpipe import design
-from flockpipe import design_intervals as di
-from flockpipe.design import BASE, GROUND_TRUTH
+from flockpipe.design import intervals as di
+from flockpipe.design import optimise, report
+from flockpipe.design import study as design_study
+
+# SPLITMARK
+from flockpipe.design.study import BASE, GROUND_TRUTH
 
 
 def test_critical_rho_is_the_one_sided_rank_test():
@@ -116,7 +119,7 @@ def test_bootstrap_recomputes_cohesion_in_each_resample():
 def study(model_means, runs=20):
     """A design study table of sub-uM and uM-A over K_u 0.4 .. 0.8 (0.6 the config's)."""
     values = [0.4, 0.5, 0.6, 0.7, 0.8]
-    tags = [BASE if v == 0.6 else design.setting_tag("controller.k_u", v) for v in values]
+    tags = [BASE if v == 0.6 else design_study.setting_tag("controller.k_u", v) for v in values]
     parts = []
     for model, (means, noise) in model_means.items():
         md = matrix(means, noise, runs, seed=len(parts))
@@ -126,23 +129,23 @@ def study(model_means, runs=20):
             table[["groups_start", "groups", "centroid_error"]] = [1.0, 1.0, 0.2]
             parts.append((table, 1.0))
     rows = [("controller.k_u", v, t) for v, t in zip(values, tags, strict=True)]
-    return design.study_table(parts, rows)
+    return design_study.study_table(parts, rows)
 
 
 def test_judged_agreement_puts_intervals_beside_the_point_estimates():
     runs, cost = study(
         {GROUND_TRUTH: (MEANS, 0.005), "mma": (MEANS, 0.005), "mma-nokin": (MEANS[::-1], 0.005)}
     )
-    response = design.response(runs, cost)
-    out = design.judged_agreement(response, runs, 0.95, 300, 0.05, 2023).set_index("model")
-    assert list(out.reset_index().columns) == list(design.JUDGED_AGREEMENT_COLUMNS)
+    response = design_study.response(runs, cost)
+    out = design_study.judged_agreement(response, runs, 0.95, 300, 0.05, 2023).set_index("model")
+    assert list(out.reset_index().columns) == list(design_study.JUDGED_AGREEMENT_COLUMNS)
     alike = out[out["scope"] == "controller.k_u"].loc["mma"]
     assert alike["spearman_md_low"] <= alike["spearman_md"] <= alike["spearman_md_high"]
     assert alike["ranking"] == di.RANKS_ALIKE and alike["same_best_verdict"] == di.SAME
     assert alike["rho_critical"] == pytest.approx(0.9) and alike["resamples"] == 300
     unlike = out[out["scope"] == "controller.k_u"].loc["mma-nokin"]
     assert unlike["ranking"] == di.RANKS_UNLIKE and unlike["same_best_verdict"] == di.DIFFERENT
-    again = design.judged_agreement(response, runs, 0.95, 300, 0.05, 2023).set_index("model")
+    again = design_study.judged_agreement(response, runs, 0.95, 300, 0.05, 2023).set_index("model")
     pd.testing.assert_frame_equal(out, again)  # seeded
 
 
@@ -158,8 +161,8 @@ def test_resamples_without_a_ranking_are_left_out_of_the_interval():
 
 def test_summary_section_states_the_verdicts_with_their_uncertainty():
     runs_table, cost = study({GROUND_TRUTH: (MEANS, 0.005), "mma": (MEANS, 0.005)})
-    agreement = design.judged_agreement(
-        design.response(runs_table, cost), runs_table, 0.95, 200, 0.05, 1
+    agreement = design_study.judged_agreement(
+        design_study.response(runs_table, cost), runs_table, 0.95, 200, 0.05, 1
     )
     rng = np.random.default_rng(4)
     default = pd.DataFrame(
@@ -175,13 +178,13 @@ def test_summary_section_states_the_verdicts_with_their_uncertainty():
             "controller.k_u": [0.6, 0.33], "controller.k_nav": [0.1, 0.02],
         }
     )  # fmt: skip
-    check = design.check(default, optimum, design.predicted_differences(evaluations))
+    check = optimise.check(default, optimum, optimise.predicted_differences(evaluations))
     context = {
         "n_robots": 20, "trajectory": "eight", "k": 3, "alpha": 0.05, "min_one_group": 0.95,
         "optimiser_model": "mma", "check_model": GROUND_TRUTH, "runs": "20 runs",
         "resamples": 200,
     }  # fmt: skip
-    text = design.summary_section(agreement, check, evaluations, context)
+    text = report.summary_section(agreement, check, evaluations, context)
     assert "ranks alike" in text and "200 resamples" in text
     assert f"**Whether the design found in µM-A holds in sub-µM is {di.UNDECIDED}**" in text
     assert "19 of 20 runs" in text and "centroid error 0.58 -> 0.67 (+0.09 m" in text

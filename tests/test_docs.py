@@ -130,19 +130,19 @@ def doc_table_rows(path: Path, first_cell: str) -> dict[str, list[str]]:
 
 
 def test_docs_conclusions_quote_the_claims_the_summary_judges():
-    """docs/conclusions.md lists every claim of summary.claims() (and every result beyond the
+    """docs/conclusions.md lists every claim of claims.claims() (and every result beyond the
     paper) with the section and the sentences that summary.py quotes."""
-    from flockpipe import summary
+    from flockpipe.analysis.summary import claims as summary_claims
 
     def quoted(claim) -> str:
         return " … ".join(f'"{q}"' for q in claim.quote)
 
     doc = ROOT / "docs" / "conclusions.md"
     claims = doc_table_rows(doc, "claim")
-    assert list(claims) == [c.name for c in summary.claims()]
-    for c in summary.claims():
+    assert list(claims) == [c.name for c in summary_claims.claims()]
+    for c in summary_claims.claims():
         assert claims[c.name][1:3] == [c.section, quoted(c)], c.name
     beyond = doc_table_rows(doc, "result")
-    assert list(beyond) == [c.name for c in summary.beyond_the_paper()]
-    for c in summary.beyond_the_paper():
+    assert list(beyond) == [c.name for c in summary_claims.beyond_the_paper()]
+    for c in summary_claims.beyond_the_paper():
         assert beyond[c.name][1].startswith(quoted(c)), c.name

@@ -207,7 +207,7 @@ def test_flock_split_of_random_runs_is_well_formed(scenario):
 def test_cohesion_table_counts_one_group_runs_per_model_and_n():
     """Hand-made per-run summaries: runs that are one group at the first and at the last step,
     groups at the last step, only the first k of each (model, traj, N) counted."""
-    from flockpipe.stats import COHESION_COLUMNS, cohesion_table
+    from flockpipe.analysis.stats import COHESION_COLUMNS, cohesion_table
 
     rows = [
         # model, traj, n, run, k, components_start, components, split_fraction

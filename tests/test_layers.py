@@ -16,7 +16,7 @@ FLOOR = [
 ]  # fmt: skip
 ABOVE = tuple(
     f"flockpipe.{m}"
-    for m in ("models", "calibration", "stats", "summary", "plots", "cli", "speedups", "gain_sweep")
+    for m in ("models", "calibration", "analysis", "design", "cli", "gain_sweep")
 )
 
 

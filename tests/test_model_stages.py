@@ -7,11 +7,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from flockpipe.analysis.speedups import time_one_run
 from flockpipe.models.base import Runs, result
 from flockpipe.models.loader import model_function, model_stages
 from flockpipe.registry import MODELS, SPATIAL
 from flockpipe.scenario import Scenario
-from flockpipe.speedups import time_one_run
 from flockpipe.warm import WARM_OPTIONS
 
 SCEN = Scenario().with_(n_steps=12)

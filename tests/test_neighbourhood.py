@@ -124,7 +124,7 @@ def test_gmm_recovers_three_known_gaussians(tmp_path):
 
 
 def test_figures_9_and_10_draw_from_the_tables():
-    from flockpipe import plots
+    from flockpipe.analysis.figures import mmr
 
     pdf = neighbour_pdf(_two_robot_poses(), 1, R_W, 0.1)
     pdf.insert(0, "traj", "eight")
@@ -134,11 +134,11 @@ def test_figures_9_and_10_draw_from_the_tables():
          "weight": [0.5, 0.5], "mean_x": [1.0, 0.0], "mean_y": [0.0, 1.0], "cov_xx": 0.01,
          "cov_xy": [0.0, 0.002], "cov_yy": 0.02, "silhouette": 0.8, "selected": True}
     )  # fmt: skip
-    fig9 = plots.figure_neighbour_pdf(pdf, "eight", 3, R_W, title="Figure 9B")
-    fig10 = plots.figure_gmm(gmm, pdf, "eight", 3, R_W)
+    fig9 = mmr.figure_neighbour_pdf(pdf, "eight", 3, R_W, title="Figure 9B")
+    fig10 = mmr.figure_gmm(gmm, pdf, "eight", 3, R_W)
     assert "N = 3" in fig9.axes[0].get_title() and "K = 2" in fig10.axes[0].get_title()
     with pytest.raises(ValueError, match="no PDF"):
-        plots.figure_neighbour_pdf(pdf, "static", 3, R_W)
+        mmr.figure_neighbour_pdf(pdf, "static", 3, R_W)
 
 
 # --- poses, offsets and the PDF: shapes, ranges, bins ------------------------------------------

@@ -12,15 +12,15 @@ import pytest
 from scipy.stats import bootstrap, spearmanr
 
 import flockpipe.calibration.sysid_bootstrap  # noqa: F401  (registers gamma_interval)
-from flockpipe import paper_compare as pc
-from flockpipe import paper_markdown
+from flockpipe.analysis import paper_compare as pc
+from flockpipe.analysis import paper_markdown
+from flockpipe.analysis.paper_markdown import comparison_markdown
+from flockpipe.analysis.speedups import SPEEDUP_COLUMNS
+from flockpipe.analysis.stats import COMPARISON_COLUMNS
 from flockpipe.calibration.sysid import GAMMA_NAMES
 from flockpipe.calibration.transitions import TRANSITIONS, ZONES
 from flockpipe.io import read_table, write_table
-from flockpipe.paper_markdown import comparison_markdown
 from flockpipe.paper_numbers import KINEMATICS_P, TABLE1, TABLE2, TABLE3, PValue
-from flockpipe.speedups import SPEEDUP_COLUMNS
-from flockpipe.stats import COMPARISON_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -6,7 +6,8 @@ import pytest
 from PIL import Image
 from synthetic_runs import per_run_table
 
-from flockpipe import plots, stats
+from flockpipe.analysis import stats
+from flockpipe.analysis.figures import common, flock, hierarchy, mmc
 
 MODELS = ["submicro", "submicro-kin", "mma", "mma-nokin", "mmr-gmm", "mmc-recorded", "meanfield"]
 
@@ -42,21 +43,21 @@ def assert_not_blank(path):
 
 
 def render(fig, tmp_path, name):
-    paths = plots.save(fig, tmp_path / name)
+    paths = common.save(fig, tmp_path / name)
     assert [p.suffix for p in paths] == [".png", ".svg"]
     assert all(p.stat().st_size > 0 for p in paths)
     assert_not_blank(paths[0])
 
 
 def test_select_runs(per_run):
-    sub = plots.select_runs(per_run, "eight", k=None, n=20)
+    sub = common.select_runs(per_run, "eight", k=None, n=20)
     assert set(sub["n"]) == {20} and set(sub["k"]) == {3, 5, 10, 19}
-    assert set(plots.select_runs(per_run, "eight", k=3)["k"]) == {3}
+    assert set(common.select_runs(per_run, "eight", k=3)["k"]) == {3}
 
 
 @pytest.mark.parametrize("metric", ["mc", "md"])
 def test_models_figure_versus_n(per_run, tmp_path, metric):
-    fig = plots.models_figure(plots.select_runs(per_run), metric, MODELS, title="Figure 14")
+    fig = common.figure_models(common.select_runs(per_run), metric, MODELS, title="Figure 14")
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     if metric == "mc":  # uM-C and the mean field have no M_c and are left out
         assert "µM-C (recorded)" not in labels and "mean field" not in labels
@@ -65,8 +66,8 @@ def test_models_figure_versus_n(per_run, tmp_path, metric):
 
 
 def test_models_figure_versus_k(per_run, tmp_path):
-    data = plots.select_runs(per_run, k=None, n=20)
-    fig = plots.models_figure(data, "md", MODELS, x="k")
+    data = common.select_runs(per_run, k=None, n=20)
+    fig = common.figure_models(data, "md", MODELS, x="k")
     ax = fig.axes[0]
     assert list(ax.get_xticks()) == [3, 5, 10, 19]
     assert ax.get_xlabel().startswith("neighbours k")
@@ -74,20 +75,20 @@ def test_models_figure_versus_k(per_run, tmp_path):
 
 
 def test_figure_potential(tmp_path):
-    fig = plots.figure_potential(0.6, 0.15, 0.14)
+    fig = flock.figure_potential(0.6, 0.15, 0.14)
     assert len(fig.axes) == 2
     render(fig, tmp_path, "fig1")
 
 
 def test_snapshot_figure(run0, tmp_path):
-    fig = plots.snapshot_figure(run0, REFERENCE, 0.0704, step=40, title="snapshot")
+    fig = flock.figure_snapshot(run0, REFERENCE, 0.0704, step=40, title="snapshot")
     ax = fig.axes[0]
     assert ax.get_aspect() == 1.0 and ax.get_xlabel() == "x [m]"
     render(fig, tmp_path, "fig3")
 
 
 def test_save_animation_writes_a_small_gif(run0, tmp_path):
-    path = plots.save_animation(run0, REFERENCE, 0.0704, tmp_path / "anim.gif", dt=0.05, frames=5)
+    path = flock.save_animation(run0, REFERENCE, 0.0704, tmp_path / "anim.gif", dt=0.05, frames=5)
     with Image.open(path) as im:
         assert im.format == "GIF" and im.n_frames == 5
         frame = np.asarray(im.convert("RGB"), dtype=float) / 255
@@ -97,15 +98,15 @@ def test_save_animation_writes_a_small_gif(run0, tmp_path):
 
 
 def test_figure_kinematics(per_run, tmp_path):
-    data = plots.select_runs(per_run)
-    fig = plots.figure_kinematics(data, stats.kinematics_test(per_run))
+    data = common.select_runs(per_run)
+    fig = flock.figure_kinematics(data, stats.kinematics_test(per_run))
     texts = [t.get_text() for t in fig.axes[0].texts]
     assert sum(t.startswith("p=") for t in texts) == 3  # one p-value per N
     render(fig, tmp_path, "fig5")
 
 
 def test_figure_zones(tmp_path):
-    fig = plots.figure_zones(0.6, 0.15, 1.5, 0.14, V=0.3, T=0.05)
+    fig = mmc.figure_zones(0.6, 0.15, 1.5, 0.14, V=0.3, T=0.05)
     ax = fig.axes[0]
     assert ax.get_xlim()[1] == pytest.approx(1.5 * 1.05)
     assert "3.0 cm" in fig.axes[1].get_title(loc="left")  # 2 V T = 2 * 0.3 * 0.05 m
@@ -125,7 +126,7 @@ def test_cohesion_figure_plots_the_fraction_of_one_group_runs(tmp_path):
         ],
         columns=list(stats.COHESION_COLUMNS),
     )
-    fig = plots.figure_cohesion(table)
+    fig = flock.figure_cohesion(table)
     assert [ax.get_title() for ax in fig.axes] == ["eight", "static"]
     solid = [ln for ln in fig.axes[0].get_lines() if ln.get_linestyle() == "-"]
     assert len(solid) == 2
@@ -137,7 +138,7 @@ def test_design_response_figure_draws_each_parameter_and_model(tmp_path):
     """One row per parameter, three panels (M_c, M_d, cohesion); uM-R has no cohesion line."""
     import pandas as pd
 
-    from flockpipe.design import RESPONSE_COLUMNS
+    from flockpipe.design.study import RESPONSE_COLUMNS
 
     rows = []
     for param, values in [("controller.k_u", [0.4, 0.6, 0.8]), ("controller.k_nav", [0.05, 0.1])]:
@@ -151,7 +152,7 @@ def test_design_response_figure_draws_each_parameter_and_model(tmp_path):
                     + (1.0, 0.2, 1.0)
                 )
     table = pd.DataFrame(rows, columns=list(RESPONSE_COLUMNS))
-    fig = plots.figure_design_response(table, ["submicro", "mma", "mmr-gmm"], {}, 0.95)
+    fig = hierarchy.figure_design_response(table, ["submicro", "mma", "mmr-gmm"], {}, 0.95)
     assert len(fig.axes) == 6
     assert [ax.get_xlabel() for ax in fig.axes[::3]] == ["controller.k_u", "controller.k_nav"]
     md_lines = [ln for ln in fig.axes[1].get_lines() if ln.get_marker() == "o"]

@@ -4,7 +4,9 @@ import inspect
 
 import pytest
 
-from flockpipe import paper_numbers, plots, registry, speedups, stats
+from flockpipe import paper_numbers, registry
+from flockpipe.analysis import speedups, stats
+from flockpipe.analysis.figures import common
 from flockpipe.models import absolute, canonical, relative, submicro
 from flockpipe.models.loader import model_function, model_stages
 from flockpipe.registry import MODELS, STAGES
@@ -92,7 +94,7 @@ def test_derived_tables_of_the_library():
     }
     colours = [m.colour for m in MODELS.values()]
     assert len(set(colours)) == len(colours) and all(0 <= c < 10 for c in colours)
-    assert plots.registry is registry
+    assert common.registry is registry
 
 
 def test_records_cannot_be_edited_in_place():

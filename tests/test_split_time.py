@@ -1,17 +1,17 @@
-"""The split-time table (flockpipe.split_time) on hand-built per-run summaries."""
+"""The split-time table (flockpipe.analysis.split_time) on hand-built per-run summaries."""
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from flockpipe.io import read_table, write_table
-from flockpipe.split_time import (
+from flockpipe.analysis.split_time import (
     SPLIT_TIME_COLUMNS,
     differing,
     mean_interval,
     split_markdown,
     split_table,
 )
+from flockpipe.io import read_table, write_table
 
 
 def _runs(model, n, split_fraction, mc, md, mc_one, md_one, traj="eight", k=3):

@@ -9,10 +9,8 @@ import pandas as pd
 import pytest
 from synthetic_runs import per_run_table
 
-from flockpipe import stats
-from flockpipe.io import read_table, write_table
-from flockpipe.paper_numbers import TABLE3
-from flockpipe.speedups import (
+from flockpipe.analysis import stats
+from flockpipe.analysis.speedups import (
     SPEEDUP_COLUMNS,
     Timing,
     kinematics_saving,
@@ -26,7 +24,9 @@ from flockpipe.speedups import (
     time_interleaved,
     time_one_run,
 )
-from flockpipe.uncertainty import Interval
+from flockpipe.analysis.uncertainty import Interval
+from flockpipe.io import read_table, write_table
+from flockpipe.paper_numbers import TABLE3
 
 
 def test_identical_samples_give_a_large_p():

@@ -33,9 +33,11 @@ from summary_inputs import (
 )
 from synthetic_runs import per_run_table
 
-from flockpipe import stats, summary, uncertainty
-from flockpipe.registry import label, paper_speedups
-from flockpipe.summary import (
+from flockpipe.analysis import markdown, stats, uncertainty
+from flockpipe.analysis.metric_names import METRICS
+from flockpipe.analysis.summary import claims, cost, document, verdicts
+from flockpipe.analysis.summary.inputs import Inputs, Missing
+from flockpipe.analysis.summary.verdicts import (
     DIFFERS,
     NOT_AVAILABLE,
     NOT_COMPARABLE,
@@ -43,6 +45,7 @@ from flockpipe.summary import (
     REPRODUCED,
     UNDECIDED,
 )
+from flockpipe.registry import label, paper_speedups
 
 CLAIM_NAMES = [
     "kinematics-significant",
@@ -113,7 +116,7 @@ def every_model_inputs(**kw):
             ignore_index=True,
         ),
     )
-    return summary.Inputs(
+    return Inputs(
         errors=errors,
         kinematics=stats.kinematics_test(runs),
         speedups=speedups(table3),
@@ -131,11 +134,11 @@ def every_model_inputs(**kw):
 def test_claims_are_built_per_call_with_their_quotes_and_models():
     """claims() builds a new table at each call (no table at import), one claim per name; each
     quotes its sentence, names its models and states both criteria."""
-    first, second = summary.claims(), summary.claims()
+    first, second = claims.claims(), claims.claims()
     assert [c.name for c in first] == CLAIM_NAMES
-    assert [c.name for c in summary.beyond_the_paper()] == BEYOND_NAMES
+    assert [c.name for c in claims.beyond_the_paper()] == BEYOND_NAMES
     assert first[0] is not second[0]
-    for c in first + summary.beyond_the_paper():
+    for c in first + claims.beyond_the_paper():
         assert c.quote and all(len(q) > 20 for q in c.quote), c.name
         assert c.models and c.direction and c.magnitude, c.name
         assert (c.measure is None) == bool(c.not_comparable), c.name
@@ -144,7 +147,7 @@ def test_claims_are_built_per_call_with_their_quotes_and_models():
 def test_section6_claims_concern_the_gmm_and_recorded_variants():
     """Section 6's uM-R is the GMM variant and its uM-C the recorded one: the lattice and the
     geometric variants are rivals of no Section 6 claim (only of 'geometric reasoning')."""
-    for c in summary.claims():
+    for c in claims.claims():
         if c.name != "geometric-similar":
             assert not {"mmr-lattice", "mmc-geometric", "meanfield"} & set(c.models), c.name
 
@@ -309,13 +312,13 @@ def test_a_claims_row_states_its_section_sentence_models_and_criteria(name):
 
 def test_the_criteria_state_the_thresholds_their_tests_use():
     """The numbers in the criteria text are the constants the measures compare with."""
-    text = {c.name: f"{c.direction} / {c.magnitude}" for c in summary.claims()}
-    low, high = summary.SAVING_WITHOUT_KINEMATICS
+    text = {c.name: f"{c.direction} / {c.magnitude}" for c in claims.claims()}
+    low, high = cost.SAVING_WITHOUT_KINEMATICS
     assert f"within {100 * low:.0f}-{100 * high:.0f} %" in text["kinematics-cost"]
-    assert f"below x {summary.HIGH_SPEEDUP:.0f} " in text["submicro-scales-badly"]
-    assert f"(x {summary.MMR_GAIN_GROWTH:.3g})" in text["mmr-further"]
+    assert f"below x {cost.HIGH_SPEEDUP:.0f} " in text["submicro-scales-badly"]
+    assert f"(x {cost.MMR_GAIN_GROWTH:.3g})" in text["mmr-further"]
     for name, orders in (("mma-one-order", 1), ("mmc-four-orders", 4)):
-        lo, hi = (f"10^{np.log10(b):g}" for b in summary.orders_of_magnitude(orders))
+        lo, hi = (f"10^{np.log10(b):g}" for b in cost.orders_of_magnitude(orders))
         assert f"in {lo}-{hi} for most N" in text[name]
 
 
@@ -328,11 +331,11 @@ def stub_claim(direction, magnitude):
 
     def measure(inp):
         return (
-            summary.Finding(direction, "d-evidence", "d-cause", "d-interval"),
-            summary.Finding(magnitude, "m-evidence", "m-cause", "m-interval"),
+            verdicts.Finding(direction, "d-evidence", "d-cause", "d-interval"),
+            verdicts.Finding(magnitude, "m-evidence", "m-cause", "m-interval"),
         )
 
-    return summary.Claim("stub", "6", ("a sentence of the paper",), ("mma",), "d", "m", measure)
+    return verdicts.Claim("stub", "6", ("a sentence of the paper",), ("mma",), "d", "m", measure)
 
 
 @pytest.mark.parametrize(
@@ -357,12 +360,12 @@ def test_the_direction_decides_first_an_undecided_test_is_undecided(direction, m
 
 def test_a_missing_input_is_not_available_and_a_not_comparable_claim_is_not_measured():
     def missing(inp):
-        raise summary.Missing("needs the moon")
+        raise Missing("needs the moon")
 
     claim = replace(stub_claim(True, True), measure=missing)
-    assert claim.judge(inputs()) == summary.Verdict(NOT_AVAILABLE, "needs the moon", "–")
+    assert claim.judge(inputs()) == verdicts.Verdict(NOT_AVAILABLE, "needs the moon", "–")
     odd = replace(claim, not_comparable="not comparable: apples and pears")
-    assert odd.judge(inputs()) == summary.Verdict(
+    assert odd.judge(inputs()) == verdicts.Verdict(
         NOT_COMPARABLE, "not comparable: apples and pears", "–"
     )
 
@@ -373,10 +376,10 @@ def test_the_kinematic_mode_claim_is_not_comparable():
         speed = {("submicro", n): 1.0 for n in NS} | {("submicro-kin", n): kin for n in NS}
         r = row(inputs(speed=speed), "kinematic-mode-gain")
         assert r["verdict"] == NOT_COMPARABLE
-        assert r["cause"] == summary.KINEMATIC_MODE_NOT_COMPARABLE
+        assert r["cause"] == claims.KINEMATIC_MODE_NOT_COMPARABLE
         assert r["at ½ / 2x tolerance"] == f"{NOT_COMPARABLE} / {NOT_COMPARABLE}"
         assert (r["interval"], r["evidence"]) == ("–", "–")
-    assert "without MuJoCo" in summary.KINEMATIC_MODE_NOT_COMPARABLE
+    assert "without MuJoCo" in claims.KINEMATIC_MODE_NOT_COMPARABLE
 
 
 # --- Section 6: accuracy ---------------------------------------------------------------------
@@ -402,7 +405,7 @@ def test_match_direction_fails_when_the_model_runs_the_other_way(claim, model, r
     """Direction: the model's means fall over N while its reference's rise (rho = -1)."""
     falling = off_by(MATCH_REL, dict(zip(NS, [REF_MEANS[n] for n in NS][::-1], strict=True)))
     inp = match_inputs(claim, (model, ref, metric), falling)
-    m = summary.METRICS[metric]
+    m = METRICS[metric].name
     assert verdict(inp, claim) == (
         NOT_REPRODUCED,
         f"{label(model)}'s {m} does not rank over N as {label(ref)}'s (Spearman rho -1 [-1, -1], "
@@ -421,12 +424,12 @@ def test_match_magnitude_off_the_band(claim, model, ref, metric, rel, spread, st
     magnitude differs); 15 % off with runs spread +-25 % straddles it at every N (undecided)."""
     inp = match_inputs(claim, (model, ref, metric), off_by(rel), wide(spread))
     per_n = ", ".join(
-        f"N = {n} {word} by {summary._pct(rel)} […] ({summary._fmt(m * (1 + rel))} vs "
-        f"{summary._fmt(m)})"
+        f"N = {n} {word} by {markdown.pct(rel)} […] ({markdown.fmt(m * (1 + rel))} vs "
+        f"{markdown.fmt(m)})"
         for n, m in REF_MEANS.items()
     )
     undecided = "magnitude undecided: " if status == UNDECIDED else ""
-    m, a, b = summary.METRICS[metric], label(model), label(ref)
+    m, a, b = METRICS[metric].name, label(model), label(ref)
     status_, cause = verdict(inp, claim)
     assert status_ == status
     assert shape(cause) == f"{undecided}{a} vs {b} on {m} (tolerance +-20 %): {per_n}"
@@ -945,17 +948,17 @@ def test_mmc_must_beat_every_rival():
 def test_conclusions_table_has_a_row_per_claim():
     """On runs of every model: a row per claim with the columns of CLAIM_COLUMNS; none not
     available, the kinematic mode's not comparable; a reproduced claim's cause a dash."""
-    concl = summary.conclusions(every_model_inputs())
-    assert list(concl.columns) == list(summary.CLAIM_COLUMNS)
+    concl = document.conclusions(every_model_inputs())
+    assert list(concl.columns) == list(document.CLAIM_COLUMNS)
     assert list(concl["claim"]) == CLAIM_NAMES
-    assert set(concl["verdict"]) <= set(summary.VERDICTS)
+    assert set(concl["verdict"]) <= set(verdicts.VERDICTS)
     assert not (concl["verdict"] == NOT_AVAILABLE).any(), concl[["claim", "verdict", "cause"]]
     assert concl.set_index("claim").loc["kinematic-mode-gain", "verdict"] == NOT_COMPARABLE
     assert concl["the paper says"].str.startswith("“").all()
     assert (concl.loc[concl["verdict"] == REPRODUCED, "cause"] == "–").all()
     assert (concl.loc[concl["verdict"] != REPRODUCED, "cause"].str.len() > 20).all()
     scales = concl["at ½ / 2x tolerance"].str.split(" / ")
-    assert all(len(s) == 2 and set(s) <= set(summary.VERDICTS) for s in scales)
+    assert all(len(s) == 2 and set(s) <= set(verdicts.VERDICTS) for s in scales)
 
 
 def test_summary_markdown_has_every_section():
@@ -964,7 +967,7 @@ def test_summary_markdown_has_every_section():
         sections={"The paper's numbers beside ours": "Some text.\n"},
         cost_accuracy="## Cost and accuracy\n\nA map.\n",
     )
-    text = summary.build_summary(inp)
+    text = document.build_summary(inp)
     for heading in (
         "## Conclusions of the paper",
         "## Beyond the paper (not counted)",
@@ -991,7 +994,7 @@ def test_summary_markdown_has_every_section():
     tables = markdown_tables(text)
     assert len(tables) == 8  # conclusions, beyond, models, 3.2, Table 3, Table 1, 6, errors
     assert_well_formed(tables)
-    assert tables[0][0] == list(summary.GLANCE_COLUMNS)
+    assert tables[0][0] == list(document.GLANCE_COLUMNS)
     assert len(tables[0]) == 2 + len(CLAIM_NAMES)
     assert len(tables[1]) == 2 + len(BEYOND_NAMES)
 
@@ -1001,22 +1004,22 @@ def test_beyond_the_paper_is_not_counted():
     conclusions is about it."""
     inp = match_inputs("meanfield")
     assert verdict(inp, "meanfield") == (REPRODUCED, "–")
-    text = summary.build_summary(inp)
+    text = document.build_summary(inp)
     assert f"## Conclusions of the paper (0 of {len(CLAIM_NAMES)} reproduced)" in text
-    beyond = summary.judged(inp, summary.beyond_the_paper())
+    beyond = document.judged(inp, claims.beyond_the_paper())
     assert list(beyond["verdict"]) == [REPRODUCED, NOT_AVAILABLE]
-    assert "mean field" not in " ".join(summary.conclusions(inp)["models"])
+    assert "mean field" not in " ".join(document.conclusions(inp)["models"])
 
 
 def test_summary_builds_when_nothing_is_available():
     """Empty comparison and speed-up tables, no per-run table: every claim not available but the
     kinematic mode's (not comparable), and the document's tables well formed."""
     empty = comparisons()
-    inp = summary.Inputs(
+    inp = Inputs(
         errors=empty, kinematics=empty, sensitivity=empty, speedups=speedups({}), models=[]
     )
-    text = summary.build_summary(inp)
-    concl = summary.conclusions(inp)
+    text = document.build_summary(inp)
+    concl = document.conclusions(inp)
     assert set(concl.loc[concl["claim"] != "kinematic-mode-gain", "verdict"]) == {NOT_AVAILABLE}
     assert f"0 of {len(CLAIM_NAMES)} reproduced" in text
     assert_well_formed(markdown_tables(text))
@@ -1038,22 +1041,22 @@ def test_measured_causes_explain_a_miss_but_not_a_missing_input():
 
 def test_markdown_table_formats_numbers():
     df = pd.DataFrame({"a": [1, 2], "b": [0.000012345, np.nan], "c": ["x", "y"]})
-    text = summary.markdown_table(df)
+    text = markdown.markdown_table(df)
     assert text.splitlines()[0] == "| a | b | c |"
     assert "1.23e-05" in text and "| 2 | – | y |" in text
-    assert summary.markdown_table(df.iloc[:0]) == "_(empty)_\n"
+    assert markdown.markdown_table(df.iloc[:0]) == "_(empty)_\n"
 
 
 def test_table3_markdown_puts_the_paper_beside_ours():
     df = speedups({("mma", 4): (240.0, None, None)}, paper={("mma", 4): 200.0})
-    assert "| 4 | x 240 (paper x 200) |" in summary.table3_markdown(df)
+    assert "| 4 | x 240 (paper x 200) |" in document.table3_markdown(df)
     spread = speedups({("mma", 4): (240.0, 230.0, 250.0)}, paper={("mma", 4): 200.0})
     spread["repeats"] = 5
-    assert "| 4 | x 240 (230–250, 5 runs; paper x 200) |" in summary.table3_markdown(spread)
+    assert "| 4 | x 240 (230–250, 5 runs; paper x 200) |" in document.table3_markdown(spread)
 
 
 def test_pipes_inside_cells_are_escaped():
-    text = summary.markdown_table(pd.DataFrame({"criterion": ["|a - b| < 1"]}))
+    text = markdown.markdown_table(pd.DataFrame({"criterion": ["|a - b| < 1"]}))
     assert text.splitlines()[2] == "| \\|a - b\\| < 1 |"
 
 
@@ -1068,7 +1071,7 @@ def test_a_csv_table_gets_headers_and_4_significant_digits():
             "N=10": ["0.48677248677248675", "368/756", "0.180975494628373"],
         }
     )
-    table = summary.markdown_table(summary.tidy_table(csv))
+    table = markdown.markdown_table(markdown.tidy_table(csv))
     assert table == (
         "| quantity | N=4 | N=10 |\n"
         "|---|---|---|\n"
@@ -1080,17 +1083,17 @@ def test_a_csv_table_gets_headers_and_4_significant_digits():
 
 def test_a_table_indexed_by_its_row_labels_keeps_them():
     indexed = pd.DataFrame({"N=4": [0.123456]}, index=pd.Index(["p_F-R"], name="p"))
-    assert summary.markdown_table(summary.tidy_table(indexed)).splitlines() == [
+    assert markdown.markdown_table(markdown.tidy_table(indexed)).splitlines() == [
         "| p | N=4 |",
         "|---|---|",
         "| p_F-R | 0.1235 |",
     ]
     unnamed = pd.DataFrame({"N=4": [1.0]}, index=["p_F-R"])
-    assert summary.markdown_table(summary.tidy_table(unnamed)).splitlines()[0] == (
+    assert markdown.markdown_table(markdown.tidy_table(unnamed)).splitlines()[0] == (
         "| quantity | N=4 |"
     )
     blank = pd.DataFrame({"N=4": [1.0]}, index=pd.Index(["p_F-R"], name=""))
-    assert summary.markdown_table(summary.tidy_table(blank)).splitlines()[0] == (
+    assert markdown.markdown_table(markdown.tidy_table(blank)).splitlines()[0] == (
         "| quantity | N=4 |"
     )
 
@@ -1124,7 +1127,7 @@ def assert_well_formed(tables):
 
 
 def test_markdown_table_cells_are_counted_with_escaped_pipes():
-    tables = markdown_tables(summary.markdown_table(pd.DataFrame({"a": ["|x| < 1"], "b": [2]})))
+    tables = markdown_tables(markdown.markdown_table(pd.DataFrame({"a": ["|x| < 1"], "b": [2]})))
     assert tables == [[["a", "b"], ["---", "---"], ["\\|x\\| < 1", "2"]]]
     with pytest.raises(AssertionError):
         assert_well_formed([[["a", "b"], ["---", "---"], ["1", "2", "3"]]])
@@ -1134,7 +1137,7 @@ def test_no_table_cell_has_more_than_4_significant_digits():
     """Every number in every table of a full summary, Table 1 from its CSV included, has at most
     4 significant digits (integers such as N, k and counts excepted)."""
     csv = pd.DataFrame({"Unnamed: 0": ["p"], "N=4": ["0.48677248677248675"]})
-    text = summary.build_summary(every_model_inputs(extra_tables={"Table 1": csv}))
+    text = document.build_summary(every_model_inputs(extra_tables={"Table 1": csv}))
     for table in markdown_tables(text):
         for cells in table[2:]:
             for cell in cells:
@@ -1144,7 +1147,7 @@ def test_no_table_cell_has_more_than_4_significant_digits():
 
 
 def test_uncertainty_is_what_the_summary_decides_with():
-    """The match's interval of a pair is flockpipe.uncertainty's relative difference of the
+    """The match's interval of a pair is flockpipe.analysis.uncertainty's relative difference of the
     per-run values, seeded with the inputs' seed plus N."""
     inp = match_inputs("mma-matches", ("mma", "submicro", "mc"), off_by(0.15), wide(0.25))
     want = uncertainty.relative_difference(

@@ -4,7 +4,7 @@ number formats, and the exact evidence, interval and 'not available' phrases of 
 The conclusions table is what a reader checks a claim against, so its strings are asserted
 whole (labels, separators, numbers as formatted); the bounds of a bootstrap interval are written
 '[…]' (:func:`test_summary.shape`), its point and words kept, and the timings' spreads, which
-are exact, are asserted as they print. The claims table is built by ``summary.claims()`` at each
+are exact, are asserted as they print. The claims table is built by ``claims.claims()`` at each
 call, so these tests see the code as it stands (mutmut's active mutant included) without
 reloading the module.
 """
@@ -39,12 +39,10 @@ from test_summary import (
     shape,
 )
 
-from flockpipe import summary
-from flockpipe.summary import (
-    NOT_AVAILABLE,
-    NOT_COMPARABLE,
-    REPRODUCED,
-)
+from flockpipe.analysis import markdown, uncertainty
+from flockpipe.analysis.summary import accuracy, claims, cost, document, verdicts
+from flockpipe.analysis.summary.inputs import Inputs
+from flockpipe.analysis.summary.verdicts import NOT_AVAILABLE, NOT_COMPARABLE, REPRODUCED
 
 
 def evidence(inp, name):
@@ -86,20 +84,20 @@ def evidence(inp, name):
     ],
 )
 def test_number_formats_in_cells(value, cell):
-    text = summary.markdown_table(pd.DataFrame({"v": [value]}, dtype=object))
+    text = markdown.markdown_table(pd.DataFrame({"v": [value]}, dtype=object))
     assert text == f"| v |\n|---|\n| {cell} |\n"
 
 
 @pytest.mark.parametrize(
     "fmt, value, shown",
     [
-        (summary._times, 19.666, "19.7x"),
-        (summary._times, 1000.4, "1000x"),  # no scientific notation for a 4-digit ratio
-        (summary._times, 31622.8, "31,600x"),
-        (summary._pct, 0.2512, "25.1 %"),
-        (summary._pct, -0.1, "-10 %"),
-        (summary._pct, np.nan, "–"),
-        (summary._x, 217.49, "x 217.5"),
+        (markdown.times, 19.666, "19.7x"),
+        (markdown.times, 1000.4, "1000x"),  # no scientific notation for a 4-digit ratio
+        (markdown.times, 31622.8, "31,600x"),
+        (markdown.pct, 0.2512, "25.1 %"),
+        (markdown.pct, -0.1, "-10 %"),
+        (markdown.pct, np.nan, "–"),
+        (cost._x, 217.49, "x 217.5"),
     ],
 )
 def test_number_formats_in_evidence(fmt, value, shown):
@@ -109,26 +107,28 @@ def test_number_formats_in_evidence(fmt, value, shown):
 def test_intervals_as_evidence_prints_them():
     """A point and its bounds to 3 significant digits; a percentage interval; no interval as
     dashes."""
-    assert str(summary.Interval(0.123456, 0.1, 0.15)) == "0.123 [0.1, 0.15]"
-    assert summary._pct_interval(summary.Interval(0.25, 0.235, 0.2649)) == "25 % [23.5 %, 26.5 %]"
-    assert summary._pct_interval(summary.Interval(0.25, np.nan, np.nan)) == "25 % [–, –]"
+    assert str(uncertainty.Interval(0.123456, 0.1, 0.15)) == "0.123 [0.1, 0.15]"
+    assert (
+        markdown.pct_interval(uncertainty.Interval(0.25, 0.235, 0.2649)) == "25 % [23.5 %, 26.5 %]"
+    )
+    assert markdown.pct_interval(uncertainty.Interval(0.25, np.nan, np.nan)) == "25 % [–, –]"
 
 
 def test_ratio_of_zero():
     """a / 0 is infinite with the sign of a, 0 / 0 NaN, without numpy's warning of inf * 0."""
-    assert summary._ratio(1.0, 0.0) == np.inf
-    assert summary._ratio(-1.0, 0.0) == -np.inf
+    assert accuracy._quotient(1.0, 0.0) == np.inf
+    assert accuracy._quotient(-1.0, 0.0) == -np.inf
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        assert np.isnan(summary._ratio(0.0, 0.0))
-    assert summary._ratio(1.0, 4.0) == 0.25
+        assert np.isnan(accuracy._quotient(0.0, 0.0))
+    assert accuracy._quotient(1.0, 4.0) == 0.25
 
 
 # --- Table 3 ---------------------------------------------------------------------------------
 
 
 def test_table3_without_speedups():
-    assert summary.table3_markdown(speedups({})) == "_(no speed-ups measured)_\n"
+    assert document.table3_markdown(speedups({})) == "_(no speed-ups measured)_\n"
 
 
 def test_table3_rows_columns_and_missing_cells():
@@ -138,7 +138,7 @@ def test_table3_rows_columns_and_missing_cells():
     speed = {("mma", 20): (50.0, None, None), ("mma", 4): (100.0, 10.0, 1000.0)}
     speed |= {("custom", 10): (5.0, 4.0, 6.0), ("custom", 20): (2.5, None, None)}
     table = speedups(speed).assign(repeats=[3, 5, 7, 1])
-    text = summary.table3_markdown(table)
+    text = document.table3_markdown(table)
     assert text == (
         "| N | µM-A | custom |\n"
         "|---|---|---|\n"
@@ -194,7 +194,7 @@ def test_a_miss_and_an_undecided_n_in_one_cause():
     means = off_by(0.15) | {4: 1.5}
     spread = {4: TIGHT, 10: 0.4, 20: TIGHT}
     v = judge(match_inputs("mma-matches", ("mma", "submicro", "mc"), means, spread), "mma-matches")
-    assert v.status == summary.DIFFERS
+    assert v.status == verdicts.DIFFERS
     assert shape(v.cause) == (
         "µM-A vs sub-µM on M_c (tolerance +-20 %): N = 4 misses by 50 % […] (1.5 vs 1), "
         "N = 10 undecided by 15 % […] (1.725 vs 1.5)"
@@ -226,7 +226,7 @@ def test_kinematics_not_significant_cause_sizes_the_shift_in_stds():
     assert kin["p"] > 0.05
     assert judge(inp, "kinematics-significant").cause.startswith(
         "µM-A with and without kinematics do not differ significantly on M_c at any N: "
-        f"N = 4: p = {summary._fmt(kin['p'])}, no kin - kin 0.002 m = 0.4122 std over runs "
+        f"N = 4: p = {markdown.fmt(kin['p'])}, no kin - kin 0.002 m = 0.4122 std over runs "
         "(10 and 10 runs), "
     )
 
@@ -429,7 +429,7 @@ def test_not_available_phrases(claim, blocks, cause):
 
 def test_every_claim_is_not_available_without_inputs():
     """Every claim but the kinematic mode's (not comparable); no evidence, no interval."""
-    concl = summary.conclusions(inputs())
+    concl = document.conclusions(inputs())
     assert list(concl["verdict"]) == [
         NOT_COMPARABLE if name == "kinematic-mode-gain" else NOT_AVAILABLE for name in CLAIM_NAMES
     ]
@@ -461,7 +461,7 @@ def test_document_opening_and_headings_in_order():
     sections after the verdict tables, the sensitivity N, each claim's evidence, the design
     pointer last."""
     sens = sensitivity_inputs({"mmr-gmm": 0.5} | UNAFFECTED)
-    inp = summary.Inputs(
+    inp = Inputs(
         errors=sens.errors,
         kinematics=sens.kinematics,
         speedups=speedups({("mma", 4): 100.0}),
@@ -473,7 +473,7 @@ def test_document_opening_and_headings_in_order():
         extra_tables={"Table 1: test": pd.DataFrame({"p": [0.1]})},
         sections={"Split time": "Split.\n"},
     )
-    text = summary.build_summary(inp)
+    text = document.build_summary(inp)
     lines = text.splitlines()
     assert lines[:3] == [
         "# flockpipe: the paper, reproduced (summary)",
@@ -485,11 +485,11 @@ def test_document_opening_and_headings_in_order():
     ]
     evidence_headings = [
         f"### {r.claim} (Section {r.section}): {r.verdict}"
-        for r in summary.conclusions(inp).itertuples()
+        for r in document.conclusions(inp).itertuples()
     ]
     beyond_headings = [
         f"### {r.claim} (Section {r.section}): {r.verdict}"
-        for r in summary.judged(inp, summary.beyond_the_paper()).itertuples()
+        for r in document.judged(inp, claims.beyond_the_paper()).itertuples()
     ]
     assert headings(text) == [
         "# flockpipe: the paper, reproduced (summary)",
@@ -523,7 +523,7 @@ def test_document_with_nothing_available():
     """Each absent part is marked '_not available_' (not an empty table), Table 3 says no
     speed-ups were measured, and the sensitivity heading names no N; the two verdict tables are
     there, every row not available but the kinematic mode's."""
-    text = summary.build_summary(inputs())
+    text = document.build_summary(inputs())
     blocks = text.split("\n## ")
     start = next(i for i, b in enumerate(blocks) if b.startswith("Section 3.2"))
     assert blocks[start : start + 4] == [
@@ -534,9 +534,9 @@ def test_document_with_nothing_available():
         "Model errors against their references (every N, metric, trajectory, k)\n\n"
         "_not available_\n",
     ]
-    assert blocks[-1] == summary.DESIGN_POINTER.removeprefix("## ")
+    assert blocks[-1] == document.DESIGN_POINTER.removeprefix("## ")
     conclusions, beyond = markdown_tables(text)[:2]
-    assert conclusions[0] == list(summary.GLANCE_COLUMNS)
+    assert conclusions[0] == list(document.GLANCE_COLUMNS)
     assert [r[2] for r in conclusions[2:]] == [
         NOT_COMPARABLE if name == "kinematic-mode-gain" else NOT_AVAILABLE for name in CLAIM_NAMES
     ]
@@ -548,8 +548,8 @@ def test_verdict_table_columns_and_cells():
     verdicts at half and twice the tolerance, then the sentence, the models, the criteria, the
     computed cause and the evidence, in the order of CLAIM_COLUMNS."""
     inp = match_inputs("meanfield")
-    first = summary.judged(inp, summary.beyond_the_paper()).iloc[0]
-    claim = summary.beyond_the_paper()[0]
+    first = document.judged(inp, claims.beyond_the_paper()).iloc[0]
+    claim = claims.beyond_the_paper()[0]
     v = claim.judge(inp)
     assert list(first) == [
         "meanfield",
@@ -578,8 +578,8 @@ def test_each_claims_evidence_section():
     """The sentence, the models, both tests, the verdicts at half and twice the tolerance, the
     computed cause and the evidence, as a list under the claim's heading."""
     inp = match_inputs("meanfield")
-    text = summary.build_summary(inp)
-    claim = summary.beyond_the_paper()[0]
+    text = document.build_summary(inp)
+    claim = claims.beyond_the_paper()[0]
     v = claim.judge(inp)
     assert (
         "### meanfield (Section 6 (not derived there)): reproduced\n\n"

@@ -1,5 +1,5 @@
-"""flockpipe.uncertainty: every interval on samples built to sit clearly on either side of its
-threshold and on one that straddles it, the three-way decision each allows, and the combination
+"""flockpipe.analysis.uncertainty: every interval on samples built to sit clearly on either side of
+its threshold and on one that straddles it, the three-way decision each allows, and the combination
 of several decisions ("for most N") with undecided ones among them."""
 
 import warnings
@@ -9,8 +9,8 @@ import pytest
 from scipy.stats import spearmanr
 from summary_inputs import spaced
 
-from flockpipe import uncertainty as unc
-from flockpipe.uncertainty import Interval
+from flockpipe.analysis import uncertainty as unc
+from flockpipe.analysis.uncertainty import Interval
 
 RESAMPLES = 300
 NAN = float("nan")

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from flockpipe.costmap import pareto_front
+from flockpipe.analysis.costmap import pareto_front
 from flockpipe.io import read_metadata, read_table
 from flockpipe.registry import MODELS
 
@@ -135,14 +135,9 @@ def test_design_target_runs_a_tiny_study_end_to_end(small_run):
     has p-values; the summary section and the figure exist; and `all` has nothing to redo."""
     from conftest import snakemake_on_small_run
 
-    from flockpipe.design import (
-        BASE,
-        CHECK_COLUMNS,
-        CHECK_METRICS,
-        JUDGED_AGREEMENT_COLUMNS,
-        study_settings,
-    )
-    from flockpipe.design_intervals import UNDECIDED
+    from flockpipe.design.intervals import UNDECIDED
+    from flockpipe.design.optimise import CHECK_COLUMNS, CHECK_METRICS
+    from flockpipe.design.study import BASE, JUDGED_AGREEMENT_COLUMNS, study_settings
 
     snakemake_on_small_run(small_run, "-j2", "design")
     paper = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())

@@ -16,7 +16,7 @@ from scipy.stats import bootstrap
 
 from flockpipe.io import read_metadata, read_table, traj_array
 from flockpipe.metrics import time_mean
-from flockpipe.scenario import Scenario
+from flockpipe.scenario import MAIN_CASE, Scenario
 
 N_RESAMPLES = 9999  # bootstrap resamples of every interval
 CONFIDENCE = 0.95
@@ -42,7 +42,7 @@ def paper_scenario(results: Path, model: str, traj: str, n: int) -> tuple[Scenar
     return scen, meta
 
 
-def paper_md(results: Path, model: str, traj: str, n: int, k: int = 3) -> np.ndarray:
+def paper_md(results: Path, model: str, traj: str, n: int, k: int = MAIN_CASE.k) -> np.ndarray:
     """Per-run eq. 5 means of M_d,k of a paper run set (runs,), steps k >= its k_start."""
     path = metrics_path(results, model, traj, n)
     k_start = int(read_metadata(path)["params"]["k_start"])

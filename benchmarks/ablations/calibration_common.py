@@ -15,10 +15,10 @@ from scipy.stats import bootstrap
 from flockpipe.calibration.motor import calibrated_scenario
 from flockpipe.io import read_metadata, read_table, traj_array
 from flockpipe.models import absolute
-from flockpipe.scenario import Scenario
+from flockpipe.scenario import MAIN_CASE, Scenario
 
 CONFIG = Path("config/config.yaml")
-PAPER_TRAJ = "eight"  # the trajectory of Tables 1 and 2
+PAPER_TRAJ = MAIN_CASE.traj  # the trajectory of Tables 1 and 2
 
 
 def merged(base: dict, overlay: dict) -> dict:

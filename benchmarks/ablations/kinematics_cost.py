@@ -10,8 +10,8 @@ Three measurements, all on one thread, the full 2400-step run of the figure eigh
    every N. A batch is one setup run as often as fills ``--batch-s`` seconds (the same count for
    A and B at one N, the same fresh seeds), and its process CPU seconds per run are kept. The
    saving 1 - t(B) / t(A) per N and its mean over N come with the seeded percentile bootstrap
-   interval over batches of :func:`flockpipe.speedups.kinematics_saving`. The noise floor is the
-   same 'saving' of A against A: its even against its odd batches, interleaved with B alike.
+   interval over batches of :func:`flockpipe.analysis.speedups.kinematics_saving`. The noise floor
+   is the same 'saving' of A against A: its even against its odd batches, interleaved with B alike.
 2. **mechanism**: what each run does, from one recorded run per model and N (seed ``--seed``):
    readings per robot and step (neighbours within R_w; the noise draws, the flocking terms and
    the sums of a step scale with them).
@@ -51,10 +51,10 @@ sys.path.insert(0, str(HERE.parent))
 
 import profile_mma  # noqa: E402
 
+from flockpipe.analysis.markdown import markdown_table  # noqa: E402
+from flockpipe.analysis.speedups import kinematics_saving, time_interleaved  # noqa: E402
 from flockpipe.models.loader import model_stages  # noqa: E402
-from flockpipe.scenario import Scenario  # noqa: E402
-from flockpipe.speedups import kinematics_saving, time_interleaved  # noqa: E402
-from flockpipe.summary import markdown_table  # noqa: E402
+from flockpipe.scenario import MAIN_CASE, Scenario  # noqa: E402
 
 KIN, NOKIN = "mma", "mma-nokin"
 NS = (4, 10, 20, 40, 100)
@@ -62,8 +62,8 @@ NS = (4, 10, 20, 40, 100)
 
 def interleaved_times(scen: Scenario, ns, repeats: int, batch_s: float, seed: int) -> pd.DataFrame:
     """CPU and wall seconds per run of every batch, A and B alternating at each N in turn
-    (:func:`flockpipe.speedups.time_interleaved`, as rule kinematics_cost times them; columns
-    model, n, batch, order, runs, cpu_s, wall_s)."""
+    (:func:`flockpipe.analysis.speedups.time_interleaved`, as rule kinematics_cost times them;
+    columns model, n, batch, order, runs, cpu_s, wall_s)."""
     calls = {m: (model_stages(m), {"record_traj": False}) for m in (KIN, NOKIN)}
     tables = [time_interleaved(calls, scen, n, seed, repeats, batch_s) for n in ns]
     return pd.concat(tables, ignore_index=True)
@@ -179,7 +179,7 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default="results/ablations/kinematics_cost")
     args = ap.parse_args(argv)
     cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    scen = Scenario.from_config(cfg, traj="eight")
+    scen = Scenario.from_config(cfg, traj=MAIN_CASE.traj)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
 

@@ -28,8 +28,9 @@ import pandas as pd
 from calibration_common import interval, with_interval
 from scipy.stats import mannwhitneyu, norm
 
+from flockpipe.analysis.markdown import markdown_table
 from flockpipe.io import read_table
-from flockpipe.summary import markdown_table
+from flockpipe.scenario import MAIN_CASE
 
 PAPER_P = {4: 0.001, 10: 0.026, 20: 0.116, 40: 0.001, 100: 0.001}  # Section 3.2
 PAPER_BOUND = {4: True, 10: False, 20: False, 40: True, 100: True}  # True: printed "< 0.001"
@@ -74,7 +75,7 @@ def main() -> None:
     ap.add_argument("--power-draws", type=int, default=2000)
     ap.add_argument("--seed", type=int, default=2023)
     ap.add_argument("--alpha", type=float, default=0.05)
-    ap.add_argument("--traj", default="eight")
+    ap.add_argument("--traj", default=MAIN_CASE.traj)
     ap.add_argument("--k", type=int, default=3)
     a = ap.parse_args()
     runs = {

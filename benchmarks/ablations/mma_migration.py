@@ -28,15 +28,16 @@ from ablation_common import (
     run_means,
 )
 
+from flockpipe.analysis.markdown import markdown_table
 from flockpipe.models import absolute
-from flockpipe.summary import markdown_table
+from flockpipe.scenario import MAIN_CASE
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, nargs="+", default=[40, 100])
     ap.add_argument("--set", default=None, help="one controller gain, e.g. k_nav=0")
-    ap.add_argument("--traj", default="eight")
+    ap.add_argument("--traj", default=MAIN_CASE.traj)
     ap.add_argument("--runs", type=int, default=None, help="default: the paper run's (20)")
     ap.add_argument("--results", type=Path, default=Path("results"))
     args = ap.parse_args()

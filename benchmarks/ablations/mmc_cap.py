@@ -37,10 +37,11 @@ from ablation_common import (
     run_means,
 )
 
+from flockpipe.analysis.markdown import markdown_table
 from flockpipe.calibration.inputs import model_inputs
 from flockpipe.io import read_table
 from flockpipe.models import canonical
-from flockpipe.summary import markdown_table
+from flockpipe.scenario import MAIN_CASE
 
 MODEL = "mmc-geometric"
 
@@ -94,7 +95,7 @@ def main() -> None:
     ap.add_argument("--n", type=int, nargs="+", default=[40, 100])
     ap.add_argument("--n-ngb", default="paper", help="paper, uncapped, measured or a number")
     ap.add_argument("--speed", choices=("paper", "per-n"), default="paper")
-    ap.add_argument("--traj", default="eight")
+    ap.add_argument("--traj", default=MAIN_CASE.traj)
     ap.add_argument("--results", type=Path, default=Path("results"))
     ap.add_argument("--runs", type=int, default=None, help="default: the paper run's (40)")
     args = ap.parse_args()

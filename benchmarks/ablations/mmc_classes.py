@@ -27,12 +27,13 @@ import numpy as np
 import pandas as pd
 from ablation_common import difference_interval, fmt, interval, paper_md, paper_scenario, run_means
 
+from flockpipe.analysis.markdown import markdown_table
 from flockpipe.calibration.inputs import recorded_chain_probabilities
 from flockpipe.calibration.transitions import probabilities
 from flockpipe.geometry import n_neighbours
 from flockpipe.io import read_table, traj_array
 from flockpipe.models import canonical
-from flockpipe.summary import markdown_table
+from flockpipe.scenario import MAIN_CASE
 
 MODEL = "mmc-recorded"
 
@@ -106,7 +107,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, nargs="+", default=[40, 100])
     ap.add_argument("--classes", type=int, nargs="+", default=[1, 2, 4])
-    ap.add_argument("--traj", default="eight")
+    ap.add_argument("--traj", default=MAIN_CASE.traj)
     ap.add_argument("--runs", type=int, default=None, help="default: the paper run's (40)")
     ap.add_argument("--results", type=Path, default=Path("results"))
     args = ap.parse_args()

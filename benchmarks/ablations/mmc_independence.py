@@ -44,9 +44,10 @@ import pandas as pd
 from ablation_common import fmt, interval, paper_md, paper_scenario
 from scipy.stats import binom
 
+from flockpipe.analysis.markdown import markdown_table
 from flockpipe.geometry import n_neighbours
 from flockpipe.io import read_table, traj_array
-from flockpipe.summary import markdown_table
+from flockpipe.scenario import MAIN_CASE
 
 _POP = Path(__file__).resolve().parents[1] / "mmc_population.py"
 _spec = importlib.util.spec_from_file_location("mmc_population", _POP)
@@ -137,7 +138,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, nargs="+", default=[40, 100])
     ap.add_argument("--classes", type=int, nargs="+", default=[1, 2, 4, 8])
-    ap.add_argument("--traj", default="eight")
+    ap.add_argument("--traj", default=MAIN_CASE.traj)
     ap.add_argument("--k", type=int, default=3)
     ap.add_argument("--results", type=Path, default=Path("results"))
     args = ap.parse_args()

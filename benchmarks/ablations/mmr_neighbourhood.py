@@ -61,7 +61,7 @@ from flockpipe.kinematics import diff_drive_step
 from flockpipe.metrics import accumulate_knn, nearest_distances
 from flockpipe.models import relative
 from flockpipe.rng import generator, kernel_states, normal_pair
-from flockpipe.scenario import reference_state
+from flockpipe.scenario import MAIN_CASE, reference_state
 from flockpipe.sensing import aggregated_reading
 
 VARIANTS = (
@@ -283,7 +283,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--variant", choices=VARIANTS, required=True)
     ap.add_argument("--n", type=int, nargs="+", default=[40, 100])
-    ap.add_argument("--traj", default="eight")
+    ap.add_argument("--traj", default=MAIN_CASE.traj)
     ap.add_argument("--results", type=Path, default=Path("results"))
     ap.add_argument("--runs", type=int, default=None, help="default: the paper run's (80)")
     ap.add_argument("--tau", type=float, default=5.0, help="correlation time of 'moving' [s]")

@@ -37,6 +37,7 @@ import pandas as pd
 from calibration_common import run_scenario, with_interval
 from scipy.optimize import minimize
 
+from flockpipe.analysis.markdown import markdown_table
 from flockpipe.calibration.sysid import (
     GAMMA_NAMES,
     candidate_md,
@@ -48,7 +49,6 @@ from flockpipe.calibration.sysid import (
 from flockpipe.calibration.sysid_bootstrap import gamma_bootstrap
 from flockpipe.geometry import scenario_radii, transition_zone_probabilities
 from flockpipe.io import read_metadata, read_table
-from flockpipe.summary import markdown_table
 
 PAPER_GAMMA = (0.91, 0.09, 0.03, 0.74)  # Table 2
 PAPER_TEXT_NS = [4, 10, 20, 100]  # "perturbation experiments ... for N = 4, 10, 20, 100"

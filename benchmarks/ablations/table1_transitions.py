@@ -44,10 +44,11 @@ from calibration_common import (
 )
 from scipy.stats import spearmanr
 
+from flockpipe.analysis.markdown import markdown_table
 from flockpipe.calibration.transitions import TRANSITIONS, transition_counts
 from flockpipe.geometry import n_neighbours
 from flockpipe.io import read_table
-from flockpipe.summary import markdown_table
+from flockpipe.scenario import MAIN_CASE
 
 PAPER_TABLE1 = {  # Table 1 of the paper, N -> (p_R-F, p_F-R, p_F-A, p_A-F)
     4: (0.1043, 0.0001, 0.0018, 0.0053),
@@ -145,7 +146,7 @@ def check_default(table, counts, poses, n, n_ngb, scen):
     """The default variant's counts are the pipeline's (its function and its Table 1)."""
     ours = counts.sum(axis=0).reshape(3, 3)
     again, _ = transition_counts(poses, n_ngb, scen.controller.D, scen.eps, scen.k_start)
-    sub = table[(table["n"] == n) & (table["traj"] == "eight")]
+    sub = table[(table["n"] == n) & (table["traj"] == MAIN_CASE.traj)]
     recorded = np.zeros((3, 3), dtype=np.int64)
     for r in sub.itertuples():
         recorded["RFA".index(r.source), "RFA".index(r.target)] = r.count

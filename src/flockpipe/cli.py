@@ -32,7 +32,7 @@ from flockpipe.configcheck import (
 )
 from flockpipe.models.loader import model_function, model_stages
 from flockpipe.registry import MODELS
-from flockpipe.scenario import TRAJECTORIES, Controller, Robot, Scenario
+from flockpipe.scenario import MAIN_CASE, TRAJECTORIES, Controller, Robot, Scenario
 
 REAL_TIME_S = 120.0
 
@@ -270,7 +270,9 @@ def _model_kwargs(args: argparse.Namespace, scen: Any, *stages: Any) -> dict[str
 def _add_model_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("model", choices=sorted(MODELS), help="model to run")
     p.add_argument("--n", type=_count, required=True, help="number of robots N")
-    p.add_argument("--traj", choices=TRAJECTORIES, default="eight", help="reference trajectory")
+    p.add_argument(
+        "--traj", choices=TRAJECTORIES, default=MAIN_CASE.traj, help="reference trajectory"
+    )
     p.add_argument("--seed", type=_seed, default=2023, help="root seed, an integer >= 0")
     p.add_argument(
         "--config",
@@ -522,7 +524,7 @@ BENCH_MIN_TIME_S = 1.0
 def cmd_bench(args: argparse.Namespace) -> int:
     import numba
 
-    from flockpipe.speedups import time_one_run
+    from flockpipe.analysis.speedups import time_one_run
 
     numba.set_num_threads(1)
     scen = _load_scenario(args)

@@ -13,7 +13,7 @@ Baumann & Martinoli (2023) print four sets of numbers that this pipeline recompu
   each column is says :mod:`flockpipe.registry`).
 
 Every other module reads them from here (the registry's Table 3 column, the comparison tables of
-:mod:`flockpipe.paper_compare`). This module imports nothing of the pipeline.
+:mod:`flockpipe.analysis.paper_compare`). This module imports nothing of the pipeline.
 """
 
 from __future__ import annotations

@@ -13,13 +13,26 @@ import json
 import math
 import numbers
 from dataclasses import asdict, dataclass, field, replace
-from typing import Any
+from typing import Any, NamedTuple
 
 import numba as nb
 import numpy as np
 
 TRAJECTORIES = ("static", "eight")
 TRAJ_CODE = {"static": 0, "eight": 1}
+
+
+class MainCase(NamedTuple):
+    """The case the paper's figures and tables show unless they say otherwise."""
+
+    traj: str
+    k: int
+
+
+MAIN_CASE = MainCase(traj="eight", k=3)
+"""The main case: the figure-eight trajectory, M_c and M_d over the k = 3 nearest neighbours
+(the library's defaults; the workflow takes its k from the config, the smallest of
+``metrics.k``)."""
 
 
 @dataclass(frozen=True)
@@ -71,7 +84,7 @@ class Controller:
 class Trajectory:
     """Reference trajectory: ``eight`` (lemniscate of Gerono) or ``static``."""
 
-    kind: str = "eight"
+    kind: str = MAIN_CASE.traj
     amplitude: float = 2.0
     period: float = 120.0
 
@@ -130,11 +143,13 @@ class Scenario:
     n_steps: int = 2400
     k_start: int = 400
     eps: float = 0.15
-    ks: tuple[int, ...] = (3,)
+    ks: tuple[int, ...] = (MAIN_CASE.k,)
     motor_gain: float = 1.0
 
     @classmethod
-    def from_config(cls, config: dict[str, Any], traj: str = "eight", **overrides: Any) -> Scenario:
+    def from_config(
+        cls, config: dict[str, Any], traj: str = MAIN_CASE.traj, **overrides: Any
+    ) -> Scenario:
         """Build from the validated config dict (keys as in config/config.yaml), whole or as
         selected by :func:`scenario_config`."""
         rb = config["robot"]

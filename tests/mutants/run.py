@@ -341,7 +341,7 @@ MUTANTS: tuple[Mutant, ...] = (
     ),
     Mutant(
         "summary-speedups-order",
-        "src/flockpipe/summary.py",
+        "src/flockpipe/analysis/summary/cost.py",
         "growth = Interval(r1.point / r0.point, r1.lo / r0.hi, r1.hi / r0.lo)",
         "growth = Interval(r0.point / r1.point, r0.lo / r1.hi, r0.hi / r1.lo)",
         (

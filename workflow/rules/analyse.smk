@@ -200,7 +200,7 @@ rule cost_accuracy:
 rule split_time:
     """How long is each flock split? Per spatial model and N, the fraction of steps after
     k_start at which the flock is in more than one group, and the eq. 5 means over every step
-    against those over the one-group steps (flockpipe.split_time), at the main trajectory and k.
+    against those over the one-group steps (flockpipe.analysis.split_time), at the main trajectory and k.
     """
     input:
         runs=run_summaries(SPATIAL_MODELS),

@@ -2,7 +2,7 @@
 # `design` and the design module's helpers.
 import re
 
-from flockpipe.design import GROUND_TRUTH, model_settings, study_rows, study_settings
+from flockpipe.design.study import GROUND_TRUTH, model_settings, study_rows, study_settings
 
 DESIGN = config["design"]
 DESIGN_OPT = DESIGN["optimiser"]

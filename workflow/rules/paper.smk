@@ -1,4 +1,4 @@
-# The paper's numbers beside ours (src/flockpipe/paper_numbers.py, paper_compare.py): Table 1
+# The paper's numbers beside ours (paper_numbers.py, analysis/paper_compare.py): Table 1
 # (Section 4.2) with its rows' trends over N, Table 2 (Section 4.2.2), the Section 3.2
 # p-values and Table 3 (Section 6), each ratio with a bootstrap interval over runs where the
 # runs are kept.

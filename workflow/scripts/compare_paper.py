@@ -1,12 +1,12 @@
 """The paper's Tables 1-3 and Section 3.2 p-values beside ours, with bootstrap intervals."""
 
+import flockpipe.analysis.speedups  # noqa: F401  (registers the speedups table kind)
+import flockpipe.analysis.stats  # noqa: F401  (registers the comparison table kind)
 import flockpipe.calibration.sysid_bootstrap  # noqa: F401  (registers gamma_interval)
-import flockpipe.speedups  # noqa: F401  (registers the speedups table kind)
-import flockpipe.stats  # noqa: F401  (registers the comparison table kind)
-from flockpipe import paper_compare as pc
+from flockpipe.analysis import paper_compare as pc
+from flockpipe.analysis.paper_markdown import comparison_markdown
 from flockpipe.io import read_table, write_table
 from flockpipe.jobs import job
-from flockpipe.paper_markdown import comparison_markdown
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0]) as log:

@@ -3,8 +3,9 @@ Pareto front, the table of its points (Parquet and CSV) and its figure."""
 
 import pandas as pd
 
-import flockpipe.speedups  # noqa: F401  (registers the speedups table kind)
-from flockpipe import costmap, plots
+import flockpipe.analysis.speedups  # noqa: F401  (registers the speedups table kind)
+from flockpipe.analysis import costmap
+from flockpipe.analysis.figures import common, hierarchy
 from flockpipe.io import read_checked, read_table, write_table
 from flockpipe.jobs import job
 from flockpipe.provenance import shared_params
@@ -31,5 +32,5 @@ with job(sm.log[0]) as log:
         sources=[*map(str, sm.input.runs), str(sm.input.speedups)],
     )
     points.to_csv(sm.output.csv, index=False)
-    plots.save(plots.figure_cost_accuracy(points), sm.output.png[: -len(".png")])
+    common.save(hierarchy.figure_cost_accuracy(points), sm.output.png[: -len(".png")])
     log.info("%d points, %d on the front", len(points), int(points["on_front"].sum()))

@@ -1,8 +1,8 @@
 """Search the controller gains in a cheap model: the largest M_d under the cohesion constraint
 (differential evolution), every candidate written with its metrics."""
 
-from flockpipe import design
 from flockpipe.calibration.inputs import simulate_kwargs
+from flockpipe.design import optimise
 from flockpipe.io import write_table
 from flockpipe.jobs import job
 from flockpipe.rng import seed_sequence
@@ -17,7 +17,7 @@ with job(sm.log[0], sm.threads) as log:
         from flockpipe.calibration.motor import calibrated_scenario
 
         scen = calibrated_scenario(scen, sm.input.calibration, sm.output[0])
-    evaluate = design.evaluator(
+    evaluate = optimise.evaluator(
         model, scen, p.n, p.runs, p.seed, **simulate_kwargs(model, scen, p.n, {}, {})
     )
     default = {b["name"]: p.scenario["controller"][b["name"].split(".", 1)[1]] for b in p.bounds}
@@ -25,7 +25,7 @@ with job(sm.log[0], sm.threads) as log:
         seed_sequence(p.seed, "design-optimiser", model, p.n, p.traj).generate_state(1)[0]
     )
     log.info("optimise %s N=%d %s runs=%d bounds=%s", model, p.n, p.traj, p.runs, p.bounds)
-    table = design.search(
+    table = optimise.search(
         evaluate, p.bounds, default, p.min_one_group, p.popsize, p.maxiter, de_seed
     )
     meta = {"model": model, "n": p.n, "traj": p.traj, "seed": p.seed, "runs": p.runs}

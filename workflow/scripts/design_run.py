@@ -1,8 +1,8 @@
 """Run one model at one setting of the design study (or of the optimiser's check): per run,
 eq. 5 means and cohesion, and the CPU seconds of the simulation in the metadata."""
 
-from flockpipe import design
 from flockpipe.calibration.inputs import simulate_kwargs
+from flockpipe.design import optimise, study
 from flockpipe.io import read_checked, read_table, write_table
 from flockpipe.jobs import job
 from flockpipe.scenario import Scenario
@@ -24,13 +24,15 @@ with job(sm.log[0], sm.threads) as log:
     }
     change = dict(p.change)
     if sm.input.get("optimiser"):
-        change = design.chosen_gains(read_table(sm.input.optimiser, "design_optimiser"), "optimum")
+        change = optimise.chosen_gains(
+            read_table(sm.input.optimiser, "design_optimiser"), "optimum"
+        )
     options = dict(p.options)
     physics = options.pop("physics", {})
     kwargs = {**simulate_kwargs(model, base, p.n, options, tables), **physics}
-    scen = design.with_change(base, change)
+    scen = study.with_change(base, change)
     log.info("design %s N=%d %s runs=%d change=%s", model, p.n, p.traj, p.runs, change)
-    table, cpu_s = design.run_setting(model, scen, p.n, p.runs, p.seed, **kwargs)
+    table, cpu_s = study.run_setting(model, scen, p.n, p.runs, p.seed, **kwargs)
     table.insert(0, "setting", p.setting)
     table.insert(0, "model", model)
     meta = {"model": model, "n": p.n, "traj": p.traj, "seed": p.seed, "runs": p.runs}

@@ -2,8 +2,8 @@
 
 import pandas as pd
 
-import flockpipe.stats  # noqa: F401  (registers the comparison table kind)
-from flockpipe import plots
+import flockpipe.analysis.stats  # noqa: F401  (registers the comparison table kind)
+from flockpipe.analysis.figures import common, flock
 from flockpipe.io import read_table
 from flockpipe.jobs import job
 
@@ -11,5 +11,5 @@ sm = snakemake  # noqa: F821
 with job(sm.log[0]):
     per_run = pd.concat([read_table(f, "summary") for f in sm.input.runs], ignore_index=True)
     tests = read_table(sm.input.tests, "comparison")
-    fig = plots.figure_kinematics(plots.select_runs(per_run, sm.params.traj, k=sm.params.k), tests)
-    plots.save(fig, sm.output.png[: -len(".png")])
+    fig = flock.figure_kinematics(common.select_runs(per_run, sm.params.traj, k=sm.params.k), tests)
+    common.save(fig, sm.output.png[: -len(".png")])

@@ -5,10 +5,15 @@ from pathlib import Path
 
 import pandas as pd
 
+from flockpipe.analysis.figures.common import save
+from flockpipe.analysis.figures.mmc import (
+    figure_meanfield,
+    figure_mmc_geometric,
+    figure_mmc_recorded,
+)
 from flockpipe.io import read_metadata, read_table
 from flockpipe.jobs import job
 from flockpipe.metrics import time_mean
-from flockpipe.plots import fig07_mmc_recorded, fig08_mmc_geometric, meanfield_figure, save
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0]):
@@ -27,10 +32,10 @@ with job(sm.log[0]):
             curve.insert(0, "model", meta["model"])
             curves.append(curve)
     per_run = pd.concat(frames, ignore_index=True)
-    save(fig07_mmc_recorded(per_run), Path(sm.output.fig07).with_suffix(""))
-    save(fig08_mmc_geometric(per_run), Path(sm.output.fig08).with_suffix(""))
+    save(figure_mmc_recorded(per_run), Path(sm.output.fig07).with_suffix(""))
+    save(figure_mmc_geometric(per_run), Path(sm.output.fig08).with_suffix(""))
     save(
-        meanfield_figure(per_run, pd.concat(curves), p.curve_n, p.k_start),
+        figure_meanfield(per_run, pd.concat(curves), p.curve_n, p.k_start),
         Path(sm.output.meanfield).with_suffix(""),
     )
     means = per_run.groupby(["model", "n"])["md"].mean().unstack("model")

@@ -2,7 +2,7 @@
 
 import pandas as pd
 
-from flockpipe import plots
+from flockpipe.analysis.figures import common
 from flockpipe.io import read_table
 from flockpipe.jobs import job
 
@@ -11,10 +11,10 @@ with job(sm.log[0]):
     p = sm.params
     per_run = pd.concat([read_table(f, "summary") for f in sm.input], ignore_index=True)
     if p.x == "k":
-        data = plots.select_runs(per_run, p.traj, k=None, n=p.n)
+        data = common.select_runs(per_run, p.traj, k=None, n=p.n)
         title = f"N = {p.n}, figure eight"
     else:
-        data = plots.select_runs(per_run, p.traj, k=p.k)
+        data = common.select_runs(per_run, p.traj, k=p.k)
         title = f"k = {p.k}, figure eight"
-    fig = plots.models_figure(data, p.metric, p.models, title=f"Figure {p.number}: {title}", x=p.x)
-    plots.save(fig, sm.output.png[: -len(".png")])
+    fig = common.figure_models(data, p.metric, p.models, title=f"Figure {p.number}: {title}", x=p.x)
+    common.save(fig, sm.output.png[: -len(".png")])

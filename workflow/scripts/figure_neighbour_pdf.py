@@ -1,6 +1,6 @@
 """Figure 9A/B: body-frame neighbour PDF of one N and trajectory."""
 
-from flockpipe import plots
+from flockpipe.analysis.figures import common, mmr
 from flockpipe.calibration import neighbourhood  # noqa: F401  (registers the pdf, gmm kinds)
 from flockpipe.io import read_table
 from flockpipe.jobs import job
@@ -9,5 +9,5 @@ sm = snakemake  # noqa: F821
 with job(sm.log[0]):
     p = sm.params
     pdf = read_table(sm.input[0], "pdf")
-    fig = plots.figure_neighbour_pdf(pdf, sm.wildcards.traj, p.n, p.radius, title=p.title)
-    plots.save(fig, sm.output.png[: -len(".png")])
+    fig = mmr.figure_neighbour_pdf(pdf, sm.wildcards.traj, p.n, p.radius, title=p.title)
+    common.save(fig, sm.output.png[: -len(".png")])

@@ -3,17 +3,17 @@ every N, on one thread (JIT excluded, CPU seconds per run of every batch)."""
 
 import pandas as pd
 
+from flockpipe.analysis.speedups import kinematics_saving_interleaved, time_interleaved
 from flockpipe.calibration.inputs import model_inputs
 from flockpipe.io import write_table
 from flockpipe.jobs import job
 from flockpipe.models.loader import model_stages
-from flockpipe.scenario import Scenario
-from flockpipe.speedups import kinematics_saving_interleaved, time_interleaved
+from flockpipe.scenario import MAIN_CASE, Scenario
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0], threads=1) as log:
     p = sm.params
-    scen = Scenario.from_config(p.scenario, traj="eight")
+    scen = Scenario.from_config(p.scenario, traj=MAIN_CASE.traj)
     scen = scen.with_(n_steps=min(scen.n_steps, p.max_steps))
     tables = []
     for n in sorted({int(n) for calls in p.calls.values() for n in calls}):

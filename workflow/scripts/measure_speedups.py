@@ -3,17 +3,17 @@ repeat kept; the row reports the median speed-up and the range of the repeats.""
 
 import pandas as pd
 
+from flockpipe.analysis.speedups import SPEEDUP_COLUMNS, speedup_row, time_one_run
 from flockpipe.calibration.inputs import model_inputs
 from flockpipe.io import write_table
 from flockpipe.jobs import job
 from flockpipe.models.loader import model_stages
-from flockpipe.scenario import Scenario
-from flockpipe.speedups import SPEEDUP_COLUMNS, speedup_row, time_one_run
+from flockpipe.scenario import MAIN_CASE, Scenario
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0], threads=1) as log:
     model = sm.wildcards.model
-    scen = Scenario.from_config(sm.params.scenario, traj="eight")
+    scen = Scenario.from_config(sm.params.scenario, traj=MAIN_CASE.traj)
     scen = scen.with_(n_steps=min(scen.n_steps, sm.params.max_steps))
     stages = model_stages(model)
     rows = []

@@ -1,13 +1,13 @@
-"""Split time (flockpipe.split_time): per spatial model and N, the fraction of steps after
+"""Split time (flockpipe.analysis.split_time): per spatial model and N, the fraction of steps after
 k_start at which the flock is split, and the eq. 5 means over every step against those over the
 one-group steps, from the per-run summaries."""
 
 import pandas as pd
 
+from flockpipe.analysis.split_time import N_RESAMPLES, split_table
 from flockpipe.io import read_metadata, read_table, write_table
 from flockpipe.jobs import job
 from flockpipe.provenance import shared_params
-from flockpipe.split_time import N_RESAMPLES, split_table
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0]):

@@ -2,7 +2,7 @@
 
 import pandas as pd
 
-from flockpipe import stats
+from flockpipe.analysis import stats
 from flockpipe.io import read_checked, write_table
 from flockpipe.jobs import job
 

@@ -4,15 +4,17 @@ from pathlib import Path
 
 import pandas as pd
 
-import flockpipe.paper_compare  # noqa: F401  (registers the paper_* table kinds)
-import flockpipe.speedups  # noqa: F401  (registers the speedups table kind)
-import flockpipe.stats  # noqa: F401  (registers the comparison table kind)
-from flockpipe.causes import claim_causes, conclusions_markdown
-from flockpipe.costmap import summary_section
+import flockpipe.analysis.paper_compare  # noqa: F401  (registers the paper_* table kinds)
+import flockpipe.analysis.speedups  # noqa: F401  (registers the speedups table kind)
+import flockpipe.analysis.stats  # noqa: F401  (registers the comparison table kind)
+from flockpipe.analysis.causes import claim_causes, conclusions_markdown
+from flockpipe.analysis.costmap import summary_section
+from flockpipe.analysis.markdown import nested
+from flockpipe.analysis.split_time import split_markdown
+from flockpipe.analysis.summary.document import build_summary
+from flockpipe.analysis.summary.inputs import Inputs
 from flockpipe.io import read_table
 from flockpipe.jobs import job
-from flockpipe.split_time import split_markdown
-from flockpipe.summary import Inputs, build_summary, nested
 
 sm = snakemake  # noqa: F821
 

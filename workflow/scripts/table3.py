@@ -3,11 +3,11 @@ the median over repeated runs with the range of the repeats."""
 
 import pandas as pd
 
+from flockpipe.analysis.markdown import markdown_table
+from flockpipe.analysis.speedups import SPEEDUP_COLUMNS, speedup_table, spread_cells
 from flockpipe.io import read_table, write_table
 from flockpipe.jobs import job
 from flockpipe.registry import label
-from flockpipe.speedups import SPEEDUP_COLUMNS, speedup_table, spread_cells
-from flockpipe.summary import markdown_table
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0]):

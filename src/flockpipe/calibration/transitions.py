@@ -19,6 +19,7 @@ import pyarrow as pa
 
 from flockpipe.geometry import n_neighbours
 from flockpipe.io import register_schema
+from flockpipe.scenario import MAIN_CASE
 
 ZONES = ("R", "F", "A")
 TRANSITIONS = ("R-F", "F-R", "F-A", "A-F")
@@ -216,7 +217,7 @@ def record_transitions(
     R_S: float,
     k_start: int,
     dt: float,
-    traj: str = "eight",
+    traj: str = MAIN_CASE.traj,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(Table 1 column, its counts per run) of one N and trajectory, counted once.
 
@@ -275,7 +276,9 @@ def fit_transitions(*args, **kwargs) -> pd.DataFrame:
     return record_transitions(*args, **kwargs)[0]
 
 
-def recorded_probabilities(table: pd.DataFrame, n_robots: int, traj: str = "eight") -> np.ndarray:
+def recorded_probabilities(
+    table: pd.DataFrame, n_robots: int, traj: str = MAIN_CASE.traj
+) -> np.ndarray:
     """(p_R-F, p_F-R, p_F-A, p_A-F) at N = n_robots on trajectory ``traj``, from a Table 1."""
     sub = table[(table["n"] == n_robots) & (table["traj"] == traj)]
     if sub.empty:
@@ -287,7 +290,9 @@ def recorded_probabilities(table: pd.DataFrame, n_robots: int, traj: str = "eigh
     return np.array([lookup[tuple(t.split("-"))] for t in TRANSITIONS], dtype=np.float64)
 
 
-def population_occupancy(table: pd.DataFrame, n_robots: int, traj: str = "eight") -> np.ndarray:
+def population_occupancy(
+    table: pd.DataFrame, n_robots: int, traj: str = MAIN_CASE.traj
+) -> np.ndarray:
     """(N_R, N_F, N_A): the uM-A population's mean zone counts at N = n_robots on ``traj``,
     from a Table 1 (column ``occupancy``, the same in every row of a source zone)."""
     sub = table[(table["n"] == n_robots) & (table["traj"] == traj)]
@@ -295,7 +300,7 @@ def population_occupancy(table: pd.DataFrame, n_robots: int, traj: str = "eight"
     return per_zone.reindex(list(ZONES)).to_numpy(dtype=np.float64)
 
 
-def table1(table: pd.DataFrame, traj: str = "eight") -> pd.DataFrame:
+def table1(table: pd.DataFrame, traj: str = MAIN_CASE.traj) -> pd.DataFrame:
     """Table 1 layout, columns N: rows p_R-F, p_F-R, p_F-A, p_A-F, their counts, V, N_ngb, and per
     zone the population's mean count in uM-A beside the chains' stationary mean count."""
     out = {}

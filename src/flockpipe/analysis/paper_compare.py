@@ -10,9 +10,9 @@ Intervals are percentile bootstraps over runs (:func:`bootstrap_runs`: ``scipy.s
 of each N are resampled independently, and Table 1's p of a resample are its pooled counts over
 its pooled exposures (the ``transition_runs`` table, per run), as Table 1 itself is.
 
-Every function returns a DataFrame (:mod:`flockpipe.paper_markdown` renders them). A claims-ready
-result is (point, lo, hi, threshold) per row: :func:`interval_side` says whether the interval
-lies above the threshold, below it or straddles it (undecided at these runs).
+Every function returns a DataFrame (:mod:`flockpipe.analysis.paper_markdown` renders them). A
+claims-ready result is (point, lo, hi, threshold) per row: :func:`interval_side` says whether the
+interval lies above the threshold, below it or straddles it (undecided at these runs).
 """
 
 from __future__ import annotations
@@ -31,6 +31,7 @@ from flockpipe.calibration.transitions import TRANSITIONS
 from flockpipe.io import register_schema
 from flockpipe.paper_numbers import KINEMATICS_P, TABLE1, TABLE2, TABLE3, TABLE3_APPROXIMATE
 from flockpipe.registry import MODELS, label
+from flockpipe.scenario import MAIN_CASE
 
 CONFIDENCE = 0.95
 """Level of every percentile interval."""
@@ -170,7 +171,7 @@ class RunCounts:
     (R, 4) neighbour-steps of run r from X to Y and starting in X, for the transitions X-Y of
     :data:`TRANSITIONS` (from a ``transition_runs`` table)."""
 
-    def __init__(self, runs: pd.DataFrame, traj: str = "eight"):
+    def __init__(self, runs: pd.DataFrame, traj: str = MAIN_CASE.traj):
         sub = runs[runs["traj"] == traj]
         if sub.empty:
             raise ValueError(f"no transition counts per run on trajectory {traj!r}")
@@ -217,7 +218,7 @@ def table1_comparison(
     runs: pd.DataFrame,
     n_resamples: int,
     seed: int,
-    traj: str = "eight",
+    traj: str = MAIN_CASE.traj,
     paper: Mapping[str, Mapping[int, float]] = TABLE1.values,
 ) -> pd.DataFrame:
     """Table 1 cell by cell: our p_X-Y at each N the paper has, the paper's, and ours / paper's
@@ -329,7 +330,7 @@ def table1_trends(
     n_resamples: int,
     seed: int,
     alpha: float,
-    traj: str = "eight",
+    traj: str = MAIN_CASE.traj,
     paper: Mapping[str, Mapping[int, float]] = TABLE1.values,
     factor: float = SLOPE_FACTOR,
 ) -> pd.DataFrame:

@@ -24,10 +24,11 @@ import pandas as pd
 import pyarrow as pa
 from scipy.stats import bootstrap
 
+from flockpipe.analysis.markdown import markdown_table
+from flockpipe.analysis.metric_names import METRICS
 from flockpipe.io import register_schema
 from flockpipe.rng import seed_sequence
 
-METRICS = ("mc", "md")
 # Resamples of every bootstrap interval, its confidence level and the default seed of its rng.
 N_RESAMPLES = 9999
 CONFIDENCE = 0.95
@@ -133,8 +134,6 @@ def differing(table: pd.DataFrame) -> list[tuple[str, int, str]]:
 def split_markdown(table: pd.DataFrame) -> str:
     """The "Split time" section of the summary (Markdown): the table and one sentence saying
     whether the one-group means differ from the all-step means beyond their interval."""
-    from flockpipe.summary import markdown_table  # summary may call this module
-
     if table.empty:
         return "## Split time\n\nNo spatial model's runs at this trajectory and k.\n"
     pct = f"{100 * CONFIDENCE:.0f} %"

@@ -1,52 +1,25 @@
-"""Design with the models: a controller parameter study through the model hierarchy, how far
-each cheaper model agrees with the ground truth, and an optimiser of the gains in a cheap model
-checked in the ground truth (docs/design-study.md).
-
-The paper gives its models a purpose, to "design individual robotic nodes so that the desired
-system behavior is produced and the resulting performance optimized", and names the next step,
-to "apply them in order to optimize the underlying robot controllers". This module asks which
-model would have picked the same controller as sub-uM, and at what cost:
-
-- a *setting* is the config's scenario with one controller parameter changed, e.g.
-  ``{"controller.k_u": 0.4}``, or the config's own (:data:`BASE`, no change);
-- :func:`run_setting` runs one model at one setting: per run, the eq. 5 means of M_c and M_d
-  and the cohesion of the flock (connected groups at the first and the last step, the
-  centroid's distance to p_ref), and the CPU seconds of the simulation;
-- :func:`response` summarises the runs per model and setting, :func:`agreement` compares each
-  cheaper model's responses with sub-uM's (Spearman rank correlation, best setting, cost),
-  :func:`judged_agreement` adds their bootstrap intervals over runs and verdicts
-  (:mod:`flockpipe.design_intervals`);
-- :func:`search` maximises M_d under the cohesion constraint with SciPy's differential
-  evolution, :func:`check` compares in sub-uM the best setting it found with the config's, and
-  :func:`holds` judges it (the one-group fraction by its Wilson interval: holds, does not hold,
-  or undecided at these runs).
-
-The design score is M_d (eq. 4, the fraction of the k nearest neighbours within D +- eps,
-higher is better), the quantity the gain sweep maximised (docs/gain-sweep.md); a setting is
-*cohesive* in a model when at least ``min_one_group`` of its runs are one connected group at
-the last step (robots linked within the sensing range), the sweep's first criterion.
-"""
+"""The design study's settings, its runs through the models, the responses per setting and how
+far each cheaper model agrees with the ground truth (docs/design-study.md)."""
 
 from __future__ import annotations
 
 import time
 import warnings
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 import pandas as pd
 import pyarrow as pa
 
-from flockpipe import design_intervals as intervals
+from flockpipe.design import intervals
 from flockpipe.gain_sweep import centroid_error, groups_at
 from flockpipe.io import register_schema, traj_array
 from flockpipe.metrics import time_mean
 from flockpipe.models.loader import model_function
-from flockpipe.registry import MODELS, SPATIAL, label
+from flockpipe.registry import MODELS, SPATIAL
 from flockpipe.registry import model as model_record
 from flockpipe.scenario import Scenario
-from flockpipe.stats import mann_whitney
 
 GROUND_TRUTH: str = next(m.name for m in MODELS.values() if m.reference is None)
 """The model every other is judged against: sub-uM (full physics)."""
@@ -100,19 +73,6 @@ runs that are one group at the last step and their fraction (NaN for uM-R), mean
 centroid error, and the CPU seconds of the model's simulation at that setting."""
 register_schema("design_response", RESPONSE_COLUMNS)
 
-EVALUATION_COLUMNS = {
-    "evaluation": pa.int32(),
-    "mc": pa.float64(),
-    "md": pa.float64(),
-    "one_group_fraction": pa.float64(),
-    "centroid_error": pa.float64(),
-    "feasible": pa.bool_(),
-    "chosen": pa.bool_(),
-    "default": pa.bool_(),
-}
-"""One row per candidate the optimiser ran (in order, the config's setting first), with one
-more float64 column per gain searched, named as its config key (``controller.k_u``)."""
-register_schema("design_optimiser", EVALUATION_COLUMNS)
 
 AGREEMENT_COLUMNS = (
     "model", "scope", "settings", "spearman_md", "spearman_mc", "best", "best_ref",
@@ -399,7 +359,7 @@ def agreement(
       included, is mostly noise.
 
     How sure the rank correlation and the best setting are at these runs is
-    :func:`flockpipe.design_intervals.bootstrap_agreement`'s (:func:`judged_agreement`).
+    :func:`flockpipe.design.intervals.bootstrap_agreement`'s (:func:`judged_agreement`).
     """
     rows = []
     for model, scope, own, ref in agreement_pairs(response_table, reference):
@@ -436,7 +396,7 @@ def judged_agreement(
     reference: str = GROUND_TRUTH,
 ) -> pd.DataFrame:
     """:func:`agreement` with, per row, the bootstrap intervals and verdicts of
-    :func:`flockpipe.design_intervals.bootstrap_agreement` on ``study``'s runs
+    :func:`flockpipe.design.intervals.bootstrap_agreement` on ``study``'s runs
     (:data:`JUDGED_AGREEMENT_COLUMNS`)."""
     table = agreement(response_table, min_one_group, reference)
     scopes = agreement_scopes(response_table, reference)
@@ -444,283 +404,3 @@ def judged_agreement(
         study, scopes, min_one_group, resamples, alpha, seed, reference
     )
     return table.merge(judged, on=["model", "scope"], how="left")[list(JUDGED_AGREEMENT_COLUMNS)]
-
-
-# --- the optimiser and its check in the ground truth ---------------------------------------------
-
-Evaluate = Callable[[dict[str, float]], dict[str, float]]
-
-
-def evaluator(
-    model: str, scenario: Scenario, n_robots: int, runs: int, seed: int, **options: Any
-) -> Evaluate:
-    """The function the optimiser calls: {gain: value} -> the means over ``runs`` runs of
-    ``model`` at that setting of M_c, M_d, the fraction of runs one group at the last step and
-    the centroid error."""
-
-    def evaluate(gains: dict[str, float]) -> dict[str, float]:
-        table, _ = run_setting(model, with_change(scenario, gains), n_robots, runs, seed, **options)
-        return {
-            "mc": float(table["mc"].mean()),
-            "md": float(table["md"].mean()),
-            "one_group_fraction": float((table["groups"] == 1).mean()),
-            "centroid_error": float(table["centroid_error"].mean()),
-        }
-
-    return evaluate
-
-
-def search(
-    evaluate: Evaluate,
-    bounds: Sequence[Mapping[str, Any]],
-    default: Mapping[str, float],
-    min_one_group: float,
-    popsize: int,
-    maxiter: int,
-    seed: int,
-) -> pd.DataFrame:
-    """Maximise M_d over the gains of ``bounds`` (``[{name, low, high}]``) subject to the
-    cohesion constraint (one-group fraction >= ``min_one_group``), by SciPy's differential
-    evolution from ``seed``: :data:`EVALUATION_COLUMNS` with one column per gain.
-
-    The config's setting (``default``, {name: value}) is the first candidate (``x0``), so the
-    chosen setting is never worse in the optimised model than the config's when that is
-    feasible. Each distinct candidate is simulated once (the objective and the constraint share
-    it). ``chosen`` marks the feasible candidate of largest M_d (the first of equals); when none
-    is feasible, the one closest to feasibility (largest one-group fraction, then M_d). No
-    polishing step: the objective, a mean over runs from common start poses, is piecewise
-    constant in the cohesion count and has no useful gradient.
-    """
-    from scipy.optimize import NonlinearConstraint, differential_evolution
-
-    names = [b["name"] for b in bounds]
-    limits = [(float(b["low"]), float(b["high"])) for b in bounds]
-    seen: dict[tuple[float, ...], dict[str, float]] = {}
-
-    def point(x: Sequence[float]) -> dict[str, float]:
-        key = tuple(float(v) for v in x)
-        if key not in seen:
-            seen[key] = evaluate(dict(zip(names, key, strict=True)))
-        return seen[key]
-
-    x0 = [float(default[name]) for name in names]
-    point(x0)
-    differential_evolution(
-        lambda x: -point(x)["md"],
-        limits,
-        constraints=NonlinearConstraint(lambda x: point(x)["one_group_fraction"], min_one_group, 1),
-        x0=x0,
-        popsize=popsize,
-        maxiter=maxiter,
-        polish=False,
-        seed=seed,
-    )
-    table = pd.DataFrame(
-        [{**dict(zip(names, key, strict=True)), **value} for key, value in seen.items()]
-    )
-    table.insert(0, "evaluation", np.arange(len(table), dtype=np.int32))
-    table["feasible"] = table["one_group_fraction"] >= min_one_group - 1e-12
-    table["default"] = table["evaluation"] == 0
-    if table["feasible"].any():
-        chosen = table.loc[table["feasible"], "md"].idxmax()
-    else:
-        chosen = table.sort_values(["one_group_fraction", "md"], ascending=False).index[0]
-    table["chosen"] = table.index == chosen
-    return table[[*EVALUATION_COLUMNS, *names]]
-
-
-def chosen_gains(evaluations: pd.DataFrame, which: str) -> dict[str, float]:
-    """{gain: value} of the optimiser's ``"optimum"`` (its chosen candidate) or ``"default"``
-    (the config's setting) from :func:`search`'s table."""
-    column = {"optimum": "chosen", "default": "default"}[which]
-    row = evaluations[evaluations[column]].iloc[0]
-    gains = [c for c in evaluations.columns if c.startswith("controller.")]
-    return {g: float(row[g]) for g in gains}
-
-
-CHECK_COLUMNS = (
-    "metric", "runs", "default_mean", "default_std", "optimum_mean", "optimum_std",
-    "difference", "predicted_difference", "u", "p", "optimum_low", "optimum_high",
-)  # fmt: skip
-"""Columns of :func:`check`'s table (results/design/check.csv)."""
-CHECK_METRICS = ("mc", "md", "centroid_error", "one_group")
-"""The rows of :func:`check`'s table: M_c [m], M_d, the centroid's mean distance to p_ref [m]
-(the tracking the optimiser does not score) and the one-group indicator."""
-
-
-def check(
-    default: pd.DataFrame,
-    optimum: pd.DataFrame,
-    predicted: Mapping[str, float],
-    confidence: float = 0.95,
-) -> pd.DataFrame:
-    """The optimiser's setting against the config's in the ground truth: per metric of
-    :data:`CHECK_METRICS` (``one_group`` is 1 for a run that is one group at the last step),
-    the means and standard deviations over runs, ``difference`` (optimum - default), the
-    optimised model's ``predicted_difference``, and the two-sided Mann-Whitney U test of the
-    two sets of runs (:func:`flockpipe.stats.mann_whitney`); on the ``one_group`` row,
-    ``optimum_low`` and ``optimum_high``, the Wilson interval at ``confidence`` of the optimum's
-    one-group fraction (:func:`flockpipe.design_intervals.cohesion_interval`). ``default`` and
-    ``optimum``: run tables (:data:`RUN_COLUMNS`)."""
-    rows = []
-    for metric in CHECK_METRICS:
-        if metric == "one_group":
-            a = (default["groups"] == 1).astype(float).to_numpy()
-            b = (optimum["groups"] == 1).astype(float).to_numpy()
-            low, high = intervals.cohesion_interval(int(b.sum()), b.size, confidence)
-        else:
-            a, b = default[metric].to_numpy(float), optimum[metric].to_numpy(float)
-            low = high = float("nan")
-        u, p = mann_whitney(b, a)
-        rows.append(
-            {
-                "metric": metric,
-                "runs": min(a.size, b.size),
-                "default_mean": float(a.mean()),
-                "default_std": float(a.std(ddof=1)) if a.size > 1 else float("nan"),
-                "optimum_mean": float(b.mean()),
-                "optimum_std": float(b.std(ddof=1)) if b.size > 1 else float("nan"),
-                "difference": float(b.mean() - a.mean()),
-                "predicted_difference": float(predicted.get(metric, float("nan"))),
-                "u": u,
-                "p": p,
-                "optimum_low": low,
-                "optimum_high": high,
-            }
-        )
-    return pd.DataFrame(rows, columns=list(CHECK_COLUMNS))
-
-
-def predicted_differences(evaluations: pd.DataFrame) -> dict[str, float]:
-    """Optimum - default of M_c, M_d, the centroid error and the one-group fraction in the
-    optimised model."""
-    best = evaluations[evaluations["chosen"]].iloc[0]
-    base = evaluations[evaluations["default"]].iloc[0]
-    return {
-        "mc": float(best["mc"] - base["mc"]),
-        "md": float(best["md"] - base["md"]),
-        "centroid_error": float(best["centroid_error"] - base["centroid_error"]),
-        "one_group": float(best["one_group_fraction"] - base["one_group_fraction"]),
-    }
-
-
-HOLDS, DOES_NOT_HOLD = "holds", "does not hold"
-"""Verdicts of :func:`holds` besides :data:`flockpipe.design_intervals.UNDECIDED`."""
-
-
-def holds(check_table: pd.DataFrame, alpha: float, min_one_group: float) -> tuple[str, str]:
-    """Does the design found in the cheap model hold in the ground truth? (verdict, the reason
-    in words, the tracking cost included).
-
-    :data:`HOLDS` when, in sub-uM, the optimum's M_d is larger than the default's with p <
-    ``alpha`` and the optimum is cohesive: the Wilson interval of its one-group fraction
-    (``optimum_low``, ``optimum_high`` of :func:`check`) lies at or above ``min_one_group``.
-    :data:`DOES_NOT_HOLD` when M_d is not larger at p < alpha, or the interval lies below
-    ``min_one_group``; :data:`~flockpipe.design_intervals.UNDECIDED` when M_d is larger but
-    the interval straddles ``min_one_group`` (too few runs to tell whether the flock holds
-    together often enough)."""
-    rows = check_table.set_index("metric")
-    md, cohesion = rows.loc["md"], rows.loc["one_group"]
-    better = md["difference"] > 0 and md["p"] < alpha
-    together = intervals.interval_verdict(
-        cohesion["optimum_low"], cohesion["optimum_high"], min_one_group,
-        intervals.COHESIVE, intervals.NOT_COHESIVE,
-    )  # fmt: skip
-    one_group = round(cohesion["optimum_mean"] * cohesion["runs"])
-    groups = (
-        f"one group in {one_group:.0f} of {cohesion['runs']:.0f} runs (Wilson interval "
-        f"{cohesion['optimum_low']:.2f} to {cohesion['optimum_high']:.2f}, threshold "
-        f"{min_one_group:g}: {together})"
-    )
-    gain = f"M_d {md['difference']:+.3g} over the default (p = {md['p']:.3g}, alpha = {alpha:g})"
-    costs = [
-        f"{name} {rows.loc[metric, 'default_mean']:.3g} -> {rows.loc[metric, 'optimum_mean']:.3g}"
-        f" ({rows.loc[metric, 'difference']:+.3g}{unit}, p = {rows.loc[metric, 'p']:.2g})"
-        for metric, name, unit in (("centroid_error", "centroid error", " m"), ("mc", "M_c", " m"))
-        if metric in rows.index and np.isfinite(rows.loc[metric, "default_mean"])
-    ]
-    why = f"{gain}; {groups}" + (f"; tracking: {', '.join(costs)}" if costs else "")
-    if not better or together == intervals.NOT_COHESIVE:
-        return DOES_NOT_HOLD, why
-    if together == intervals.UNDECIDED:
-        return intervals.UNDECIDED, why
-    return HOLDS, why
-
-
-# --- the summary section -------------------------------------------------------------------------
-
-
-def _describe(tag: str) -> str:
-    """A best-setting tag as printed: the empty tag (no cohesive setting) in words."""
-    return tag or "none cohesive"
-
-
-def summary_section(
-    agreement_table: pd.DataFrame,
-    check_table: pd.DataFrame,
-    evaluations: pd.DataFrame,
-    context: Mapping[str, Any],
-) -> str:
-    """The Markdown section "Design with the models" (results/design/summary.md): what was
-    studied, the agreement table, the optimiser's result and its check in sub-uM.
-
-    ``context``: n_robots, trajectory, k, alpha, min_one_group, optimiser_model, check_model,
-    runs (a text: the runs of each model), resamples (of the bootstrap intervals)."""
-    from flockpipe.summary import markdown_table
-
-    c = context
-    out = ["## Design with the models (target `design`, not part of `all`)\n"]
-    out.append(
-        f"Each parameter varied alone at N = {c['n_robots']} on the {c['trajectory']} "
-        f"trajectory ({c['runs']}); design score: M_d (k = {c['k']}, eq. 5 mean over runs); a "
-        f"setting is cohesive when at least {c['min_one_group']:.0%} of its runs are one group "
-        "at the last step. Spearman: rank correlation of a model's mean score per setting with "
-        "sub-uM's; best: the cohesive setting of largest M_d; range_se, ref_range_se: the "
-        "spread of the model's and of sub-uM's scores in units of their standard error. "
-        f"Intervals: percentile bootstrap over runs ({c['resamples']} resamples, each model's "
-        f"runs drawn with replacement, the same draw at all its settings), at "
-        f"{1 - c['alpha']:.0%}; ranking: rho's interval against rho_critical, the smallest rho "
-        f"a one-sided rank test at {c['alpha']:g} accepts for that many settings; "
-        "same_best_fraction: the resamples in which both choose the same setting "
-        f"(same at {1 - c['alpha']:.0%} or more, different at {c['alpha']:.0%} or less); "
-        f'"{intervals.UNDECIDED}" where the interval straddles the threshold '
-        "(docs/design-study.md).\n"
-    )
-    view = agreement_table.assign(
-        model=agreement_table["model"].map(label),
-        best=agreement_table["best"].map(_describe),
-        best_ref=agreement_table["best_ref"].map(_describe),
-    )
-    out.append(markdown_table(view))
-    gains = [col for col in evaluations.columns if col.startswith("controller.")]
-    best = evaluations[evaluations["chosen"]].iloc[0]
-    base = evaluations[evaluations["default"]].iloc[0]
-    feasible = int(evaluations["feasible"].sum())
-    setting = ", ".join(f"{g} = {best[g]:.4g}" for g in gains)
-    default = ", ".join(f"{g} = {base[g]:.4g}" for g in gains)
-    out.append(f"### Optimiser ({label(c['optimiser_model'])}, differential evolution)\n")
-    out.append(
-        f"{len(evaluations)} candidates, {feasible} cohesive. Chosen: {setting} (M_d "
-        f"{best['md']:.3f}, one group in {best['one_group_fraction']:.0%} of the runs, centroid "
-        f"{best['centroid_error']:.2f} m from p_ref) against the config's {default} (M_d "
-        f"{base['md']:.3f}, {base['one_group_fraction']:.0%}, {base['centroid_error']:.2f} m).\n"
-    )
-    verdict, why = holds(check_table, c["alpha"], c["min_one_group"])
-    out.append(f"### The optimum in {label(c['check_model'])} (Mann-Whitney U, two-sided)\n")
-    out.append(
-        "optimum_low, optimum_high: the Wilson interval, at "
-        f"{1 - c['alpha']:.0%}, of the optimum's fraction of runs one group at the last step.\n"
-    )
-    out.append(markdown_table(check_table))
-    cheap, truth = label(c["optimiser_model"]), label(c["check_model"])
-    if verdict == intervals.UNDECIDED:
-        headline = f"Whether the design found in {cheap} holds in {truth} is {verdict}"
-    else:
-        headline = f"The design found in {cheap} {verdict} in {truth}"
-    out.append(f"**{headline}**: {why}.\n")
-    return "\n".join(out)
-
-
-def runs_text(runs: Mapping[str, int]) -> str:
-    """'sub-uM 20 runs, uM-A 20 runs, ...' of {model: runs}."""
-    return ", ".join(f"{label(m)} {r} runs" for m, r in runs.items())

@@ -27,6 +27,7 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
+from flockpipe.analysis.uncertainty import percentile_bootstrap
 from flockpipe.rng import seed_sequence
 
 UNDECIDED = "undecided at these runs"
@@ -125,7 +126,7 @@ def cohesion_verdict(one_group: int, runs: int, min_one_group: float, confidence
 def run_matrices(
     study: pd.DataFrame, model: str, settings: Sequence[str]
 ) -> tuple[np.ndarray, np.ndarray | None]:
-    """A model's runs at ``settings`` of :func:`flockpipe.design.study_table`'s table: M_d
+    """A model's runs at ``settings`` of :func:`flockpipe.design.study.study_table`'s table: M_d
     (settings, runs) and whether each run is one group at the last step (settings, runs; None
     for a model without cohesion, uM-R). Run r is the same column at every setting: every
     setting starts run r from the same placement."""
@@ -180,7 +181,7 @@ def resampled_agreement(
     reference's independently (``scipy.stats.bootstrap``, unpaired samples of run indices). A
     resample in which either model's means are all equal has no rho (a model with few runs of
     discrete scores, uM-R at test size): the interval is then the percentiles of the others."""
-    from scipy.stats import DegenerateDataWarning, bootstrap
+    from scipy.stats import DegenerateDataWarning
 
     (md_a, one_a), (md_b, one_b) = own, ref
 
@@ -196,14 +197,12 @@ def resampled_agreement(
 
     with warnings.catch_warnings():  # resamples without a rho are handled below
         warnings.simplefilter("ignore", DegenerateDataWarning)
-        result = bootstrap(
+        result = percentile_bootstrap(
             (np.arange(md_a.shape[1]), np.arange(md_b.shape[1])),
             statistic,
-            n_resamples=resamples,
-            confidence_level=confidence,
-            method="percentile",
-            vectorized=True,
-            rng=np.random.default_rng(seed),
+            seed=seed,
+            resamples=resamples,
+            confidence=confidence,
         )
     rho = result.bootstrap_distribution[0]
     finite = rho[np.isfinite(rho)]
@@ -227,7 +226,7 @@ def bootstrap_agreement(
     reference: str,
 ) -> pd.DataFrame:
     """:data:`INTERVAL_COLUMNS` for each (model, scope, settings) of ``scopes`` (the rows of
-    the agreement table, :func:`flockpipe.design.agreement_scopes`), from ``study``'s runs:
+    the agreement table, :func:`flockpipe.design.study.agreement_scopes`), from ``study``'s runs:
 
     - ``spearman_md_low``, ``spearman_md_high``: the percentile interval, at 1 - ``alpha``, of
       Spearman's rho over ``resamples`` resamples (:func:`resampled_agreement`);

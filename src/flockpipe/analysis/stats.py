@@ -15,10 +15,10 @@ import pandas as pd
 import pyarrow as pa
 from scipy.stats import mannwhitneyu
 
+from flockpipe.analysis.metric_names import METRICS
 from flockpipe.io import register_schema
 from flockpipe.registry import references
-
-METRICS = ("mc", "md")
+from flockpipe.scenario import MAIN_CASE
 
 # Each model and the model it is calibrated against / compared with in the paper (Figs. 4, 5, 7-14).
 REFERENCES: dict[str, str] = references()
@@ -103,7 +103,7 @@ def compare(
     per_run: pd.DataFrame,
     model: str,
     reference: str,
-    metrics: Iterable[str] = METRICS,
+    metrics: Iterable[str] = tuple(METRICS),
 ) -> pd.DataFrame:
     """Error of ``model`` against ``reference`` per trajectory, N, k and metric, with its U test.
 
@@ -166,7 +166,9 @@ def model_errors(per_run: pd.DataFrame, references: Mapping[str, str] = REFERENC
     return pd.concat(frames, ignore_index=True)
 
 
-def kinematics_test(per_run: pd.DataFrame, traj: str = "eight", k: int = 3) -> pd.DataFrame:
+def kinematics_test(
+    per_run: pd.DataFrame, traj: str = MAIN_CASE.traj, k: int = MAIN_CASE.k
+) -> pd.DataFrame:
     """Section 3.2: uM-A with (``mma``) against without kinematics (``mma-nokin``), per N.
 
     ``error`` is nokin - kin; the paper reports the p-values of M_c (M_d is included as well).
@@ -176,7 +178,7 @@ def kinematics_test(per_run: pd.DataFrame, traj: str = "eight", k: int = 3) -> p
 
 
 def sensitivity(
-    errors: pd.DataFrame, n_robots: int, ks: Sequence[int], traj: str = "eight"
+    errors: pd.DataFrame, n_robots: int, ks: Sequence[int], traj: str = MAIN_CASE.traj
 ) -> pd.DataFrame:
     """Section 6: the model errors at one N for each k of the sensitivity analysis (Fig. 15)."""
     keep = (errors["n"] == n_robots) & (errors["k"].isin(list(ks))) & (errors["traj"] == traj)

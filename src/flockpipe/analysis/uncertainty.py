@@ -82,6 +82,28 @@ def _num(v: float) -> str:
     return "–" if not np.isfinite(v) else f"{v:.3g}"
 
 
+def percentile_bootstrap(
+    samples: Sequence[np.ndarray],
+    statistic: Callable,
+    *,
+    seed: int,
+    resamples: int,
+    confidence: float = CONFIDENCE,
+):
+    """SciPy's percentile bootstrap of a vectorised ``statistic(*samples, axis)``, each sample
+    resampled alone, from the generator of ``seed``: its ``BootstrapResult`` (the interval and
+    the bootstrap distribution)."""
+    return bootstrap(
+        samples,
+        statistic,
+        n_resamples=resamples,
+        vectorized=True,
+        method="percentile",
+        confidence_level=confidence,
+        rng=np.random.default_rng(seed),
+    )
+
+
 def bootstrap_interval(
     samples: Sequence[np.ndarray],
     statistic: Callable[..., np.ndarray],
@@ -105,14 +127,8 @@ def bootstrap_interval(
     point = float(statistic(*clean, axis=-1))
     if any(s.size < 2 for s in clean):
         return Interval(point, float("nan"), float("nan"))
-    res = bootstrap(
-        clean,
-        statistic,
-        n_resamples=resamples,
-        vectorized=True,
-        method="percentile",
-        confidence_level=confidence,
-        rng=np.random.default_rng(seed),
+    res = percentile_bootstrap(
+        clean, statistic, seed=seed, resamples=resamples, confidence=confidence
     )
     lo, hi = float(res.confidence_interval.low), float(res.confidence_interval.high)
     return Interval(point, lo, hi)
@@ -211,13 +227,10 @@ def all_of(decisions: Iterable[Decision]) -> Decision:
 
 
 def any_of(decisions: Iterable[Decision]) -> Decision:
-    """One test holds at least: True if one holds, else None if one is undecided, else False."""
-    ds = list(decisions)
-    if any(d is True for d in ds):
-        return True
-    if any(d is None for d in ds):
-        return None
-    return False
+    """One test holds at least: True if one holds, else None if one is undecided, else False
+    (the negation of :func:`all_of` of the negated decisions)."""
+    none_holds = all_of(None if d is None else not d for d in decisions)
+    return None if none_holds is None else not none_holds
 
 
 def most(decisions: Iterable[Decision]) -> Decision:

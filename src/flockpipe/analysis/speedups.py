@@ -21,10 +21,10 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 
+from flockpipe.analysis.uncertainty import bootstrap_interval
 from flockpipe.io import register_schema
 from flockpipe.registry import paper_speedups
 from flockpipe.scenario import Scenario
-from flockpipe.uncertainty import bootstrap_interval
 
 # Table 3 of the paper (paper_numbers.TABLE3) per registry model: speed-ups per N (Intel
 # i9-11900, one thread; sub-uM in Webots).
@@ -267,7 +267,7 @@ def _mean_saving(*samples, axis=-1):
 def _interval(samples: Sequence[np.ndarray], statistic, n_resamples, seed, confidence):
     """(point, lo, hi): ``statistic`` of ``samples`` and its percentile bootstrap interval,
     each sample resampled on its own (repeats are not paired); NaN bounds where a sample has
-    fewer than two repeats (:func:`flockpipe.uncertainty.bootstrap_interval`)."""
+    fewer than two repeats (:func:`flockpipe.analysis.uncertainty.bootstrap_interval`)."""
     iv = bootstrap_interval(
         samples, statistic, seed=seed, resamples=n_resamples, confidence=confidence
     )

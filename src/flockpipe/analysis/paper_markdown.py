@@ -1,14 +1,14 @@
-"""Markdown of the comparisons of :mod:`flockpipe.paper_compare`: each table under the paper's
-table and section, and all of them as one page (results/tables/paper_comparison.md)."""
+"""Markdown of the comparisons of :mod:`flockpipe.analysis.paper_compare`: each table under the
+paper's table and section, and all of them as one page (results/tables/paper_comparison.md)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
 
-from flockpipe.paper_compare import CONFIDENCE, SLOPE_FACTOR
+from flockpipe.analysis.markdown import markdown_table
+from flockpipe.analysis.paper_compare import CONFIDENCE, SLOPE_FACTOR
 from flockpipe.paper_numbers import KINEMATICS_P, TABLE1, TABLE2, TABLE3
-from flockpipe.summary import markdown_table
 
 
 def _interval(lo: float, hi: float) -> str:

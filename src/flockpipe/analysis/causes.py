@@ -58,7 +58,7 @@ def claim_causes(
             raise ValueError(
                 f"{WHY_DOC} has no section with a **Conclusion:** line titled "
                 + ", ".join(repr(t) for t in missing)
-                + f" (named for claim {claim!r} in flockpipe.causes.EXPLAINED_BY)"
+                + f" (named for claim {claim!r} in flockpipe.analysis.causes.EXPLAINED_BY)"
             )
         out[claim] = "; ".join(f"{found[t]} ({WHY_DOC}: {t})" for t in titles)
     return out

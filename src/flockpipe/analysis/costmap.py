@@ -6,8 +6,8 @@ module puts numbers on that trade-off. Each point is one model at one N and one 
 
 - **speed-up**: the pipeline's measured Table 3 value (``speedups.parquet``, column
   ``speedup`` = simulated 120 s / CPU seconds of one run on one thread, JIT excluded);
-- **error**: ``abs_error`` of :func:`flockpipe.stats.compare`, the same function that writes
-  ``stats/model_errors.parquet``: the absolute difference between the model's and the
+- **error**: ``abs_error`` of :func:`flockpipe.analysis.stats.compare`, the same function that
+  writes ``stats/model_errors.parquet``: the absolute difference between the model's and the
   reference's means over runs of the per-run eq. 5 time means (steps k >= k_start), at one
   trajectory and one metric k. In metres for M_c, a fraction for M_d.
 
@@ -29,15 +29,14 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 
+from flockpipe.analysis.markdown import markdown_table, span
+from flockpipe.analysis.metric_names import METRICS
+from flockpipe.analysis.stats import compare
 from flockpipe.io import register_schema
 from flockpipe.registry import MODELS, label, main_models
-from flockpipe.stats import compare
-from flockpipe.summary import markdown_table
 
 GROUND_TRUTH = next(m.name for m in MODELS.values() if m.reference is None)
 """The model every other is measured against (sub-µM)."""
-
-METRIC_NAMES = {"mc": "M_c", "md": "M_d"}
 
 COST_ACCURACY_COLUMNS: dict[str, pa.DataType] = {
     "model": pa.string(),
@@ -126,11 +125,6 @@ def _speed(v: float) -> str:
     return f"x{float(f'{v:.3g}'):,.0f}" if v >= 100 else f"x{v:.3g}"
 
 
-def _range(values: pd.Series, fmt) -> str:
-    lo, hi = fmt(float(values.min())), fmt(float(values.max()))
-    return lo if lo == hi else f"{lo} to {hi}"
-
-
 def _tally(counts: pd.Series, n_total: int) -> str:
     return ", ".join(f"{label(m)} at {c} of {n_total} N" for m, c in counts.items())
 
@@ -148,14 +142,14 @@ def trade_off(points: pd.DataFrame) -> list[str]:
     if spatial in speed and GROUND_TRUTH in speed:
         ratio = (speed[spatial] / speed[GROUND_TRUTH]).dropna()
         errs = ", ".join(
-            f"{_range(gt[(gt['model'] == spatial) & (gt['metric'] == m)]['error'], _err)} "
-            f"on {METRIC_NAMES[m]}"
-            for m in METRIC_NAMES
+            f"{span(gt[(gt['model'] == spatial) & (gt['metric'] == m)]['error'], _err)} "
+            f"on {METRICS[m].name}"
+            for m in METRICS
             if ((gt["model"] == spatial) & (gt["metric"] == m)).any()
         )
         if not ratio.empty:
             out.append(
-                f"{label(spatial)} runs {_range(ratio, _ratio)} faster than "
+                f"{label(spatial)} runs {span(ratio, _ratio_text)} faster than "
                 f"{label(GROUND_TRUTH)} over N = {', '.join(map(str, ratio.index))}, at an "
                 f"error of {errs}."
             )
@@ -166,7 +160,7 @@ def trade_off(points: pd.DataFrame) -> list[str]:
         fast = timed.loc[timed.groupby("n")["speedup"].idxmax(), "model"].value_counts()
         models = ", ".join(label(m) for m in three if m in set(rows["model"]))
         out.append(
-            f"On {METRIC_NAMES[metric]}, of {models}: the fastest is {_tally(fast, ns)}; "
+            f"On {METRICS[metric].name}, of {models}: the fastest is {_tally(fast, ns)}; "
             f"the most accurate against {label(GROUND_TRUTH)} is {_tally(best, ns)}."
         )
     out.extend(_cancelling(points))
@@ -200,7 +194,8 @@ def _err(v: float) -> str:
     return f"{v:.2g}"
 
 
-def _ratio(v: float) -> str:
+def _ratio_text(v: float) -> str:
+    """A ratio to 3 significant digits: '8.57x'."""
     return f"{v:.3g}x"
 
 
@@ -214,7 +209,7 @@ def front_table(points: pd.DataFrame) -> pd.DataFrame:
             f"{label(r.model)} ({_speed(r.speedup)}, {_err(r.error)})"
             for r in group.sort_values("speedup").itertuples()
         ]
-        rows.append((METRIC_NAMES[metric], label(ref), n, ", ".join(cells)))
+        rows.append((METRICS[metric].name, label(ref), n, ", ".join(cells)))
     return pd.DataFrame(rows, columns=["metric", "against", "N", "front: model (speed-up, error)"])
 
 
