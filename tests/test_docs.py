@@ -131,7 +131,7 @@ def doc_table_rows(path: Path, first_cell: str) -> dict[str, list[str]]:
 
 def test_docs_conclusions_quote_the_claims_the_summary_judges():
     """docs/conclusions.md lists every claim of claims.claims() (and every result beyond the
-    paper) with the section and the sentences that summary.py quotes."""
+    paper) with the section and the sentences that the summary quotes."""
     from flockpipe.analysis.summary import claims as summary_claims
 
     def quoted(claim) -> str:

@@ -15,8 +15,7 @@ FLOOR = [
     "metrics", "io", "provenance", "scenario", "registry", "jobs",
 ]  # fmt: skip
 ABOVE = tuple(
-    f"flockpipe.{m}"
-    for m in ("models", "calibration", "analysis", "design", "cli", "gain_sweep")
+    f"flockpipe.{m}" for m in ("models", "calibration", "analysis", "design", "cli", "gain_sweep")
 )
 
 

@@ -32,8 +32,6 @@ from flockpipe.registry import label
 
 # Section 6's models (Figure 14): uM-R and uM-C "calibrated with prior experiments using uM-A".
 FIGURE14_RIVALS_OF_MMR = ("submicro", "mma", "mmc-recorded")
-
-
 # Figure 15's models that "no significant impact" is said of (uM-R (GMM) is the exception).
 FIGURE15_UNAFFECTED = ("mma", "mmc-recorded")
 

@@ -24,7 +24,6 @@ from flockpipe.registry import label
 # The models of Table 3 besides uM-C (the one it puts fastest).
 TABLE3_RIVALS_OF_MMC = ("submicro", "submicro-kin", "mma", "mmr-gmm")
 
-
 SAVING_WITHOUT_KINEMATICS = (0.15, 0.35)  # "~25%": 25 % give or take 10 points
 HIGH_SPEEDUP = 10.0  # "a high amount of speedup": one order of magnitude over real time
 MMR_GAIN_GROWTH = 10**0.5  # "an even more significant impact for larger numbers": half an order
