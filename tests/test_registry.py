@@ -4,8 +4,11 @@ import inspect
 
 import pytest
 
-from flockpipe import costmap, design, paper_numbers, plots, registry, speedups, stats
+from flockpipe import paper_numbers, registry
+from flockpipe.analysis import costmap, speedups, stats
+from flockpipe.analysis.figures import common
 from flockpipe.calibration.inputs import TABLE_KEYWORDS
+from flockpipe.design import study
 from flockpipe.models import absolute, canonical, relative, submicro
 from flockpipe.models.loader import model_function, model_stages
 from flockpipe.registry import MODELS, STAGES
@@ -93,7 +96,7 @@ def test_derived_tables_of_the_library():
     }
     colours = [m.colour for m in MODELS.values()]
     assert len(set(colours)) == len(colours) and all(0 <= c < 10 for c in colours)
-    assert plots.registry is registry
+    assert common.registry is registry
 
 
 def test_records_cannot_be_edited_in_place():
@@ -121,7 +124,7 @@ def test_each_record_names_the_tables_it_reads_and_whether_it_takes_the_motor_ta
 
 def test_the_ground_truth_is_the_one_model_without_a_reference():
     assert registry.GROUND_TRUTH == "submicro"
-    assert costmap.GROUND_TRUTH is design.GROUND_TRUTH is registry.GROUND_TRUTH
+    assert costmap.GROUND_TRUTH is study.GROUND_TRUTH is registry.GROUND_TRUTH
 
 
 def test_a_later_variant_never_renames_the_runs_of_an_earlier_one(monkeypatch):

@@ -2,7 +2,7 @@
 # `design` and the design module's helpers.
 import re
 
-from flockpipe.design import model_settings, study_rows, study_settings
+from flockpipe.design.study import model_settings, study_rows, study_settings
 from flockpipe.registry import GROUND_TRUTH
 
 DESIGN = config["design"]

@@ -5,17 +5,17 @@ as Table 3 times it."""
 
 import pandas as pd
 
+from flockpipe.analysis.speedups import kinematics_saving_interleaved, time_interleaved
 from flockpipe.calibration.inputs import job_tables, model_call
 from flockpipe.io import write_table
 from flockpipe.jobs import job
 from flockpipe.registry import model
-from flockpipe.scenario import Scenario
-from flockpipe.speedups import kinematics_saving_interleaved, time_interleaved
+from flockpipe.scenario import MAIN_CASE, Scenario
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0], threads=1) as log:
     p = sm.params
-    scen = Scenario.from_config(p.scenario, traj="eight")
+    scen = Scenario.from_config(p.scenario, traj=MAIN_CASE.traj)
     scen = scen.with_(n_steps=min(scen.n_steps, p.max_steps))
     tables, motor = job_tables(sm.input), sm.input.get("calibration") or None
     options = {m: {int(n): o for n, o in by_n.items()} for m, by_n in p.calls.items()}

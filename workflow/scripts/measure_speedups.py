@@ -5,16 +5,16 @@ table (docs/scenario.md, Speed-ups)."""
 
 import pandas as pd
 
+from flockpipe.analysis.speedups import SPEEDUP_COLUMNS, speedup_row, time_one_run
 from flockpipe.calibration.inputs import job_tables, model_call
 from flockpipe.io import write_table
 from flockpipe.jobs import job
-from flockpipe.scenario import Scenario
-from flockpipe.speedups import SPEEDUP_COLUMNS, speedup_row, time_one_run
+from flockpipe.scenario import MAIN_CASE, Scenario
 
 sm = snakemake  # noqa: F821
 with job(sm.log[0], threads=1) as log:
     model = sm.wildcards.model
-    scen = Scenario.from_config(sm.params.scenario, traj="eight")
+    scen = Scenario.from_config(sm.params.scenario, traj=MAIN_CASE.traj)
     scen = scen.with_(n_steps=min(scen.n_steps, sm.params.max_steps))
     tables, motor = job_tables(sm.input), sm.input.get("calibration") or None
     rows, meta = [], {}
