@@ -248,9 +248,9 @@ def metrics_rows(n: int = 1) -> pd.DataFrame:
 
 def test_provenance_is_stored_under_the_flockpipe_metadata_key(tmp_path):
     """Any Parquet reader finds the provenance as JSON under the schema metadata key
-    ``flockpipe``: the code version, the kind, the caller's keys (non-JSON values as text) and
-    the rows."""
-    from flockpipe.provenance import code_version
+    ``flockpipe``: the code version, the library versions, the kind, the caller's keys (non-JSON
+    values as text) and the rows."""
+    from flockpipe.provenance import code_version, library_versions
 
     path = io.write_table(
         metrics_rows(2),
@@ -263,6 +263,7 @@ def test_provenance_is_stored_under_the_flockpipe_metadata_key(tmp_path):
     meta = json.loads(pq.read_schema(path).metadata[b"flockpipe"])
     assert meta == {
         **code_version(),
+        "versions": library_versions(),
         "kind": "metrics",
         "model": "mma",
         "params": {"controller.D": 0.6},

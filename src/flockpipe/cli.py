@@ -473,6 +473,7 @@ def cmd_inspect(args: argparse.Namespace) -> int:
     import pyarrow.parquet as pq
 
     from flockpipe.io import ArtifactError, read_metadata
+    from flockpipe.provenance import VERSIONS_KEY, version_label
 
     path = Path(args.file)
     try:
@@ -489,7 +490,15 @@ def cmd_inspect(args: argparse.Namespace) -> int:
         print(f"  {field.name}: {field.type}")
     print("metadata:")
     for key, value in meta.items():
-        print(f"  {key}: {value}")
+        if key != VERSIONS_KEY:
+            print(f"  {key}: {value}")
+    versions = meta.get(VERSIONS_KEY)
+    if versions is None:
+        print("versions: not recorded (written before versions were recorded)")
+    else:
+        print("versions:")
+        for name, version in versions.items():
+            print(f"  {name}: {version_label(version)}")
     names = pf.schema_arrow.names
     if "mc" in names and "md" in names and "step" in names:
         from flockpipe.metrics import summary_over_runs, time_mean
@@ -581,9 +590,10 @@ def build_parser() -> argparse.ArgumentParser:
         "inspect",
         help="print schema, metadata, rows and a metric summary of a Parquet file",
         description=(
-            "Print a Parquet artifact's schema and metadata, then: for a metrics table the\n"
-            "eq. 5 means over the steps from the k_start its metadata stores; for any other\n"
-            "small table (calibration, stats) its values, to 4 significant digits."
+            "Print a Parquet artifact's schema, metadata and the Python and library versions it\n"
+            "was made with, then: for a metrics table the eq. 5 means over the steps from the\n"
+            "k_start its metadata stores; for any other small table (calibration, stats) its\n"
+            "values, to 4 significant digits."
         ),
         formatter_class=_HelpFormatter,
     )

@@ -1,13 +1,15 @@
 """Parquet artifacts: schema-checked reads, provenance metadata, atomic writes.
 
 Every table kind has a schema (column -> Arrow type). ``write_table`` casts to it, stores the
-provenance under the ``flockpipe`` metadata key (the caller's keys, the code version and the
-values of the table's ``model``, ``traj``, ``n`` and ``k`` columns) and writes to a temporary
-file that is renamed into place, so a killed job never leaves a file that looks complete (the
-next write of the same path removes a temporary file that a SIGKILL left behind); the file gets
-the permissions the umask gives. ``read_table`` refuses a file that is not Parquet, is
-truncated, or lacks a column, and names the file in the error; ``read_checked`` also refuses
-one whose recorded parameters contradict its consumer's.
+provenance under the ``flockpipe`` metadata key (the caller's keys, the code version, the Python
+and library versions, and the values of the table's ``model``, ``traj``, ``n`` and ``k`` columns)
+and writes to a temporary file that is renamed into place, so a killed job never leaves a file
+that looks complete (the next write of the same path removes a temporary file that a SIGKILL left
+behind); the file gets the permissions the umask gives. ``read_table`` refuses a file that is
+not Parquet, is truncated, or lacks a column, and names the file in the error; it logs a warning
+where the file was made with other library versions than the reader runs
+(``provenance.check_versions``). ``read_checked`` also refuses one whose recorded parameters
+contradict its consumer's.
 """
 
 from __future__ import annotations
@@ -23,7 +25,13 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from flockpipe.provenance import check_params, code_version
+from flockpipe.provenance import (
+    VERSIONS_KEY,
+    check_params,
+    check_versions,
+    code_version,
+    library_versions,
+)
 
 META_KEY = b"flockpipe"
 
@@ -92,7 +100,13 @@ def write_table(df: pd.DataFrame, path: str | os.PathLike, kind: str, **metadata
         else list(schema)
     )
     table = pa.Table.from_pandas(df[list(full.names)], schema=full, preserve_index=False)
-    meta = {**code_version(), "kind": kind, **metadata, "rows": _row_values(df, metadata, path)}
+    meta = {
+        **code_version(),
+        VERSIONS_KEY: library_versions(),
+        "kind": kind,
+        **metadata,
+        "rows": _row_values(df, metadata, path),
+    }
     table = table.replace_schema_metadata({META_KEY: json.dumps(meta, default=str).encode()})
     path.parent.mkdir(parents=True, exist_ok=True)
     for stale in path.parent.glob(f".{path.name}.*.tmp"):  # left by a writer killed mid-write
@@ -146,7 +160,8 @@ def read_metadata(path: str | os.PathLike) -> dict[str, Any]:
 def read_table(
     path: str | os.PathLike, kind: str, columns: list[str] | None = None
 ) -> pd.DataFrame:
-    """Read a ``kind`` table, checking that it is ours and has every schema column and type."""
+    """Read a ``kind`` table, checking that it is ours and has every schema column and type;
+    a table made with other library versions is read, with a warning (``check_versions``)."""
     path = Path(path)
     if not path.exists():
         raise ArtifactError(f"{path}: file does not exist")
@@ -169,6 +184,7 @@ def read_table(
             raise ArtifactError(f"{path}: column {field.name!r} is {got}, expected {field.type}")
     if not meta:
         raise ArtifactError(f"{path}: no flockpipe provenance metadata (foreign file?)")
+    check_versions(meta, path)
     try:
         table = pf.read(columns=columns)
     except (OSError, pa.ArrowInvalid) as exc:

@@ -9,9 +9,12 @@ Three questions, each answered here once:
   Modules that the model loader imports by name (``"flockpipe.models.absolute:simulate"``)
   are named by the caller through ``lazy``.
 - Which code wrote a file? :func:`code_version`: package version, git commit (and whether the
-  work tree had uncommitted changes), the fingerprint of the whole package.
+  work tree had uncommitted changes), the fingerprint of the whole package; and
+  :func:`library_versions`: Python's and those of the libraries that can change a number.
 - Do two artifacts agree? :func:`check_params` compares the resolved parameters recorded in a
   source artifact with those of the job that consumes it, and names both files on a mismatch.
+  :func:`check_versions` compares the library versions it records with the consumer's own and
+  warns, without refusing, where they differ.
 """
 
 from __future__ import annotations
@@ -19,6 +22,9 @@ from __future__ import annotations
 import ast
 import functools
 import hashlib
+import importlib.metadata
+import logging
+import platform
 import subprocess
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -43,6 +49,16 @@ PER_RUN_PARAMS = frozenset(
         "sensing.bearing_noise",
     }
 )
+
+
+# Distributions whose version can change a number: MuJoCo's contact solver (sub-uM), numpy's and
+# SciPy's random streams and optimisers (every model, Gamma's fit, the tests), numba's code
+# generation (every kernel), scikit-learn's k-means and Gaussian mixtures (uM-R), pandas and
+# pyarrow (every table), Snakemake (which jobs run, with what parameters).
+LIBRARIES = ("mujoco", "numpy", "numba", "scipy", "scikit-learn", "pandas", "pyarrow", "snakemake")
+
+# The metadata key under which an artifact records {"python": ..., library: version or None}.
+VERSIONS_KEY = "versions"
 
 
 class ProvenanceError(ValueError):
@@ -171,6 +187,62 @@ def code_version() -> dict[str, Any]:
         "git_dirty": dirty,
         "code_fingerprint": fingerprint_files(PACKAGE_DIR.rglob("*.py")),
     }
+
+
+@functools.lru_cache(maxsize=1)
+def library_versions() -> dict[str, str | None]:
+    """``{"python": "3.11.7", "mujoco": ..., "numpy": ..., ...}``: the running Python and the
+    installed version of each of :data:`LIBRARIES` (from ``importlib.metadata``; None for one
+    that is not installed)."""
+    versions: dict[str, str | None] = {"python": platform.python_version()}
+    for name in LIBRARIES:
+        try:
+            versions[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            versions[name] = None
+    return versions
+
+
+def version_label(version: str | None) -> str:
+    """A recorded version as a reader sees it: ``"not installed"`` for None."""
+    return "not installed" if version is None else str(version)
+
+
+def version_differences(
+    a: Mapping[str, str | None], b: Mapping[str, str | None]
+) -> list[tuple[str, str | None, str | None]]:
+    """``(name, version in a, version in b)`` for every name that both record, with different
+    versions, in the order of ``a``. A name only one side records is unknown on the other and
+    is not a difference."""
+    return [(name, a[name], b[name]) for name in a if name in b and a[name] != b[name]]
+
+
+def check_versions(
+    source_meta: Mapping[str, Any], source: str | Path, log: logging.Logger | None = None
+) -> list[tuple[str, str | None, str | None]]:
+    """Warn where ``source`` was made with other versions than this process runs; never refuse.
+
+    Writes one warning line on ``log`` (the ``flockpipe`` logger, which a job's log receives:
+    :func:`flockpipe.jobs.job`) naming the file and, for each library (or Python) that moved,
+    both versions. A source that records no versions (written before they were recorded) is
+    read as it is, with one info line saying that its versions are unknown. Returns the
+    differences, ``(name, recorded, running)``.
+    """
+    log = log or logging.getLogger(PACKAGE)
+    recorded = source_meta.get(VERSIONS_KEY)
+    if recorded is None:
+        log.info(
+            "%s: records no library versions, so they cannot be compared with this job's", source
+        )
+        return []
+    diffs = version_differences(recorded, library_versions())
+    if diffs:
+        moved = ", ".join(
+            f"{name} {version_label(then)} (this job: {version_label(now)})"
+            for name, then, now in diffs
+        )
+        log.warning("%s was made with %s; its numbers may differ from a rerun here", source, moved)
+    return diffs
 
 
 # --- parameters --------------------------------------------------------------------------------
