@@ -322,8 +322,8 @@ def test_a_transitions_table_reaches_the_chains_as_numbers(command, capsys, tmp_
 
 @pytest.mark.parametrize("period", [0.05, 0.1])
 def test_bench_speedup_is_simulated_over_wall_time(period, capsys, monkeypatch):
-    """``flockpipe bench`` prints steps * T / wall (:func:`flockpipe.analysis.speedups.speedup`) at the
-    control period it runs: 20 steps of 0.1 s in a best run of 0.25 s are 8 times real time
+    """``flockpipe bench`` prints steps * T / wall (:func:`flockpipe.analysis.speedups.speedup`)
+    at the control period it runs: 20 steps of 0.1 s in a best run of 0.25 s are 8 times real time
     (a speed-up that assumed T = 0.05 s would print 4)."""
     from flockpipe.analysis import speedups
 

@@ -961,6 +961,14 @@ def test_conclusions_table_has_a_row_per_claim():
     assert all(len(s) == 2 and set(s) <= set(verdicts.VERDICTS) for s in scales)
 
 
+def test_the_summary_states_the_versions_of_its_inputs_under_its_title():
+    sentence = "Made with Python 3.11.7, numpy 2.4.6 (as the 3 input artifacts record)."
+    text = document.build_summary(replace(every_model_inputs(), versions=sentence))
+    head = text.split("## Conclusions of the paper")[0]
+    assert sentence in head
+    assert "Made with" not in document.build_summary(every_model_inputs())
+
+
 def test_summary_markdown_has_every_section():
     inp = every_model_inputs(
         extra_tables={"Table 1: test": pd.DataFrame({"p": [0.1, 0.2]})},

@@ -28,15 +28,31 @@ import pandas as pd
 import pyarrow.parquet as pq
 
 from flockpipe.io import META_KEY
+from flockpipe.provenance import VERSIONS_KEY
+from flockpipe.versions import version_report
 
 VOLATILE_METADATA = frozenset(
-    {"flockpipe_version", "git_commit", "git_dirty", "code_fingerprint", "wall_s"}
+    {"flockpipe_version", "git_commit", "git_dirty", "code_fingerprint", "wall_s", VERSIONS_KEY}
 )
-"""Metadata keys that name the code or the clock, not the data (:func:`provenance.code_version`,
-the GMM fit's wall time)."""
+"""Metadata keys that name the code, the libraries or the clock, not the data
+(:func:`provenance.code_version`, :func:`provenance.library_versions`, the GMM fit's wall time);
+the libraries' versions are reported apart (:func:`flockpipe.versions.version_report`)."""
 
-TIMED = ("speedups/*.parquet", "speedups.parquet", "tables/table3_speedups.*", "summary.md")
-"""Artifacts that hold timings (summary.md quotes Table 3): equal data is not expected."""
+TIMED = (
+    "speedups/*.parquet",
+    "speedups.parquet",
+    "tables/table3_speedups.*",
+    "summary.md",
+    "stats/cost_accuracy.parquet",
+    "tables/cost_accuracy.csv",
+    "stats/paper_table3.parquet",
+    "tables/paper_table3.csv",
+    "tables/paper_comparison.md",
+)
+"""Artifacts that hold timings, or numbers made from them (summary.md and the paper comparison
+quote Table 3, the cost-accuracy map places each model by its speed-up): equal data is not
+expected. Their other numbers are compared where they are made (model_errors, paper_table1,
+paper_table2)."""
 
 FIGURES = (".png", ".svg", ".gif")
 TEXT = (".csv", ".md", ".tsv", ".txt", ".json", ".yaml")
@@ -121,6 +137,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{title}: {len(out[key])}")
         for rel, why in out[key]:
             print(f"  {rel}: {why}")
+    print("\n".join(version_report(args.a, args.b)))
     return 1 if out["differ"] or out["only"] else 0
 
 

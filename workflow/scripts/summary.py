@@ -15,6 +15,7 @@ from flockpipe.analysis.summary.document import build_summary
 from flockpipe.analysis.summary.inputs import Inputs
 from flockpipe.io import read_table
 from flockpipe.jobs import job
+from flockpipe.versions import versions_text
 
 sm = snakemake  # noqa: F821
 
@@ -50,6 +51,7 @@ with job(sm.log[0]):
             "Split time": nested(split_markdown(read_table(sm.input.split_time, "split_time"))),
         },
         causes=claim_causes(why),
+        versions=versions_text(sm.input),
         extra_tables={
             name: any_table(path) for name, path in zip(p.table_names, sm.input.tables, strict=True)
         },

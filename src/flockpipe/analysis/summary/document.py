@@ -175,6 +175,8 @@ def build_summary(inp: Inputs) -> str:
         f"+-{pct(inp.tolerance * 2)} beside); alpha = {fmt(inp.alpha)}; bootstrap: "
         f"{inp.resamples} resamples, seed {inp.seed}.\n"
     )
+    if inp.versions:
+        out.append(f"{inp.versions}\n")
     concl = conclusions(inp)
     n_rep = int((concl["verdict"] == REPRODUCED).sum())
     out.append(f"## Conclusions of the paper ({n_rep} of {len(concl)} reproduced)\n")

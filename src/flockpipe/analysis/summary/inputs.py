@@ -62,6 +62,9 @@ class Inputs:
     """uM-A with and without kinematics timed in alternating batches in one job (the
     ``kinematics_timing`` artifact of rule kinematics_cost); empty: the saving is judged from
     Table 3's separate timings."""
+    versions: str | None = None
+    """The Python and library versions the inputs were made with, one sentence
+    (:func:`flockpipe.versions.versions_text`), printed under the title; None leaves it out."""
 
     def scaled(self, factor: float) -> Inputs:
         """The same inputs judged at ``factor`` times the tolerance."""
