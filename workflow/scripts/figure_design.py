@@ -1,6 +1,6 @@
 """The design study's response: M_c, M_d and cohesion against each parameter, per model."""
 
-import flockpipe.design  # noqa: F401  (registers the design_response table kind)
+import flockpipe.design.study  # noqa: F401  (registers the design_response table kind)
 from flockpipe.analysis.figures import common, hierarchy
 from flockpipe.io import read_table
 from flockpipe.jobs import job
