@@ -25,7 +25,6 @@ from flockpipe.control import (
     Gains,
     body_target,
     flocking_term,
-    gains,
     holonomic_velocity,
     migration_vector,
     target_bearing,
@@ -35,7 +34,15 @@ from flockpipe.control import (
 from flockpipe.indexing import ix
 from flockpipe.kinematics import arc_turned, diff_drive_arc, turn
 from flockpipe.metrics import accumulate_knn, check_ks
-from flockpipe.models.base import Result, Runs, provenance, result, with_run_fields
+from flockpipe.models.base import (
+    Params,
+    Result,
+    Runs,
+    kernel_params,
+    provenance,
+    result,
+    with_run_fields,
+)
 from flockpipe.neighbours import (
     KNN_IN_REGISTERS,
     VERLET_SKIN,
@@ -72,18 +79,6 @@ NEIGHBOUR_MODES = ("auto", "all", "cells")
 # 100-robot flock (about 1,800 readings) is one block: each block costs calls and loop set-ups,
 # so blocks of 512 readings make `flockpipe bench mma --n 100` about 4 % slower, of 128 20 %.
 READING_BLOCK = 4096
-
-
-class Params(NamedTuple):
-    """The scenario's numbers that the uM-A kernels read (:func:`kernel_params`), SI units."""
-
-    gains: Gains  # the controller's numbers (flockpipe.control.gains)
-    motor_gain: float  # displacement per commanded displacement (Section 3.2)
-    dt: float  # control period T [s]
-    range2: float  # squared sensing range R_w^2 [m^2]
-    sig_r: float  # range noise sigma, a fraction of the range
-    sig_b: float  # bearing noise sigma [rad]
-    eps: float  # half-width of the zone D -+ eps of M_d,k (eq. 4) [m]
 
 
 class TrajectoryParams(NamedTuple):
@@ -429,14 +424,6 @@ def _check_block(block: int) -> int:
     if isinstance(block, bool) or not isinstance(block, (int, np.integer)) or block < 1:
         raise ValueError(f"block must be a positive number of readings, got {block!r}")
     return int(block)
-
-
-def kernel_params(scenario: Scenario) -> Params:
-    """The scenario's numbers that the kernels read (:class:`Params`)."""
-    s, se = scenario, scenario.sensing
-    return Params(
-        gains(s), s.motor_gain, s.dt, se.range**2, se.range_noise, se.bearing_noise, s.eps
-    )
 
 
 def run_arrays(

@@ -10,8 +10,30 @@ from typing import Any, NamedTuple
 import numpy as np
 import pandas as pd
 
+from flockpipe.control import Gains, gains
 from flockpipe.scenario import Scenario
 from flockpipe.trajectories import traj_frame
+
+
+class Params(NamedTuple):
+    """The scenario's numbers that the uM-A and uM-R kernels read at every step
+    (:func:`kernel_params`), SI units."""
+
+    gains: Gains  # the controller's numbers (flockpipe.control.gains; uM-R has no migration)
+    motor_gain: float  # displacement per commanded displacement (Section 3.2)
+    dt: float  # control period T [s]
+    range2: float  # squared sensing range R_w^2 [m^2]
+    sig_r: float  # range noise sigma, a fraction of the range
+    sig_b: float  # bearing noise sigma [rad]
+    eps: float  # half-width of the zone D -+ eps of M_d,k (eq. 4) [m]
+
+
+def kernel_params(scenario: Scenario) -> Params:
+    """The scenario's numbers that the kernels read (controller, robot, sensor, metric)."""
+    s, se = scenario, scenario.sensing
+    return Params(
+        gains(s), s.motor_gain, s.dt, se.range**2, se.range_noise, se.bearing_noise, s.eps
+    )
 
 
 @dataclass

@@ -18,11 +18,18 @@ from typing import Any, NamedTuple
 import numba as nb
 import numpy as np
 
-from flockpipe.control import Gains, controller_step, gains, to_body_frame
+from flockpipe.control import controller_step, to_body_frame
 from flockpipe.geometry import n_neighbours
 from flockpipe.kinematics import diff_drive_step
 from flockpipe.metrics import accumulate_knn, check_ks, nearest_distances
-from flockpipe.models.base import Result, Runs, provenance, result, with_run_fields
+from flockpipe.models.base import (
+    Result,
+    Runs,
+    kernel_params,
+    provenance,
+    result,
+    with_run_fields,
+)
 from flockpipe.registry import names_by_option
 from flockpipe.rng import generator, kernel_states
 from flockpipe.scenario import Scenario
@@ -33,26 +40,6 @@ MAX_PLACEMENT_TRIES = 10_000
 
 
 # --- the kernel ----------------------------------------------------------------------------------
-
-
-class Params(NamedTuple):
-    """The scenario's numbers that the uM-R kernel reads (:func:`kernel_params`), SI units."""
-
-    gains: Gains  # the controller's numbers (flockpipe.control.gains; no migration here)
-    motor_gain: float  # displacement per commanded displacement (Section 3.2)
-    dt: float  # control period T [s]
-    range2: float  # squared sensing range R_w^2 [m^2]
-    sig_r: float  # range noise sigma, a fraction of the range
-    sig_b: float  # bearing noise sigma [rad]
-    eps: float  # half-width of the zone D -+ eps of M_d,k (eq. 4) [m]
-
-
-def kernel_params(scenario: Scenario) -> Params:
-    """The scenario's numbers that the kernel reads (controller, robot, sensor, metric)."""
-    s, se = scenario, scenario.sensing
-    return Params(
-        gains(s), s.motor_gain, s.dt, se.range**2, se.range_noise, se.bearing_noise, s.eps
-    )
 
 
 @nb.njit(cache=True)
