@@ -112,7 +112,7 @@ rule kinematics_cost:
 rule table3:
     """Table 3 from every model's speed-ups, with the paper's values beside ours."""
     input:
-        [f"results/speedups/{m}.parquet" for m in MODELS],
+        expand(rules.measure_speedups.output[0], model=MODELS),
     output:
         speedups="results/speedups.parquet",
         csv=report(
@@ -160,7 +160,7 @@ rule cost_accuracy:
     calibrated on uM-A, against uM-A, per N and metric, with the Pareto front marked."""
     input:
         runs=run_summaries(),
-        speedups="results/speedups.parquet",
+        speedups=rules.table3.output.speedups,
     output:
         table="results/stats/cost_accuracy.parquet",
         csv=report(
