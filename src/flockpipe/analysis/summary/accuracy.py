@@ -329,19 +329,18 @@ def sensitivity(inp: Inputs) -> tuple[Finding, Finding]:
         if d is not True or mag is not True:
             off.append(case)
     evidence = "; ".join(shown)
-    interval = "; ".join(shown)
     direction = Finding(
         most(direction_flags),
         f"{evidence}; µM-R (GMM) grows most: {count(direction_flags)}",
         f"µM-R (GMM)'s error does not grow with k more than the others' ({count(direction_flags)}"
         f"; at {', '.join(off)})",
-        interval,
+        evidence,
     )
     magnitude = Finding(
         most(magnitude_flags),
         f"only µM-R (GMM) beyond the tolerance +-{pct(inp.tolerance)}: {count(magnitude_flags)}",
         f"the growths do not separate at the tolerance +-{pct(inp.tolerance)} "
         f"({count(magnitude_flags)}; at {', '.join(off)})",
-        interval,
+        evidence,
     )
     return direction, magnitude
